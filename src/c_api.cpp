@@ -1,0 +1,435 @@
+// The C ABI: the only file that defines tm_* functions. Each entry point validates its arguments
+// and runs its body inside TM_TRY / TM_CATCH, which turns every exception into a tm_status and a
+// per-thread message on the context, so nothing escapes into the host (embree's RTC_CATCH_*).
+#include "topomatch.h"
+
+#include "core/error.h"
+#include "geometry/measures.h"
+#include "io/mesh_io.h"
+#include "mesh/repair.h"
+#include "mesh/topology.h"
+
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <new>
+#include <string>
+#include <thread>
+#include <unordered_map>
+
+namespace tp = topomatch;
+
+static_assert(TM_ERROR_INVALID_ARGUMENT == static_cast<int>(tp::ErrorCode::kInvalidArgument), "status");
+static_assert(TM_ERROR_OUT_OF_MEMORY == static_cast<int>(tp::ErrorCode::kOutOfMemory), "status");
+static_assert(TM_ERROR_IO == static_cast<int>(tp::ErrorCode::kIo), "status");
+static_assert(TM_ERROR_UNKNOWN_FORMAT == static_cast<int>(tp::ErrorCode::kUnknownFormat), "status");
+static_assert(TM_ERROR_MALFORMED == static_cast<int>(tp::ErrorCode::kMalformed), "status");
+static_assert(TM_ERROR_TRUNCATED == static_cast<int>(tp::ErrorCode::kTruncated), "status");
+static_assert(TM_ERROR_OUT_OF_RANGE == static_cast<int>(tp::ErrorCode::kOutOfRange), "status");
+static_assert(TM_ERROR_NON_FINITE == static_cast<int>(tp::ErrorCode::kNonFinite), "status");
+static_assert(TM_ERROR_EMPTY_MESH == static_cast<int>(tp::ErrorCode::kEmptyMesh), "status");
+static_assert(TM_ERROR_LIMIT_EXCEEDED == static_cast<int>(tp::ErrorCode::kLimitExceeded), "status");
+static_assert(TM_ERROR_INVALID_MESH == static_cast<int>(tp::ErrorCode::kInvalidMesh), "status");
+static_assert(TM_ERROR_BUFFER_TOO_SMALL == static_cast<int>(tp::ErrorCode::kBufferTooSmall), "status");
+static_assert(TM_ERROR_CANCELLED == static_cast<int>(tp::ErrorCode::kCancelled), "status");
+static_assert(TM_ERROR_VERSION_MISMATCH == static_cast<int>(tp::ErrorCode::kVersionMismatch), "status");
+static_assert(TM_ERROR_CORRUPT_DATA == static_cast<int>(tp::ErrorCode::kCorruptData), "status");
+static_assert(TM_ERROR_INTERNAL == static_cast<int>(tp::ErrorCode::kInternal), "status");
+static_assert(TM_FORMAT_OBJ == static_cast<int>(tp::MeshFormat::kObj) &&
+                  TM_FORMAT_OFF == static_cast<int>(tp::MeshFormat::kOff) &&
+                  TM_FORMAT_PLY == static_cast<int>(tp::MeshFormat::kPly) &&
+                  TM_FORMAT_STL == static_cast<int>(tp::MeshFormat::kStl) &&
+                  TM_FORMAT_AUTO == static_cast<int>(tp::MeshFormat::kAuto),
+              "format values");
+
+struct tm_context_s {
+  tm_context_options options;
+  mutable std::mutex mutex;
+  mutable std::unordered_map<std::thread::id, std::string> last_error;
+
+  void set_error(const std::string& message) const {
+    std::lock_guard<std::mutex> lock(mutex);
+    last_error[std::this_thread::get_id()] = message;
+  }
+  void clear_error() const {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = last_error.find(std::this_thread::get_id());
+    if (it != last_error.end()) it->second.clear();
+  }
+  void log(int32_t level, const std::string& message) const {
+    if (options.log_callback && level <= options.log_level)
+      options.log_callback(options.log_user_data, level, message.c_str());
+  }
+};
+
+struct tm_mesh_s {
+  tp::SurfaceMesh mesh;
+  tp::RepairReport report;
+  uint32_t polygons_triangulated = 0;
+  tp::MeshTopology topology;
+  tp::BoundingBox box;
+  double area = 0;
+};
+
+namespace {
+
+tm_status report(const tm_context* ctx, tm_status status, const std::string& message) {
+  if (ctx) {
+    ctx->set_error(message);
+    ctx->log(TM_LOG_ERROR, std::string(tm_status_string(status)) + ": " + message);
+  }
+  return status;
+}
+
+#define TM_TRY try {
+#define TM_CATCH(ctx)                                                                       \
+  }                                                                                         \
+  catch (const tp::Error& e) {                                                              \
+    return report(ctx, static_cast<tm_status>(e.code()), e.what());                         \
+  }                                                                                         \
+  catch (const std::bad_alloc&) {                                                           \
+    return report(ctx, TM_ERROR_OUT_OF_MEMORY, "out of memory");                            \
+  }                                                                                         \
+  catch (const std::length_error& e) {                                                      \
+    return report(ctx, TM_ERROR_OUT_OF_MEMORY, std::string("allocation too large: ") + e.what()); \
+  }                                                                                         \
+  catch (const std::exception& e) {                                                         \
+    return report(ctx, TM_ERROR_INTERNAL, std::string("internal error: ") + e.what());      \
+  }                                                                                         \
+  catch (...) {                                                                             \
+    return report(ctx, TM_ERROR_INTERNAL, "internal error: unknown exception");             \
+  }
+
+#define TM_REQUIRE(ctx, cond, message) \
+  do {                                 \
+    if (!(cond)) return report(ctx, TM_ERROR_INVALID_ARGUMENT, message); \
+  } while (0)
+
+// Options structs: any size >= the first release's is accepted; fields beyond what the caller's
+// struct holds keep their defaults.
+template <class T>
+bool read_options(const T* in, T& out, size_t first_release_size) {
+  if (!in) return true;
+  if (in->struct_size < first_release_size) return false;
+  const size_t n = std::min<size_t>(in->struct_size, sizeof(T));
+  std::memcpy(&out, in, n);
+  out.struct_size = sizeof(T);
+  return true;
+}
+
+constexpr size_t kContextOptionsV1 = sizeof(tm_context_options);
+constexpr size_t kMeshOptionsV1 = sizeof(tm_mesh_options);
+constexpr size_t kMeshViewV1 = sizeof(tm_mesh_view);
+constexpr size_t kMeshInfoV1 = sizeof(tm_mesh_info);
+
+struct MeshSettings {
+  tp::RepairOptions repair;
+  tp::LoadLimits limits;
+};
+
+bool to_settings(const tm_context* ctx, const tm_mesh_options* options, MeshSettings& s, tm_status& status) {
+  tm_mesh_options o;
+  tm_mesh_options_init(&o);
+  if (!read_options(options, o, kMeshOptionsV1)) {
+    status = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_mesh_options.struct_size is too small (use tm_mesh_options_init)");
+    return false;
+  }
+  if (!(o.weld_tolerance >= 0) || !std::isfinite(o.weld_tolerance) || o.weld_tolerance > 0.1) {
+    status = report(ctx, TM_ERROR_INVALID_ARGUMENT, "weld_tolerance must be finite and in [0, 0.1]");
+    return false;
+  }
+  s.repair.weld_vertices = o.weld_vertices != 0;
+  s.repair.weld_tolerance = o.weld_tolerance;
+  s.repair.remove_degenerate_faces = o.remove_degenerate_faces != 0;
+  s.repair.remove_duplicate_faces = o.remove_duplicate_faces != 0;
+  s.repair.split_non_manifold = o.split_non_manifold != 0;
+  s.repair.fix_orientation = o.fix_orientation != 0;
+  s.repair.keep_largest_component = o.keep_largest_component != 0;
+  s.limits.max_vertices = o.max_vertices;
+  s.limits.max_faces = o.max_faces;
+  return true;
+}
+
+tm_mesh* make_mesh(const tp::TriangleSoup& soup, const MeshSettings& s) {
+  tp::RepairedMesh repaired = tp::repair_mesh(soup, s.repair);
+  auto* m = new tm_mesh_s();
+  m->mesh = std::move(repaired.mesh);
+  m->report = repaired.report;
+  m->polygons_triangulated = soup.polygons_triangulated;
+  m->topology = tp::mesh_topology(m->mesh);
+  m->box = tp::bounding_box(m->mesh);
+  m->area = tp::total_area(m->mesh);
+  return m;
+}
+
+void log_repair(const tm_context* ctx, const tm_mesh* m) {
+  const tp::RepairReport& r = m->report;
+  if (r.vertices_welded || r.degenerate_faces_removed || r.duplicate_faces_removed || r.non_manifold_edges_split ||
+      r.non_manifold_vertices_split || r.faces_flipped || r.components_removed)
+    ctx->log(TM_LOG_INFO, "repair: welded " + std::to_string(r.vertices_welded) + " vertices, removed " +
+                              std::to_string(r.degenerate_faces_removed) + " degenerate and " +
+                              std::to_string(r.duplicate_faces_removed) + " duplicate faces, split " +
+                              std::to_string(r.non_manifold_edges_split) + " edges and " +
+                              std::to_string(r.non_manifold_vertices_split) + " vertices, flipped " +
+                              std::to_string(r.faces_flipped) + " faces");
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* tm_status_string(tm_status status) {
+  switch (status) {
+    case TM_OK: return "TM_OK";
+    case TM_ERROR_INVALID_ARGUMENT: return "TM_ERROR_INVALID_ARGUMENT";
+    case TM_ERROR_OUT_OF_MEMORY: return "TM_ERROR_OUT_OF_MEMORY";
+    case TM_ERROR_IO: return "TM_ERROR_IO";
+    case TM_ERROR_UNKNOWN_FORMAT: return "TM_ERROR_UNKNOWN_FORMAT";
+    case TM_ERROR_MALFORMED: return "TM_ERROR_MALFORMED";
+    case TM_ERROR_TRUNCATED: return "TM_ERROR_TRUNCATED";
+    case TM_ERROR_OUT_OF_RANGE: return "TM_ERROR_OUT_OF_RANGE";
+    case TM_ERROR_NON_FINITE: return "TM_ERROR_NON_FINITE";
+    case TM_ERROR_EMPTY_MESH: return "TM_ERROR_EMPTY_MESH";
+    case TM_ERROR_LIMIT_EXCEEDED: return "TM_ERROR_LIMIT_EXCEEDED";
+    case TM_ERROR_INVALID_MESH: return "TM_ERROR_INVALID_MESH";
+    case TM_ERROR_BUFFER_TOO_SMALL: return "TM_ERROR_BUFFER_TOO_SMALL";
+    case TM_ERROR_CANCELLED: return "TM_ERROR_CANCELLED";
+    case TM_ERROR_VERSION_MISMATCH: return "TM_ERROR_VERSION_MISMATCH";
+    case TM_ERROR_CORRUPT_DATA: return "TM_ERROR_CORRUPT_DATA";
+    case TM_ERROR_INTERNAL: return "TM_ERROR_INTERNAL";
+    default: return "TM_UNKNOWN";
+  }
+}
+
+uint32_t tm_version(void) { return TOPOMATCH_VERSION; }
+
+const char* tm_version_string(void) {
+#define TM_STR2(x) #x
+#define TM_STR(x) TM_STR2(x)
+  return TM_STR(TOPOMATCH_VERSION_MAJOR) "." TM_STR(TOPOMATCH_VERSION_MINOR) "." TM_STR(TOPOMATCH_VERSION_PATCH);
+#undef TM_STR
+#undef TM_STR2
+}
+
+void tm_context_options_init(tm_context_options* options) {
+  if (!options) return;
+  std::memset(options, 0, sizeof(*options));
+  options->struct_size = sizeof(*options);
+  options->log_level = TM_LOG_WARNING;
+}
+
+tm_status tm_context_create(const tm_context_options* options, tm_context** out_context) {
+  if (!out_context) return TM_ERROR_INVALID_ARGUMENT;
+  *out_context = nullptr;
+  tm_context_options o;
+  tm_context_options_init(&o);
+  if (!read_options(options, o, kContextOptionsV1)) return TM_ERROR_INVALID_ARGUMENT;
+  TM_TRY
+  auto* ctx = new tm_context_s();
+  ctx->options = o;
+  *out_context = ctx;
+  return TM_OK;
+  TM_CATCH(nullptr)
+}
+
+void tm_context_destroy(tm_context* context) { delete context; }
+
+const char* tm_context_last_error(const tm_context* context) {
+  if (!context) return "NULL context";
+  try {
+    std::lock_guard<std::mutex> lock(context->mutex);
+    return context->last_error[std::this_thread::get_id()].c_str();
+  } catch (...) {
+    return "";
+  }
+}
+
+void tm_mesh_options_init(tm_mesh_options* options) {
+  if (!options) return;
+  std::memset(options, 0, sizeof(*options));
+  const tp::RepairOptions r;
+  const tp::LoadLimits l;
+  options->struct_size = sizeof(*options);
+  options->weld_vertices = r.weld_vertices;
+  options->weld_tolerance = r.weld_tolerance;
+  options->remove_degenerate_faces = r.remove_degenerate_faces;
+  options->remove_duplicate_faces = r.remove_duplicate_faces;
+  options->split_non_manifold = r.split_non_manifold;
+  options->fix_orientation = r.fix_orientation;
+  options->keep_largest_component = r.keep_largest_component;
+  options->max_vertices = l.max_vertices;
+  options->max_faces = l.max_faces;
+}
+
+void tm_mesh_view_init(tm_mesh_view* view) {
+  if (!view) return;
+  std::memset(view, 0, sizeof(*view));
+  view->struct_size = sizeof(*view);
+}
+
+tm_status tm_mesh_load(tm_context* context, const char* path, const tm_mesh_options* options, tm_mesh** out_mesh) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
+  *out_mesh = nullptr;
+  TM_REQUIRE(context, path && *path, "path is NULL or empty");
+  MeshSettings s;
+  tm_status st;
+  if (!to_settings(context, options, s, st)) return st;
+  TM_TRY
+  const tp::TriangleSoup soup = tp::read_mesh_file(path, tp::MeshFormat::kAuto, s.limits);
+  *out_mesh = make_mesh(soup, s);
+  log_repair(context, *out_mesh);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size, tm_mesh_format format,
+                              const tm_mesh_options* options, tm_mesh** out_mesh) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
+  *out_mesh = nullptr;
+  TM_REQUIRE(context, data || size == 0, "data is NULL");
+  TM_REQUIRE(context, format >= TM_FORMAT_AUTO && format <= TM_FORMAT_STL, "unknown tm_mesh_format value");
+  MeshSettings s;
+  tm_status st;
+  if (!to_settings(context, options, s, st)) return st;
+  TM_TRY
+  const tp::TriangleSoup soup = tp::read_mesh(static_cast<const uint8_t*>(data), size,
+                                              static_cast<tp::MeshFormat>(format), s.limits);
+  *out_mesh = make_mesh(soup, s);
+  log_repair(context, *out_mesh);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view, const tm_mesh_options* options,
+                         tm_mesh** out_mesh) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
+  *out_mesh = nullptr;
+  TM_REQUIRE(context, view, "view is NULL");
+  TM_REQUIRE(context, view->struct_size >= kMeshViewV1, "tm_mesh_view.struct_size is too small (use tm_mesh_view_init)");
+  TM_REQUIRE(context, (view->positions != nullptr) != (view->positions_f64 != nullptr),
+             "exactly one of view->positions and view->positions_f64 must be set");
+  TM_REQUIRE(context, view->indices || view->index_count == 0, "view->indices is NULL");
+  TM_REQUIRE(context, view->index_count % 3 == 0, "view->index_count is not a multiple of 3");
+  const size_t scalar = view->positions ? sizeof(float) : sizeof(double);
+  const size_t stride = view->vertex_stride ? view->vertex_stride : 3 * scalar;
+  TM_REQUIRE(context, stride >= 3 * scalar, "view->vertex_stride is smaller than three coordinates");
+  TM_REQUIRE(context, stride % scalar == 0, "view->vertex_stride is not a multiple of the coordinate size");
+  MeshSettings s;
+  tm_status st;
+  if (!to_settings(context, options, s, st)) return st;
+  if (view->vertex_count > s.limits.max_vertices)
+    return report(context, TM_ERROR_LIMIT_EXCEEDED, "vertex_count exceeds max_vertices");
+  if (view->index_count / 3 > s.limits.max_faces)
+    return report(context, TM_ERROR_LIMIT_EXCEEDED, "index_count / 3 exceeds max_faces");
+  TM_TRY
+  tp::TriangleSoup soup;
+  soup.positions.resize(view->vertex_count);
+  const auto* base = view->positions ? reinterpret_cast<const unsigned char*>(view->positions)
+                                     : reinterpret_cast<const unsigned char*>(view->positions_f64);
+  for (size_t i = 0; i < view->vertex_count; ++i) {
+    const unsigned char* p = base + i * stride;
+    for (int k = 0; k < 3; ++k) {
+      double x;
+      if (view->positions) {
+        float f;
+        std::memcpy(&f, p + k * sizeof(float), sizeof f);
+        x = f;
+      } else {
+        std::memcpy(&x, p + k * sizeof(double), sizeof x);
+      }
+      soup.positions[i][k] = x;
+    }
+  }
+  soup.triangles.resize(view->index_count / 3);
+  for (size_t t = 0; t < soup.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = view->indices[3 * t + k];
+      if (v >= view->vertex_count)
+        return report(context, TM_ERROR_OUT_OF_RANGE,
+                      "index " + std::to_string(3 * t + k) + " is " + std::to_string(v) + ", not below vertex_count " +
+                          std::to_string(view->vertex_count));
+      soup.triangles[t][k] = v;
+    }
+  *out_mesh = make_mesh(soup, s);
+  log_repair(context, *out_mesh);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+void tm_mesh_destroy(tm_mesh* mesh) { delete mesh; }
+
+tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_info* info) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, info, "info is NULL");
+  TM_REQUIRE(context, info->struct_size >= kMeshInfoV1, "tm_mesh_info.struct_size is too small (set it to sizeof)");
+  TM_TRY
+  tm_mesh_info o;
+  std::memset(&o, 0, sizeof o);
+  o.struct_size = sizeof o;
+  o.vertex_count = mesh->mesh.n_vertices();
+  o.face_count = mesh->mesh.n_faces();
+  o.edge_count = mesh->mesh.n_edges();
+  o.component_count = mesh->topology.components;
+  o.boundary_loop_count = mesh->topology.boundary_loops;
+  o.genus = mesh->topology.genus;
+  o.euler_characteristic = mesh->topology.euler_characteristic;
+  o.surface_area = mesh->area;
+  for (int k = 0; k < 3; ++k) {
+    o.bbox_min[k] = mesh->box.min[k];
+    o.bbox_max[k] = mesh->box.max[k];
+  }
+  const tp::RepairReport& r = mesh->report;
+  o.input_vertex_count = r.input_vertices;
+  o.input_face_count = r.input_faces;
+  o.polygons_triangulated = mesh->polygons_triangulated;
+  o.vertices_welded = r.vertices_welded;
+  o.degenerate_faces_removed = r.degenerate_faces_removed;
+  o.duplicate_faces_removed = r.duplicate_faces_removed;
+  o.non_manifold_edges_split = r.non_manifold_edges_split;
+  o.non_manifold_vertices_split = r.non_manifold_vertices_split;
+  o.faces_flipped = r.faces_flipped;
+  o.components_removed = r.components_removed;
+  o.unreferenced_vertices_removed = r.unreferenced_vertices_removed;
+  o.orientable = r.orientable ? 1 : 0;
+  const uint32_t caller_size = info->struct_size;
+  std::memcpy(info, &o, std::min<size_t>(caller_size, sizeof o));
+  info->struct_size = caller_size;
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double* out, size_t capacity) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_vertices());
+  if (capacity < need)
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "positions need " + std::to_string(need) + " doubles");
+  for (uint32_t v = 0; v < mesh->mesh.n_vertices(); ++v)
+    for (int k = 0; k < 3; ++k) out[3 * v + k] = mesh->mesh.position(tp::Vertex(v))[k];
+  return TM_OK;
+}
+
+tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t* out, size_t capacity) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_faces());
+  if (capacity < need)
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "indices need " + std::to_string(need) + " values");
+  for (uint32_t f = 0; f < mesh->mesh.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) out[3 * f + k] = mesh->mesh.triangles()[f][k];
+  return TM_OK;
+}
+
+}  // extern "C"

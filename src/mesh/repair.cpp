@@ -1,0 +1,410 @@
+#include "mesh/repair.h"
+
+#include "core/error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <string>
+#include <unordered_map>
+
+namespace topomatch {
+namespace {
+
+using Tri = std::array<uint32_t, 3>;
+
+struct UnionFind {
+  std::vector<uint32_t> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(uint32_t a, uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root: deterministic
+  }
+};
+
+uint64_t edge_key(uint32_t a, uint32_t b) {
+  return (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
+}
+
+// Merges vertices closer than tol (in index order, each joins the first earlier representative it
+// finds in the 27 neighbouring grid cells). Returns the old -> representative map.
+std::vector<uint32_t> weld(const std::vector<std::array<double, 3>>& p, double tol, uint32_t& merged) {
+  const size_t n = p.size();
+  std::vector<uint32_t> rep(n);
+  merged = 0;
+  if (tol <= 0) {
+    // Exact copies only: sort by coordinates.
+    std::vector<uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      return p[a] != p[b] ? p[a] < p[b] : a < b;
+    });
+    for (size_t i = 0; i < n; ++i) {
+      rep[order[i]] = (i > 0 && p[order[i]] == p[order[i - 1]]) ? rep[order[i - 1]] : order[i];
+      if (rep[order[i]] != order[i]) ++merged;
+    }
+    return rep;
+  }
+  struct CellHash {
+    size_t operator()(const std::array<int64_t, 3>& c) const {
+      return static_cast<size_t>(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
+    }
+  };
+  std::unordered_map<std::array<int64_t, 3>, std::vector<uint32_t>, CellHash> grid;
+  grid.reserve(n);
+  const double tol2 = tol * tol;
+  for (uint32_t i = 0; i < n; ++i) {
+    std::array<int64_t, 3> c;
+    for (int k = 0; k < 3; ++k) c[k] = static_cast<int64_t>(std::floor(p[i][k] / tol));
+    uint32_t found = kInvalidIndex;
+    for (int dx = -1; dx <= 1 && found == kInvalidIndex; ++dx)
+      for (int dy = -1; dy <= 1 && found == kInvalidIndex; ++dy)
+        for (int dz = -1; dz <= 1 && found == kInvalidIndex; ++dz) {
+          auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (uint32_t j : it->second) {
+            double d2 = 0;
+            for (int k = 0; k < 3; ++k) d2 += (p[i][k] - p[j][k]) * (p[i][k] - p[j][k]);
+            if (d2 <= tol2 && (found == kInvalidIndex || j < found)) found = j;
+          }
+        }
+    if (found == kInvalidIndex) {
+      rep[i] = i;
+      grid[c].push_back(i);
+    } else {
+      rep[i] = found;
+      ++merged;
+    }
+  }
+  return rep;
+}
+
+double triangle_area2(const std::vector<std::array<double, 3>>& p, const Tri& t) {
+  const auto& a = p[t[0]];
+  const auto& b = p[t[1]];
+  const auto& c = p[t[2]];
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+  const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double x = u[1] * v[2] - u[2] * v[1], y = u[2] * v[0] - u[0] * v[2], z = u[0] * v[1] - u[1] * v[0];
+  return std::sqrt(x * x + y * y + z * z);
+}
+
+// Does face t traverse the directed edge a -> b?
+bool has_directed(const Tri& t, uint32_t a, uint32_t b) {
+  for (int i = 0; i < 3; ++i)
+    if (t[i] == a && t[(i + 1) % 3] == b) return true;
+  return false;
+}
+
+int corner_of(const Tri& t, uint32_t v) {
+  for (int i = 0; i < 3; ++i)
+    if (t[i] == v) return i;
+  return -1;
+}
+
+}  // namespace
+
+RepairedMesh repair_mesh(const TriangleSoup& soup, const RepairOptions& options) {
+  RepairReport rep;
+  rep.input_vertices = static_cast<uint32_t>(soup.positions.size());
+  rep.input_faces = static_cast<uint32_t>(soup.triangles.size());
+  const auto& pos = soup.positions;
+  for (size_t i = 0; i < pos.size(); ++i)
+    for (double x : pos[i])
+      if (!std::isfinite(x)) fail(ErrorCode::kNonFinite, "vertex " + std::to_string(i) + " has a non-finite coordinate");
+  if (soup.triangles.empty()) fail(ErrorCode::kEmptyMesh, "the mesh has no faces");
+  for (size_t f = 0; f < soup.triangles.size(); ++f)
+    for (uint32_t v : soup.triangles[f])
+      if (v >= pos.size()) fail(ErrorCode::kOutOfRange, "face " + std::to_string(f) + " refers to a missing vertex");
+
+  // Bounding-box diagonal sets the scale of every tolerance.
+  std::array<double, 3> lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (const auto& t : soup.triangles)
+    for (uint32_t v : t)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], pos[v][k]);
+        hi[k] = std::max(hi[k], pos[v][k]);
+      }
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  if (!(diag > 0) || !std::isfinite(diag)) fail(ErrorCode::kEmptyMesh, "all faces collapse to a point");
+
+  // 1. Weld.
+  std::vector<uint32_t> vmap(pos.size());
+  if (options.weld_vertices) {
+    vmap = weld(pos, options.weld_tolerance * diag, rep.vertices_welded);
+  } else {
+    std::iota(vmap.begin(), vmap.end(), 0u);
+  }
+
+  // 2. Degenerate and duplicate faces.
+  std::vector<Tri> tris;
+  tris.reserve(soup.triangles.size());
+  const double area_eps = 1e-14 * diag * diag;
+  for (const auto& t0 : soup.triangles) {
+    const Tri t = {vmap[t0[0]], vmap[t0[1]], vmap[t0[2]]};
+    const bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
+    if (repeated || (options.remove_degenerate_faces && triangle_area2(pos, t) <= area_eps)) {
+      // A face with a repeated corner can never be kept: the structure needs three corners.
+      if (repeated || options.remove_degenerate_faces) {
+        ++rep.degenerate_faces_removed;
+        continue;
+      }
+    }
+    tris.push_back(t);
+  }
+  if (options.remove_duplicate_faces) {
+    std::vector<std::pair<Tri, uint32_t>> sorted(tris.size());
+    for (uint32_t f = 0; f < tris.size(); ++f) {
+      Tri s = tris[f];
+      std::sort(s.begin(), s.end());
+      sorted[f] = {s, f};
+    }
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<char> drop(tris.size(), 0);
+    for (size_t i = 1; i < sorted.size(); ++i)
+      if (sorted[i].first == sorted[i - 1].first) drop[sorted[i].second] = 1;
+    std::vector<Tri> kept;
+    kept.reserve(tris.size());
+    for (uint32_t f = 0; f < tris.size(); ++f)
+      if (!drop[f]) kept.push_back(tris[f]);
+    rep.duplicate_faces_removed = static_cast<uint32_t>(tris.size() - kept.size());
+    tris.swap(kept);
+  }
+  if (tris.empty()) fail(ErrorCode::kEmptyMesh, "no face survives repair (all degenerate)");
+  const uint32_t nf = static_cast<uint32_t>(tris.size());
+
+  // 3. Glue faces across edges: an edge with two faces glues them; an edge with more is
+  // non-manifold, and its faces are glued in pairs of opposite direction where possible.
+  std::vector<std::array<uint32_t, 3>> glue(nf, {kInvalidIndex, kInvalidIndex, kInvalidIndex});  // per side i: t[i]->t[i+1]
+  {
+    struct Side {
+      uint64_t key;
+      uint32_t corner;
+    };
+    std::vector<Side> sides(static_cast<size_t>(nf) * 3);
+    for (uint32_t f = 0; f < nf; ++f)
+      for (uint32_t i = 0; i < 3; ++i) sides[3 * f + i] = {edge_key(tris[f][i], tris[f][(i + 1) % 3]), 3 * f + i};
+    std::sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) {
+      return a.key != b.key ? a.key < b.key : a.corner < b.corner;
+    });
+    for (size_t i = 0; i < sides.size();) {
+      size_t j = i + 1;
+      while (j < sides.size() && sides[j].key == sides[i].key) ++j;
+      const size_t count = j - i;
+      if (count == 2 || !options.split_non_manifold) {
+        if (count == 2) {
+          const uint32_t a = sides[i].corner, b = sides[i + 1].corner;
+          glue[a / 3][a % 3] = b;
+          glue[b / 3][b % 3] = a;
+        }
+      } else if (count > 2) {
+        ++rep.non_manifold_edges_split;
+        std::vector<char> used(count, 0);
+        for (size_t x = 0; x < count; ++x) {
+          if (used[x]) continue;
+          const uint32_t cx = sides[i + x].corner;
+          const uint32_t ax = tris[cx / 3][cx % 3];
+          for (size_t y = x + 1; y < count; ++y) {
+            if (used[y]) continue;
+            const uint32_t cy = sides[i + y].corner;
+            if (tris[cy / 3][cy % 3] != ax) {  // opposite direction
+              used[x] = used[y] = 1;
+              glue[cx / 3][cx % 3] = cy;
+              glue[cy / 3][cy % 3] = cx;
+              break;
+            }
+          }
+        }
+      }
+      i = j;
+    }
+  }
+  auto unglue = [&](uint32_t f, int i) {
+    const uint32_t other = glue[f][i];
+    if (other == kInvalidIndex) return;
+    glue[other / 3][other % 3] = kInvalidIndex;
+    glue[f][i] = kInvalidIndex;
+  };
+
+  // 4. Orientation: breadth-first over glued faces; a neighbour traversing the shared edge in the
+  // same direction is flipped; a conflict with an already fixed face means the component is not
+  // orientable there, and the glue is cut.
+  std::vector<char> flipped(nf, 0), visited(nf, 0);
+  auto flip = [&](uint32_t f) {
+    std::swap(tris[f][1], tris[f][2]);
+    // Sides: 0:(t0,t1) 1:(t1,t2) 2:(t2,t0) become 0:(t0,t2)=old 2, 1:(t2,t1)=old 1, 2:(t1,t0)=old 0.
+    std::swap(glue[f][0], glue[f][2]);
+    for (int i = 0; i < 3; ++i) {
+      const uint32_t other = glue[f][i];
+      if (other != kInvalidIndex) glue[other / 3][other % 3] = 3 * f + i;
+    }
+    flipped[f] ^= 1;
+  };
+  if (options.fix_orientation) {
+    for (uint32_t seed = 0; seed < nf; ++seed) {
+      if (visited[seed]) continue;
+      std::queue<uint32_t> q;
+      q.push(seed);
+      visited[seed] = 1;
+      while (!q.empty()) {
+        const uint32_t f = q.front();
+        q.pop();
+        for (int i = 0; i < 3; ++i) {
+          const uint32_t other = glue[f][i];
+          if (other == kInvalidIndex) continue;
+          const uint32_t g = other / 3;
+          const uint32_t a = tris[f][i], b = tris[f][(i + 1) % 3];
+          const bool consistent = has_directed(tris[g], b, a);
+          if (!visited[g]) {
+            if (!consistent) flip(g);
+            visited[g] = 1;
+            q.push(g);
+          } else if (!consistent) {
+            unglue(f, i);
+            rep.orientable = false;
+          }
+        }
+      }
+    }
+  } else {
+    for (uint32_t f = 0; f < nf; ++f)
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t other = glue[f][i];
+        if (other != kInvalidIndex && !has_directed(tris[other / 3], tris[f][(i + 1) % 3], tris[f][i])) unglue(f, i);
+      }
+  }
+
+  // 5. Components over glue, optionally keep the largest (by face count, ties by lowest face).
+  std::vector<char> keep(nf, 1);
+  {
+    UnionFind uf(nf);
+    for (uint32_t f = 0; f < nf; ++f)
+      for (int i = 0; i < 3; ++i)
+        if (glue[f][i] != kInvalidIndex) uf.unite(f, glue[f][i] / 3);
+    std::vector<uint32_t> size(nf, 0);
+    for (uint32_t f = 0; f < nf; ++f) ++size[uf.find(f)];
+    // Closed components face outward: flip a whole component whose signed volume is negative.
+    std::vector<double> volume(nf, 0.0);
+    std::vector<char> open(nf, 0);
+    for (uint32_t f = 0; f < nf; ++f) {
+      const auto& a = pos[tris[f][0]];
+      const auto& b = pos[tris[f][1]];
+      const auto& c = pos[tris[f][2]];
+      volume[uf.find(f)] += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                            a[2] * (b[0] * c[1] - b[1] * c[0]);
+      for (int i = 0; i < 3; ++i)
+        if (glue[f][i] == kInvalidIndex) open[uf.find(f)] = 1;
+    }
+    if (options.fix_orientation)
+      for (uint32_t f = 0; f < nf; ++f) {
+        const uint32_t r = uf.find(f);
+        if (!open[r] && volume[r] < 0) flip(f);
+      }
+    if (options.keep_largest_component) {
+      uint32_t best = uf.find(0);
+      for (uint32_t f = 0; f < nf; ++f)
+        if (uf.find(f) == f && size[f] > size[best]) best = f;
+      for (uint32_t f = 0; f < nf; ++f)
+        if (uf.find(f) == f && f != best) ++rep.components_removed;
+      for (uint32_t f = 0; f < nf; ++f) keep[f] = uf.find(f) == best;
+    }
+  }
+  for (uint32_t f = 0; f < nf; ++f) rep.faces_flipped += flipped[f];
+
+  // 6. Split vertices: the corners around one vertex form groups connected by glued sides at that
+  // vertex; each group beyond the first gets its own copy of the vertex. After this every vertex
+  // is a single fan. Faces whose sides still clash (a slit inside a non-orientable sheet, or
+  // pages of a non-manifold edge joined elsewhere) are detached and the split is redone.
+  std::vector<Vec3> out_pos;
+  std::vector<Tri> out_tris;
+  for (int attempt = 0;; ++attempt) {
+    UnionFind corners(static_cast<size_t>(nf) * 3);
+    for (uint32_t f = 0; f < nf; ++f) {
+      if (!keep[f]) continue;
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t other = glue[f][i];
+        if (other == kInvalidIndex) continue;
+        const uint32_t g = other / 3;
+        // Side i of f is (t[i], t[i+1]); both of its ends are shared with g.
+        for (int end = 0; end < 2; ++end) {
+          const uint32_t v = tris[f][(i + end) % 3];
+          corners.unite(3 * f + static_cast<uint32_t>((i + end) % 3), 3 * g + static_cast<uint32_t>(corner_of(tris[g], v)));
+        }
+      }
+    }
+    std::vector<uint32_t> group_vertex(static_cast<size_t>(nf) * 3, kInvalidIndex);
+    std::vector<uint32_t> first_group(pos.size(), kInvalidIndex);
+    out_pos.clear();
+    out_tris.assign(nf, Tri{});
+    std::vector<uint32_t> new_index(pos.size(), kInvalidIndex);
+    uint32_t split_vertices = 0;
+    std::vector<char> counted(pos.size(), 0);
+    for (uint32_t f = 0; f < nf; ++f) {
+      if (!keep[f]) continue;
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t c = 3 * f + static_cast<uint32_t>(i);
+        const uint32_t root = corners.find(c);
+        if (group_vertex[root] == kInvalidIndex) {
+          const uint32_t v = tris[f][i];
+          if (first_group[v] != kInvalidIndex && !counted[v]) {
+            counted[v] = 1;
+            ++split_vertices;
+          }
+          first_group[v] = root;
+          group_vertex[root] = static_cast<uint32_t>(out_pos.size());
+          out_pos.emplace_back(pos[v][0], pos[v][1], pos[v][2]);
+        }
+        out_tris[f][i] = group_vertex[root];
+      }
+    }
+    // Clash check: every directed side at most once, every undirected side at most twice.
+    std::unordered_map<uint64_t, uint32_t> directed;
+    directed.reserve(static_cast<size_t>(nf) * 3);
+    std::vector<uint32_t> bad;
+    for (uint32_t f = 0; f < nf; ++f) {
+      if (!keep[f]) continue;
+      for (int i = 0; i < 3; ++i) {
+        const uint64_t k = (static_cast<uint64_t>(out_tris[f][i]) << 32) | out_tris[f][(i + 1) % 3];
+        auto [it, inserted] = directed.emplace(k, f);
+        if (!inserted) {
+          bad.push_back(f);
+          bad.push_back(it->second);
+        }
+      }
+    }
+    if (bad.empty() || attempt >= 8) {
+      if (!bad.empty()) fail(ErrorCode::kInternal, "repair could not separate clashing faces");
+      rep.non_manifold_vertices_split = split_vertices;
+      break;
+    }
+    for (uint32_t f : bad)
+      for (int i = 0; i < 3; ++i) unglue(f, i);
+    rep.orientable = false;
+  }
+  // Only the vertices of kept faces were emitted: unreferenced ones vanish here.
+  std::vector<Tri> final_tris;
+  final_tris.reserve(nf);
+  for (uint32_t f = 0; f < nf; ++f)
+    if (keep[f]) final_tris.push_back(out_tris[f]);
+  {
+    std::vector<char> used(pos.size(), 0);
+    for (const auto& t : soup.triangles)
+      for (uint32_t v : t) used[v] = 1;
+    uint32_t referenced = 0;
+    for (char u : used) referenced += u;
+    rep.unreferenced_vertices_removed = static_cast<uint32_t>(pos.size()) - referenced;
+  }
+  RepairedMesh result;
+  result.mesh = SurfaceMesh::from_triangles(std::move(out_pos), final_tris);
+  result.report = rep;
+  return result;
+}
+
+}  // namespace topomatch
