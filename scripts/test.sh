@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Every test: a Release build and an AddressSanitizer + UndefinedBehaviorSanitizer build, each
+# running the whole GoogleTest suite; the public header compiled as C99; the shared library's
+# exported symbols checked. Real meshes from ../shared/data are unpacked for the tests that use
+# them (they skip with a message when the archives are absent).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+bash scripts/setup.sh
+
+if [ -x ../shared/data/unpack.sh ] || [ -f ../shared/data/unpack.sh ]; then
+  sh ../shared/data/unpack.sh build/data >/dev/null
+  export TOPOMATCH_DATA_DIR="$root/build/data"
+else
+  echo "test: ../shared/data not found; real-data tests will be skipped"
+fi
+
+echo "== Release build"
+bash scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release
+(cd build/release && ctest --output-on-failure -j2)
+
+echo "== Public header as C99"
+cc -std=c99 -pedantic -Wall -Wextra -Werror -Iinclude -c tests/c99/header_check.c -o build/release/header_check.o
+cc -std=c99 -pedantic -Wall -Wextra -Werror -Iinclude tests/c99/header_check.c -Lbuild/release -ltopomatch \
+   -Wl,-rpath,"$root/build/release" -o build/release/header_check
+build/release/header_check
+
+echo "== Exported symbols"
+bad=$(nm -D --defined-only build/release/libtopomatch.so | awk '$2 ~ /[TDBRVW]/ {print $3}' | grep -v '^tm_' || true)
+if [ -n "$bad" ]; then echo "symbols other than tm_* are exported:"; echo "$bad"; exit 1; fi
+echo "only tm_* exported: $(nm -D --defined-only build/release/libtopomatch.so | awk '$2 ~ /T/' | wc -l) functions"
+
+echo "== AddressSanitizer + UndefinedBehaviorSanitizer build"
+bash scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=ON -DTOPOMATCH_BUILD_BENCH=OFF
+(cd build/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+   ctest --output-on-failure -j2)
+echo "== All tests passed"

@@ -1,0 +1,33 @@
+/* The public header must compile as strict C99 and link against the shared library. */
+#include "topomatch.h"
+
+#include <stdio.h>
+#include <string.h>
+
+int main(void) {
+  tm_context* ctx = NULL;
+  tm_mesh* mesh = NULL;
+  tm_mesh* bad = NULL;
+  tm_mesh_options options;
+  tm_mesh_info info;
+  static const char off[] = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  if (tm_version() != TOPOMATCH_VERSION) {
+    fprintf(stderr, "header/library version mismatch: %u vs %u\n", (unsigned)tm_version(), (unsigned)TOPOMATCH_VERSION);
+    return 1;
+  }
+  if (tm_context_create(NULL, &ctx) != TM_OK) return 1;
+  tm_mesh_options_init(&options);
+  if (tm_mesh_load_memory(ctx, off, strlen(off), TM_FORMAT_OFF, &options, &mesh) != TM_OK) {
+    fprintf(stderr, "%s\n", tm_context_last_error(ctx));
+    return 1;
+  }
+  memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  if (tm_mesh_get_info(ctx, mesh, &info) != TM_OK || info.vertex_count != 4 || info.face_count != 4) return 1;
+  if (tm_mesh_load_memory(ctx, "OFF\n", 4, TM_FORMAT_OFF, NULL, &bad) == TM_OK || bad != NULL) return 1;
+  printf("C99 consumer: topomatch %s, tetrahedron with %u faces, genus %d; bad input -> %s\n", tm_version_string(),
+         (unsigned)info.face_count, (int)info.genus, tm_status_string(TM_ERROR_TRUNCATED));
+  tm_mesh_destroy(mesh);
+  tm_context_destroy(ctx);
+  return 0;
+}

@@ -1,0 +1,283 @@
+// The C ABI as a host sees it: statuses, options, versioning, validation, per-thread errors.
+#include "topomatch.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+const char kTetraOff[] = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+struct Context {
+  tm_context* ctx = nullptr;
+  Context() { EXPECT_EQ(tm_context_create(nullptr, &ctx), TM_OK); }
+  ~Context() { tm_context_destroy(ctx); }
+};
+
+tm_mesh_info info_of(tm_context* ctx, const tm_mesh* m) {
+  tm_mesh_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  EXPECT_EQ(tm_mesh_get_info(ctx, m, &info), TM_OK);
+  return info;
+}
+
+TEST(CApi, status_strings_name_every_status) {
+  EXPECT_STREQ(tm_status_string(TM_OK), "TM_OK");
+  EXPECT_STREQ(tm_status_string(TM_ERROR_TRUNCATED), "TM_ERROR_TRUNCATED");
+  EXPECT_STREQ(tm_status_string(TM_ERROR_INTERNAL), "TM_ERROR_INTERNAL");
+  EXPECT_STREQ(tm_status_string(9999), "TM_UNKNOWN");
+  for (tm_status s = 0; s <= TM_ERROR_INTERNAL; ++s) EXPECT_STRNE(tm_status_string(s), "TM_UNKNOWN") << s;
+}
+
+TEST(CApi, version_matches_header) {
+  EXPECT_EQ(tm_version(), static_cast<uint32_t>(TOPOMATCH_VERSION));
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "%d.%d.%d", TOPOMATCH_VERSION_MAJOR, TOPOMATCH_VERSION_MINOR,
+                TOPOMATCH_VERSION_PATCH);
+  EXPECT_STREQ(tm_version_string(), expected);
+}
+
+TEST(CApi, options_init_sets_struct_size_and_defaults) {
+  tm_mesh_options o;
+  std::memset(&o, 0xab, sizeof o);
+  tm_mesh_options_init(&o);
+  EXPECT_EQ(o.struct_size, sizeof o);
+  EXPECT_EQ(o.weld_vertices, 1);
+  EXPECT_EQ(o.keep_largest_component, 0);
+  EXPECT_DOUBLE_EQ(o.weld_tolerance, 1e-7);
+  tm_context_options c;
+  tm_context_options_init(&c);
+  EXPECT_EQ(c.struct_size, sizeof c);
+  EXPECT_EQ(c.log_callback, nullptr);
+}
+
+TEST(CApi, load_memory_gives_repaired_mesh_and_info) {
+  Context c;
+  tm_mesh* m = nullptr;
+  ASSERT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_AUTO, nullptr, &m), TM_OK)
+      << tm_context_last_error(c.ctx);
+  const tm_mesh_info info = info_of(c.ctx, m);
+  EXPECT_EQ(info.vertex_count, 4u);
+  EXPECT_EQ(info.face_count, 4u);
+  EXPECT_EQ(info.edge_count, 6u);
+  EXPECT_EQ(info.component_count, 1u);
+  EXPECT_EQ(info.boundary_loop_count, 0u);
+  EXPECT_EQ(info.genus, 0);
+  EXPECT_EQ(info.euler_characteristic, 2);
+  EXPECT_NEAR(info.surface_area, 1.5 + std::sqrt(3.0) / 2, 1e-12);
+  EXPECT_EQ(info.bbox_max[2], 1.0);
+  EXPECT_EQ(info.orientable, 1);
+  std::vector<double> pos(12);
+  std::vector<uint32_t> idx(12);
+  EXPECT_EQ(tm_mesh_get_positions(c.ctx, m, pos.data(), 11), TM_ERROR_BUFFER_TOO_SMALL);
+  EXPECT_EQ(tm_mesh_get_positions(c.ctx, m, pos.data(), pos.size()), TM_OK);
+  EXPECT_EQ(tm_mesh_get_indices(c.ctx, m, idx.data(), idx.size()), TM_OK);
+  EXPECT_EQ(pos[3], 1.0);
+  for (uint32_t i : idx) EXPECT_LT(i, 4u);
+  tm_mesh_destroy(m);
+}
+
+TEST(CApi, create_from_strided_float_view_welds_and_reports) {
+  // Interleaved position + normal + uv, 8 floats per vertex, a quad as two triangles with the
+  // shared edge duplicated as in an engine's flat-shaded buffer.
+  struct V {
+    float p[3], n[3], uv[2];
+  };
+  std::vector<V> verts = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}},
+                          {{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}}, {{0, 1, 0}, {0, 0, 1}, {0, 1}}};
+  const uint32_t idx[6] = {0, 1, 2, 3, 4, 5};
+  tm_mesh_view view;
+  tm_mesh_view_init(&view);
+  view.positions = verts[0].p;
+  view.vertex_count = verts.size();
+  view.vertex_stride = sizeof(V);
+  view.indices = idx;
+  view.index_count = 6;
+  Context c;
+  tm_mesh* m = nullptr;
+  ASSERT_EQ(tm_mesh_create(c.ctx, &view, nullptr, &m), TM_OK) << tm_context_last_error(c.ctx);
+  const tm_mesh_info info = info_of(c.ctx, m);
+  EXPECT_EQ(info.vertex_count, 4u);
+  EXPECT_EQ(info.vertices_welded, 2u);
+  EXPECT_EQ(info.boundary_loop_count, 1u);
+  EXPECT_NEAR(info.surface_area, 1.0, 1e-12);
+  tm_mesh_destroy(m);
+}
+
+TEST(CApi, create_validates_the_view) {
+  Context c;
+  const double p[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const uint32_t idx[3] = {0, 1, 3};
+  tm_mesh_view view;
+  tm_mesh_view_init(&view);
+  view.positions_f64 = p;
+  view.vertex_count = 3;
+  view.indices = idx;
+  view.index_count = 3;
+  tm_mesh* m = reinterpret_cast<tm_mesh*>(0x1);
+  EXPECT_EQ(tm_mesh_create(c.ctx, &view, nullptr, &m), TM_ERROR_OUT_OF_RANGE);
+  EXPECT_EQ(m, nullptr);
+  EXPECT_NE(std::string(tm_context_last_error(c.ctx)).find("index 2"), std::string::npos);
+  view.index_count = 2;
+  EXPECT_EQ(tm_mesh_create(c.ctx, &view, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+  view.index_count = 3;
+  view.vertex_stride = 8;
+  EXPECT_EQ(tm_mesh_create(c.ctx, &view, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+  view.vertex_stride = 0;
+  view.positions = reinterpret_cast<const float*>(p);
+  EXPECT_EQ(tm_mesh_create(c.ctx, &view, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);  // both set
+  view.positions = nullptr;
+  const double nan_p[9] = {0, 0, 0, 1, 0, 0, 0, NAN, 0};
+  const uint32_t ok_idx[3] = {0, 1, 2};
+  view.positions_f64 = nan_p;
+  view.indices = ok_idx;
+  EXPECT_EQ(tm_mesh_create(c.ctx, &view, nullptr, &m), TM_ERROR_NON_FINITE);
+  view.struct_size = 4;
+  EXPECT_EQ(tm_mesh_create(c.ctx, &view, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_create(c.ctx, nullptr, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_create(nullptr, &view, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+}
+
+TEST(CApi, null_arguments_are_rejected_not_dereferenced) {
+  Context c;
+  tm_mesh* m = nullptr;
+  EXPECT_EQ(tm_mesh_load(c.ctx, nullptr, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_load(c.ctx, "x.off", nullptr, nullptr), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, nullptr, 10, TM_FORMAT_OFF, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, 10, 77, nullptr, &m), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_get_info(c.ctx, nullptr, nullptr), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_context_create(nullptr, nullptr), TM_ERROR_INVALID_ARGUMENT);
+  tm_mesh_destroy(nullptr);
+  tm_context_destroy(nullptr);
+}
+
+TEST(CApi, bad_options_are_rejected) {
+  Context c;
+  tm_mesh_options o;
+  tm_mesh_options_init(&o);
+  tm_mesh* m = nullptr;
+  o.struct_size = 8;
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m), TM_ERROR_INVALID_ARGUMENT);
+  tm_mesh_options_init(&o);
+  o.weld_tolerance = -1;
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m), TM_ERROR_INVALID_ARGUMENT);
+  tm_mesh_options_init(&o);
+  o.max_vertices = 3;
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m), TM_ERROR_LIMIT_EXCEEDED);
+  EXPECT_EQ(m, nullptr);
+}
+
+TEST(CApi, larger_future_options_struct_is_accepted) {
+  // A host compiled against a later header passes a bigger struct; the library reads what it knows.
+  struct Future {
+    tm_mesh_options v1;
+    double future_field;
+  } f;
+  tm_mesh_options_init(&f.v1);
+  f.v1.struct_size = sizeof f;
+  f.future_field = 42;
+  Context c;
+  tm_mesh* m = nullptr;
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &f.v1, &m), TM_OK);
+  tm_mesh_destroy(m);
+}
+
+TEST(CApi, load_reports_missing_file_as_io_error) {
+  Context c;
+  tm_mesh* m = nullptr;
+  EXPECT_EQ(tm_mesh_load(c.ctx, "/nonexistent/dir/model.off", nullptr, &m), TM_ERROR_IO);
+  EXPECT_NE(std::string(tm_context_last_error(c.ctx)).find("/nonexistent/dir/model.off"), std::string::npos);
+}
+
+TEST(CApi, load_from_path_equals_load_from_memory) {
+  const std::string path = ::testing::TempDir() + "/capi_tetra.off";
+  FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fwrite(kTetraOff, 1, sizeof kTetraOff - 1, f);
+  std::fclose(f);
+  Context c;
+  tm_mesh *a = nullptr, *b = nullptr;
+  ASSERT_EQ(tm_mesh_load(c.ctx, path.c_str(), nullptr, &a), TM_OK) << tm_context_last_error(c.ctx);
+  ASSERT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, nullptr, &b), TM_OK);
+  EXPECT_EQ(info_of(c.ctx, a).surface_area, info_of(c.ctx, b).surface_area);
+  tm_mesh_destroy(a);
+  tm_mesh_destroy(b);
+  std::remove(path.c_str());
+}
+
+TEST(CApi, last_error_is_per_thread_and_cleared_on_success) {
+  Context c;
+  tm_mesh* m = nullptr;
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, "OFF\n", 4, TM_FORMAT_OFF, nullptr, &m), TM_ERROR_TRUNCATED);
+  const std::string mine = tm_context_last_error(c.ctx);
+  EXPECT_FALSE(mine.empty());
+  std::string other_before, other_after;
+  std::thread t([&] {
+    other_before = tm_context_last_error(c.ctx);
+    tm_mesh* x = nullptr;
+    tm_mesh_load_memory(c.ctx, "garbage", 7, TM_FORMAT_PLY, nullptr, &x);
+    other_after = tm_context_last_error(c.ctx);
+  });
+  t.join();
+  EXPECT_EQ(other_before, "");
+  EXPECT_NE(other_after, "");
+  EXPECT_EQ(std::string(tm_context_last_error(c.ctx)), mine);
+  ASSERT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, nullptr, &m), TM_OK);
+  EXPECT_STREQ(tm_context_last_error(c.ctx), "");
+  tm_mesh_destroy(m);
+}
+
+TEST(CApi, log_callback_receives_errors_and_repairs) {
+  struct Log {
+    std::vector<std::pair<int, std::string>> lines;
+  } log;
+  tm_context_options o;
+  tm_context_options_init(&o);
+  o.log_level = TM_LOG_INFO;
+  o.log_user_data = &log;
+  o.log_callback = [](void* user, int32_t level, const char* msg) {
+    static_cast<Log*>(user)->lines.emplace_back(level, msg);
+  };
+  tm_context* ctx = nullptr;
+  ASSERT_EQ(tm_context_create(&o, &ctx), TM_OK);
+  tm_mesh* m = nullptr;
+  EXPECT_NE(tm_mesh_load_memory(ctx, "OFF\n", 4, TM_FORMAT_OFF, nullptr, &m), TM_OK);
+  ASSERT_EQ(log.lines.size(), 1u);
+  EXPECT_EQ(log.lines[0].first, TM_LOG_ERROR);
+  const char dup[] = "OFF\n4 5 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 1 2 3\n";
+  ASSERT_EQ(tm_mesh_load_memory(ctx, dup, sizeof dup - 1, TM_FORMAT_OFF, nullptr, &m), TM_OK);
+  ASSERT_EQ(log.lines.size(), 2u);
+  EXPECT_EQ(log.lines[1].first, TM_LOG_INFO);
+  EXPECT_NE(log.lines[1].second.find("1 duplicate"), std::string::npos) << log.lines[1].second;
+  tm_mesh_destroy(m);
+  tm_context_destroy(ctx);
+}
+
+TEST(CApi, one_mesh_is_read_by_many_threads) {
+  Context c;
+  tm_mesh* m = nullptr;
+  ASSERT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, nullptr, &m), TM_OK);
+  std::atomic<int> ok{0};
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 4; ++i)
+    threads.emplace_back([&] {
+      for (int k = 0; k < 200; ++k) {
+        tm_mesh_info info;
+        info.struct_size = sizeof info;
+        if (tm_mesh_get_info(c.ctx, m, &info) == TM_OK && info.face_count == 4) ++ok;
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(ok.load(), 800);
+  tm_mesh_destroy(m);
+}
+
+}  // namespace
