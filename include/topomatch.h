@@ -188,6 +188,79 @@ TM_API tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh,
 TM_API tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t* out,
                                      size_t capacity);
 
+/* Writes the repaired mesh. format TM_FORMAT_AUTO takes it from the extension; binary applies to
+ * PLY and STL. The file is written to a temporary name and renamed over path, so a failed save
+ * never leaves a half-written file. */
+TM_API tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* path,
+                              tm_mesh_format format, int32_t binary);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Geodesics                                                                                       */
+
+typedef int32_t tm_geodesic_method;
+enum {
+  TM_GEODESIC_DIJKSTRA = 0, /* shortest paths along edges: fast, a few percent too long */
+  TM_GEODESIC_HEAT = 1      /* heat method on the triangles: about 1% mean error */
+};
+
+/* Distance of every vertex from the nearest of the source vertices; +infinity on components
+ * without a source. capacity counts doubles (>= vertex_count). The heat method factorises its
+ * operators on each call (see tm_mesh_get_info for the size it works on). */
+TM_API tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, const uint32_t* sources,
+                                           size_t source_count, tm_geodesic_method method, double* out,
+                                           size_t capacity);
+/* The two mutually farthest vertices of the largest component by repeated Dijkstra sweeps (the
+ * diameter heuristic of Lazarus's level set diagram) and their edge-path distance. */
+TM_API tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32_t out_vertices[2],
+                                       double* out_distance);
+/* Integral geodesic G(v) = sum_q g(v,q) area(q) (thesis Eq. 4.1) at each of count vertices. */
+TM_API tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, const uint32_t* vertices,
+                                           size_t count, tm_geodesic_method method, double* out);
+
+typedef struct tm_centre_result {
+  uint32_t struct_size;
+  uint32_t vertex;              /* argmin of G over the largest component */
+  double integral_geodesic;     /* G(vertex) */
+  uint32_t evaluations;         /* distance fields computed */
+} tm_centre_result;
+
+/* The surface centre. exact = 0: the thesis's hierarchical partitioning (Sec. 5.3.2.2, about 25
+ * evaluations); exact = 1: the argmin over all vertices (one field per vertex: slow). Set
+ * result->struct_size before the call. */
+TM_API tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_geodesic_method method,
+                                        int32_t exact, tm_centre_result* result);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Synthetic articulated shapes (for tests, demos and benchmarks)                                  */
+
+typedef int32_t tm_creature_class;
+enum {
+  TM_CREATURE_BIPED = 0,
+  TM_CREATURE_QUADRUPED = 1,
+  TM_CREATURE_HAND = 2,
+  TM_CREATURE_OCTOPUS = 3,
+  TM_CREATURE_SNAKE = 4,
+  TM_CREATURE_TABLE = 5
+};
+
+typedef struct tm_creature_options {
+  uint32_t struct_size;
+  tm_creature_class creature;  /* default TM_CREATURE_BIPED */
+  double limb_length_scale;    /* [0.5, 1.6], default 1 */
+  double pose_amplitude;       /* [0, 1]: 0 rest pose, default 1 */
+  uint64_t seed;               /* pose and noise; same seed, same mesh; default 1 */
+  double resolution;           /* grid cells along the longest side, [40, 512], default 64 */
+  double noise;                /* [0, 0.5] times the mean edge length along the normal, default 0 */
+} tm_creature_options;
+
+TM_API void tm_creature_options_init(tm_creature_options* options);
+/* A closed, genus-0, articulated creature made as the iso-surface of a smooth union of capsules
+ * around a posed skeleton, then passed through the same repair as loaded meshes. */
+TM_API tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options* creature,
+                                         const tm_mesh_options* options, tm_mesh** out_mesh);
+/* "biped", "quadruped", ... for a tm_creature_class; NULL for an unknown value. */
+TM_API const char* tm_creature_class_name(tm_creature_class creature);
+
 #ifdef __cplusplus
 }
 #endif

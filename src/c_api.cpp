@@ -4,12 +4,21 @@
 #include "topomatch.h"
 
 #include "core/error.h"
+#include "geodesic/dijkstra.h"
+#include "geodesic/farthest_pair.h"
+#include "geodesic/heat_method.h"
+#include "geodesic/integral_geodesic.h"
+#include "geodesic/surface_centre.h"
 #include "geometry/measures.h"
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
 #include "mesh/topology.h"
+#include "synth/articulated.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <cstring>
 #include <mutex>
 #include <new>
@@ -430,6 +439,168 @@ tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t
   for (uint32_t f = 0; f < mesh->mesh.n_faces(); ++f)
     for (int k = 0; k < 3; ++k) out[3 * f + k] = mesh->mesh.triangles()[f][k];
   return TM_OK;
+}
+
+tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* path, tm_mesh_format format,
+                       int32_t binary) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, path && *path, "path is NULL or empty");
+  TM_REQUIRE(context, format >= TM_FORMAT_AUTO && format <= TM_FORMAT_STL, "unknown tm_mesh_format value");
+  TM_TRY
+  tp::MeshFormat f = static_cast<tp::MeshFormat>(format);
+  if (f == tp::MeshFormat::kAuto) f = tp::format_from_path(path);
+  if (f == tp::MeshFormat::kAuto) return report(context, TM_ERROR_UNKNOWN_FORMAT, std::string("no mesh format for ") + path);
+  tp::TriangleSoup soup;
+  soup.positions.reserve(mesh->mesh.n_vertices());
+  for (const tp::Vec3& p : mesh->mesh.positions()) soup.positions.push_back({p.x(), p.y(), p.z()});
+  soup.triangles = mesh->mesh.triangles();
+  const std::string bytes = tp::write_mesh(soup, f, binary != 0);
+  const std::string tmp = std::string(path) + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return report(context, TM_ERROR_IO, "cannot write " + tmp);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      return report(context, TM_ERROR_IO, "cannot write " + tmp);
+    }
+  }
+  if (std::rename(tmp.c_str(), path) != 0) {
+    std::remove(tmp.c_str());
+    return report(context, TM_ERROR_IO, std::string("cannot rename onto ") + path);
+  }
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, const uint32_t* sources,
+                                    size_t source_count, tm_geodesic_method method, double* out, size_t capacity) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, sources && source_count > 0, "at least one source vertex is required");
+  TM_REQUIRE(context, method == TM_GEODESIC_DIJKSTRA || method == TM_GEODESIC_HEAT, "unknown tm_geodesic_method");
+  TM_REQUIRE(context, out, "out is NULL");
+  const uint32_t n = mesh->mesh.n_vertices();
+  if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need " + std::to_string(n) + " doubles");
+  TM_TRY
+  std::vector<tp::Vertex> src;
+  src.reserve(source_count);
+  for (size_t i = 0; i < source_count; ++i) {
+    if (sources[i] >= n)
+      return report(context, TM_ERROR_OUT_OF_RANGE, "source " + std::to_string(i) + " is not a vertex");
+    src.emplace_back(sources[i]);
+  }
+  const std::vector<double> d = method == TM_GEODESIC_DIJKSTRA ? tp::dijkstra_distances(mesh->mesh, src)
+                                                               : tp::heat_method_distances(mesh->mesh, src);
+  std::copy(d.begin(), d.end(), out);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32_t out_vertices[2],
+                                double* out_distance) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, out_vertices && out_distance, "output pointer is NULL");
+  TM_TRY
+  const std::vector<tp::FarthestPair> pairs = tp::farthest_pairs(mesh->mesh);
+  if (pairs.empty()) return report(context, TM_ERROR_INVALID_MESH, "the mesh has no vertices");
+  // The component of largest extent stands for the mesh.
+  const auto best = std::max_element(pairs.begin(), pairs.end(), [](const tp::FarthestPair& a, const tp::FarthestPair& b) {
+    return a.distance < b.distance;
+  });
+  out_vertices[0] = best->a.idx;
+  out_vertices[1] = best->b.idx;
+  *out_distance = best->distance;
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, const uint32_t* vertices, size_t count,
+                                    tm_geodesic_method method, double* out) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, (vertices && out) || count == 0, "vertices or out is NULL");
+  TM_REQUIRE(context, method == TM_GEODESIC_DIJKSTRA || method == TM_GEODESIC_HEAT, "unknown tm_geodesic_method");
+  TM_TRY
+  for (size_t i = 0; i < count; ++i)
+    if (vertices[i] >= mesh->mesh.n_vertices())
+      return report(context, TM_ERROR_OUT_OF_RANGE, "vertex " + std::to_string(i) + " is out of range");
+  tp::IntegralGeodesicOptions o;
+  o.solver = method == TM_GEODESIC_DIJKSTRA ? tp::GeodesicSolver::kDijkstra : tp::GeodesicSolver::kHeatMethod;
+  tp::IntegralGeodesicSolver solver(mesh->mesh, o);
+  for (size_t i = 0; i < count; ++i) out[i] = solver.evaluate(tp::Vertex(vertices[i]));
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_geodesic_method method, int32_t exact,
+                                 tm_centre_result* result) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  TM_REQUIRE(context, result, "result is NULL");
+  TM_REQUIRE(context, result->struct_size >= sizeof(tm_centre_result), "tm_centre_result.struct_size is too small");
+  TM_REQUIRE(context, method == TM_GEODESIC_DIJKSTRA || method == TM_GEODESIC_HEAT, "unknown tm_geodesic_method");
+  TM_TRY
+  tp::SurfaceCentreOptions o;
+  o.integral.solver = method == TM_GEODESIC_DIJKSTRA ? tp::GeodesicSolver::kDijkstra : tp::GeodesicSolver::kHeatMethod;
+  const tp::SurfaceCentre c = exact ? tp::exact_surface_centre(mesh->mesh, o) : tp::hierarchical_surface_centre(mesh->mesh, o);
+  result->vertex = c.centre.idx;
+  result->integral_geodesic = c.integral_geodesic;
+  result->evaluations = c.evaluations;
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+void tm_creature_options_init(tm_creature_options* options) {
+  if (!options) return;
+  std::memset(options, 0, sizeof(*options));
+  const tp::CreatureOptions d;
+  options->struct_size = sizeof(*options);
+  options->creature = static_cast<tm_creature_class>(d.creature);
+  options->limb_length_scale = d.limb_length_scale;
+  options->pose_amplitude = d.pose_amplitude;
+  options->seed = d.seed;
+  options->resolution = d.resolution;
+  options->noise = d.noise;
+}
+
+const char* tm_creature_class_name(tm_creature_class creature) {
+  if (creature < 0 || creature >= tp::kCreatureClassCount) return nullptr;
+  return tp::creature_class_name(static_cast<tp::CreatureClass>(creature));
+}
+
+tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options* creature,
+                                  const tm_mesh_options* options, tm_mesh** out_mesh) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
+  *out_mesh = nullptr;
+  tm_creature_options c;
+  tm_creature_options_init(&c);
+  TM_REQUIRE(context, read_options(creature, c, sizeof(tm_creature_options)), "tm_creature_options.struct_size is too small");
+  TM_REQUIRE(context, c.creature >= 0 && c.creature < tp::kCreatureClassCount, "unknown tm_creature_class");
+  MeshSettings s;
+  tm_status st;
+  if (!to_settings(context, options, s, st)) return st;
+  TM_TRY
+  tp::CreatureOptions o;
+  o.creature = static_cast<tp::CreatureClass>(c.creature);
+  o.limb_length_scale = c.limb_length_scale;
+  o.pose_amplitude = c.pose_amplitude;
+  o.seed = c.seed;
+  o.resolution = c.resolution;
+  o.noise = c.noise;
+  *out_mesh = make_mesh(tp::make_creature(o), s);
+  return TM_OK;
+  TM_CATCH(context)
 }
 
 }  // extern "C"

@@ -1,0 +1,72 @@
+// Every mesh of the real evaluation sets loads, repairs and has the topology the sets' README
+// states: SHREC 2007 watertight models are closed, manifold, one component (cups genus 1, chairs
+// genus 1-4, the rest mostly genus 0); TOSCA models are closed single components.
+#include "geometry/measures.h"
+#include "io/mesh_io.h"
+#include "mesh/repair.h"
+#include "mesh/topology.h"
+#include "support/shared_data.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace topomatch {
+namespace {
+
+struct SetSummary {
+  size_t meshes = 0;
+  std::map<std::string, std::map<int64_t, int>> genus_by_class;
+};
+
+SetSummary check_set(const std::string& set, size_t expected_count) {
+  SetSummary summary;
+  const auto rows = topomatch::testing::labelled_set(set);
+  if (rows.empty()) return summary;
+  EXPECT_EQ(rows.size(), expected_count);
+  for (const auto& row : rows) {
+    SCOPED_TRACE(row.path);
+    try {
+      const TriangleSoup soup = read_mesh_file(row.path, MeshFormat::kAuto);
+      const RepairedMesh r = repair_mesh(soup);
+      ASSERT_TRUE(r.mesh.is_valid());
+      const MeshTopology t = mesh_topology(r.mesh);
+      EXPECT_EQ(t.components, 1u);
+      EXPECT_TRUE(t.closed) << t.boundary_loops << " boundary loops";
+      EXPECT_EQ(r.report.non_manifold_edges_split, 0u);
+      EXPECT_GT(total_area(r.mesh), 0.0);
+      ++summary.genus_by_class[row.label][t.genus];
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+    }
+    ++summary.meshes;
+  }
+  return summary;
+}
+
+TEST(RealData, shrec07_watertight_meshes_are_closed_single_components) {
+  const SetSummary s = check_set("shrec07-watertight", 400);
+  if (s.meshes == 0) GTEST_SKIP() << "shrec07-watertight not found under $TOPOMATCH_DATA_DIR (scripts/test.sh unpacks it)";
+  ASSERT_EQ(s.genus_by_class.size(), 20u);
+  // Cups have a handle; chairs have genus 1 to 4.
+  for (const auto& [genus, n] : s.genus_by_class.at("cup")) EXPECT_EQ(genus, 1) << n << " cups";
+  for (const auto& [genus, n] : s.genus_by_class.at("chair")) {
+    EXPECT_GE(genus, 1) << n << " chairs";
+    EXPECT_LE(genus, 4) << n << " chairs";
+  }
+  int genus0 = 0;
+  for (const auto& [label, hist] : s.genus_by_class) {
+    auto it = hist.find(0);
+    if (it != hist.end()) genus0 += it->second;
+  }
+  EXPECT_GT(genus0, 200) << "most models are genus 0";
+}
+
+TEST(RealData, tosca_meshes_are_closed_single_components) {
+  const SetSummary s = check_set("tosca5k", 81);
+  if (s.meshes == 0) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR (scripts/test.sh unpacks it)";
+  EXPECT_EQ(s.genus_by_class.size(), 9u);
+}
+
+}  // namespace
+}  // namespace topomatch
