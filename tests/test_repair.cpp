@@ -96,6 +96,30 @@ TEST(Repair, drops_degenerate_and_duplicate_faces) {
   EXPECT_TRUE(mesh_topology(r.mesh).closed);
 }
 
+TEST(Repair, zero_area_cap_is_split_away_and_the_surface_stays_closed) {
+  // Cube whose bottom diagonal 0-2 has its midpoint m as a vertex on one side only: the face
+  // (2, 0, m) has zero area. Dropping it would open a hole; splitting the face across 0-2 does not.
+  TriangleSoup s = cube_soup();
+  s.positions.push_back({0.5, 0.5, 0});  // m = 8
+  s.triangles[1] = {0, 3, 8};
+  s.triangles.push_back({8, 3, 2});
+  s.triangles.push_back({2, 0, 8});
+  const RepairedMesh r = repair_mesh(s);
+  EXPECT_EQ(r.report.degenerate_faces_removed, 1u);
+  EXPECT_TRUE(mesh_topology(r.mesh).closed);
+  EXPECT_EQ(r.mesh.n_faces(), 14u);
+  EXPECT_EQ(r.mesh.n_vertices(), 9u);
+  EXPECT_NEAR(signed_volume(r.mesh), 1.0, 1e-12);
+}
+
+TEST(Repair, clean_mesh_keeps_its_vertex_numbering) {
+  const TriangleSoup s = cube_soup();
+  const RepairedMesh r = repair_mesh(s);
+  for (uint32_t v = 0; v < 8; ++v)
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(r.mesh.position(Vertex(v))[k], s.positions[v][k]);
+  EXPECT_EQ(r.mesh.triangles(), s.triangles);
+}
+
 TEST(Repair, fixes_flipped_faces_and_orients_outward) {
   TriangleSoup s = cube_soup();
   std::swap(s.triangles[3][1], s.triangles[3][2]);

@@ -95,6 +95,65 @@ double triangle_area2(const std::vector<std::array<double, 3>>& p, const Tri& t)
   return std::sqrt(x * x + y * y + z * z);
 }
 
+double sq_dist(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+}
+
+// Removes faces of zero area with three distinct corners. For a cap (a, b, c) with c on the
+// segment ab, the face g on the other side of ab is split at c into two faces, so the surface
+// stays closed; a face with no such neighbour is dropped. A few passes settle chains of caps.
+// Returns the number of faces removed.
+uint32_t remove_zero_area_faces(const std::vector<std::array<double, 3>>& pos, double diag, std::vector<Tri>& tris) {
+  const double area_eps = 1e-14 * diag * diag;
+  uint32_t removed = 0;
+  for (int pass = 0; pass < 4; ++pass) {
+    std::vector<uint32_t> degenerate;
+    for (uint32_t f = 0; f < tris.size(); ++f)
+      if (triangle_area2(pos, tris[f]) <= area_eps) degenerate.push_back(f);
+    if (degenerate.empty()) break;
+    std::vector<std::pair<uint64_t, uint32_t>> edge_faces;
+    edge_faces.reserve(tris.size() * 3);
+    for (uint32_t f = 0; f < tris.size(); ++f)
+      for (int i = 0; i < 3; ++i) edge_faces.push_back({edge_key(tris[f][i], tris[f][(i + 1) % 3]), f});
+    std::sort(edge_faces.begin(), edge_faces.end());
+    std::vector<char> touched(tris.size(), 0), drop(tris.size(), 0);
+    for (uint32_t f : degenerate) touched[f] = 1;
+    std::vector<Tri> added;
+    for (uint32_t f : degenerate) {
+      const Tri t = tris[f];
+      int longest = 0;
+      double best = -1;
+      for (int i = 0; i < 3; ++i) {
+        const double l = sq_dist(pos[t[i]], pos[t[(i + 1) % 3]]);
+        if (l > best) best = l, longest = i;
+      }
+      const uint32_t a = t[longest], b = t[(longest + 1) % 3], c = t[(longest + 2) % 3];
+      drop[f] = 1;
+      ++removed;
+      auto it = std::lower_bound(edge_faces.begin(), edge_faces.end(), std::make_pair(edge_key(a, b), 0u));
+      uint32_t neighbour = kInvalidIndex, count = 0;
+      for (; it != edge_faces.end() && it->first == edge_key(a, b); ++it)
+        if (it->second != f) neighbour = it->second, ++count;
+      if (count != 1 || touched[neighbour]) continue;  // no unique neighbour: the face just goes
+      const Tri g = tris[neighbour];
+      int k = 0;
+      while (!((g[k] == a && g[(k + 1) % 3] == b) || (g[k] == b && g[(k + 1) % 3] == a))) ++k;
+      const uint32_t p = g[k], q = g[(k + 1) % 3], d = g[(k + 2) % 3];
+      if (d == c) continue;  // the two faces are each other's mirror: both vanish
+      touched[neighbour] = drop[neighbour] = 1;
+      added.push_back({p, c, d});
+      added.push_back({c, q, d});
+    }
+    std::vector<Tri> kept;
+    kept.reserve(tris.size() + added.size());
+    for (uint32_t f = 0; f < tris.size(); ++f)
+      if (!drop[f]) kept.push_back(tris[f]);
+    kept.insert(kept.end(), added.begin(), added.end());
+    tris.swap(kept);
+  }
+  return removed;
+}
+
 // Does face t traverse the directed edge a -> b?
 bool has_directed(const Tri& t, uint32_t a, uint32_t b) {
   for (int i = 0; i < 3; ++i)
@@ -143,22 +202,20 @@ RepairedMesh repair_mesh(const TriangleSoup& soup, const RepairOptions& options)
     std::iota(vmap.begin(), vmap.end(), 0u);
   }
 
-  // 2. Degenerate and duplicate faces.
+  // 2. Degenerate faces. A repeated corner is always dropped. A zero-area face with three
+  // distinct corners (a "cap": one corner on the opposite edge) is removed by splitting the face
+  // across its longest edge at that corner, which closes the slit instead of opening a hole.
   std::vector<Tri> tris;
   tris.reserve(soup.triangles.size());
-  const double area_eps = 1e-14 * diag * diag;
   for (const auto& t0 : soup.triangles) {
     const Tri t = {vmap[t0[0]], vmap[t0[1]], vmap[t0[2]]};
-    const bool repeated = t[0] == t[1] || t[1] == t[2] || t[0] == t[2];
-    if (repeated || (options.remove_degenerate_faces && triangle_area2(pos, t) <= area_eps)) {
-      // A face with a repeated corner can never be kept: the structure needs three corners.
-      if (repeated || options.remove_degenerate_faces) {
-        ++rep.degenerate_faces_removed;
-        continue;
-      }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+      ++rep.degenerate_faces_removed;
+      continue;
     }
     tris.push_back(t);
   }
+  if (options.remove_degenerate_faces) rep.degenerate_faces_removed += remove_zero_area_faces(pos, diag, tris);
   if (options.remove_duplicate_faces) {
     std::vector<std::pair<Tri, uint32_t>> sorted(tris.size());
     for (uint32_t f = 0; f < tris.size(); ++f) {
@@ -339,25 +396,36 @@ RepairedMesh repair_mesh(const TriangleSoup& soup, const RepairOptions& options)
         }
       }
     }
+    // The first group of each input vertex keeps the vertex's place (in input order, so a clean
+    // mesh comes out with its own numbering); split copies are appended after.
     std::vector<uint32_t> group_vertex(static_cast<size_t>(nf) * 3, kInvalidIndex);
     std::vector<uint32_t> first_group(pos.size(), kInvalidIndex);
+    for (uint32_t f = 0; f < nf; ++f) {
+      if (!keep[f]) continue;
+      for (int i = 0; i < 3; ++i) {
+        const uint32_t v = tris[f][i];
+        if (first_group[v] == kInvalidIndex) first_group[v] = corners.find(3 * f + static_cast<uint32_t>(i));
+      }
+    }
     out_pos.clear();
+    for (uint32_t v = 0; v < pos.size(); ++v) {
+      if (first_group[v] == kInvalidIndex) continue;
+      group_vertex[first_group[v]] = static_cast<uint32_t>(out_pos.size());
+      out_pos.emplace_back(pos[v][0], pos[v][1], pos[v][2]);
+    }
     out_tris.assign(nf, Tri{});
-    std::vector<uint32_t> new_index(pos.size(), kInvalidIndex);
     uint32_t split_vertices = 0;
     std::vector<char> counted(pos.size(), 0);
     for (uint32_t f = 0; f < nf; ++f) {
       if (!keep[f]) continue;
       for (int i = 0; i < 3; ++i) {
-        const uint32_t c = 3 * f + static_cast<uint32_t>(i);
-        const uint32_t root = corners.find(c);
+        const uint32_t root = corners.find(3 * f + static_cast<uint32_t>(i));
         if (group_vertex[root] == kInvalidIndex) {
           const uint32_t v = tris[f][i];
-          if (first_group[v] != kInvalidIndex && !counted[v]) {
+          if (!counted[v]) {
             counted[v] = 1;
             ++split_vertices;
           }
-          first_group[v] = root;
           group_vertex[root] = static_cast<uint32_t>(out_pos.size());
           out_pos.emplace_back(pos[v][0], pos[v][1], pos[v][2]);
         }
