@@ -1,1 +1,2 @@
-
+add_executable(bench_foundation bench_foundation.cpp)
+target_link_libraries(bench_foundation PRIVATE topomatch_static benchmark::benchmark)
