@@ -1,13 +1,13 @@
 #include "mesh/repair.h"
 
 #include "core/error.h"
+#include "mesh/edge_sides.h"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <queue>
 #include <string>
-#include <unordered_map>
 
 namespace topomatch {
 namespace {
@@ -32,55 +32,32 @@ uint64_t edge_key(uint32_t a, uint32_t b) {
   return (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
-// Merges vertices closer than tol (in index order, each joins the first earlier representative it
-// finds in the 27 neighbouring grid cells). Returns the old -> representative map.
+// Merges vertices closer than tol: clusters of vertices linked by distances <= tol become one,
+// represented by their lowest index. Candidate pairs come from a sweep along x over the vertices
+// sorted by x, so a mesh without near-duplicates costs one sort. tol 0 merges exact copies only.
+// Returns the old -> representative map.
 std::vector<uint32_t> weld(const std::vector<std::array<double, 3>>& p, double tol, uint32_t& merged) {
-  const size_t n = p.size();
-  std::vector<uint32_t> rep(n);
-  merged = 0;
-  if (tol <= 0) {
-    // Exact copies only: sort by coordinates.
-    std::vector<uint32_t> order(n);
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-      return p[a] != p[b] ? p[a] < p[b] : a < b;
-    });
-    for (size_t i = 0; i < n; ++i) {
-      rep[order[i]] = (i > 0 && p[order[i]] == p[order[i - 1]]) ? rep[order[i - 1]] : order[i];
-      if (rep[order[i]] != order[i]) ++merged;
-    }
-    return rep;
-  }
-  struct CellHash {
-    size_t operator()(const std::array<int64_t, 3>& c) const {
-      return static_cast<size_t>(c[0] * 73856093LL ^ c[1] * 19349663LL ^ c[2] * 83492791LL);
-    }
-  };
-  std::unordered_map<std::array<int64_t, 3>, std::vector<uint32_t>, CellHash> grid;
-  grid.reserve(n);
+  const uint32_t n = static_cast<uint32_t>(p.size());
+  std::vector<uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return p[a] != p[b] ? p[a] < p[b] : a < b; });
+  UnionFind uf(n);
   const double tol2 = tol * tol;
   for (uint32_t i = 0; i < n; ++i) {
-    std::array<int64_t, 3> c;
-    for (int k = 0; k < 3; ++k) c[k] = static_cast<int64_t>(std::floor(p[i][k] / tol));
-    uint32_t found = kInvalidIndex;
-    for (int dx = -1; dx <= 1 && found == kInvalidIndex; ++dx)
-      for (int dy = -1; dy <= 1 && found == kInvalidIndex; ++dy)
-        for (int dz = -1; dz <= 1 && found == kInvalidIndex; ++dz) {
-          auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
-          if (it == grid.end()) continue;
-          for (uint32_t j : it->second) {
-            double d2 = 0;
-            for (int k = 0; k < 3; ++k) d2 += (p[i][k] - p[j][k]) * (p[i][k] - p[j][k]);
-            if (d2 <= tol2 && (found == kInvalidIndex || j < found)) found = j;
-          }
-        }
-    if (found == kInvalidIndex) {
-      rep[i] = i;
-      grid[c].push_back(i);
-    } else {
-      rep[i] = found;
-      ++merged;
+    const auto& pi = p[order[i]];
+    for (uint32_t j = i + 1; j < n; ++j) {
+      const auto& pj = p[order[j]];
+      if (pj[0] - pi[0] > tol) break;
+      const double d2 = (pi[0] - pj[0]) * (pi[0] - pj[0]) + (pi[1] - pj[1]) * (pi[1] - pj[1]) +
+                        (pi[2] - pj[2]) * (pi[2] - pj[2]);
+      if (d2 <= tol2) uf.unite(order[i], order[j]);
     }
+  }
+  std::vector<uint32_t> rep(n);
+  merged = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    rep[i] = uf.find(i);
+    if (rep[i] != i) ++merged;
   }
   return rep;
 }
@@ -241,19 +218,10 @@ RepairedMesh repair_mesh(const TriangleSoup& soup, const RepairOptions& options)
   // non-manifold, and its faces are glued in pairs of opposite direction where possible.
   std::vector<std::array<uint32_t, 3>> glue(nf, {kInvalidIndex, kInvalidIndex, kInvalidIndex});  // per side i: t[i]->t[i+1]
   {
-    struct Side {
-      uint64_t key;
-      uint32_t corner;
-    };
-    std::vector<Side> sides(static_cast<size_t>(nf) * 3);
-    for (uint32_t f = 0; f < nf; ++f)
-      for (uint32_t i = 0; i < 3; ++i) sides[3 * f + i] = {edge_key(tris[f][i], tris[f][(i + 1) % 3]), 3 * f + i};
-    std::sort(sides.begin(), sides.end(), [](const Side& a, const Side& b) {
-      return a.key != b.key ? a.key < b.key : a.corner < b.corner;
-    });
+    const std::vector<EdgeSide> sides = sorted_edge_sides(tris, static_cast<uint32_t>(pos.size()));
     for (size_t i = 0; i < sides.size();) {
       size_t j = i + 1;
-      while (j < sides.size() && sides[j].key == sides[i].key) ++j;
+      while (j < sides.size() && sides[j].lo == sides[i].lo && sides[j].hi == sides[i].hi) ++j;
       const size_t count = j - i;
       if (count == 2 || !options.split_non_manifold) {
         if (count == 2) {
@@ -432,20 +400,23 @@ RepairedMesh repair_mesh(const TriangleSoup& soup, const RepairOptions& options)
         out_tris[f][i] = group_vertex[root];
       }
     }
-    // Clash check: every directed side at most once, every undirected side at most twice.
-    std::unordered_map<uint64_t, uint32_t> directed;
-    directed.reserve(static_cast<size_t>(nf) * 3);
+    // Clash check: every directed side at most once, every undirected side at most twice. Sides
+    // can clash only where a glue was cut or an edge had more than two faces.
     std::vector<uint32_t> bad;
-    for (uint32_t f = 0; f < nf; ++f) {
-      if (!keep[f]) continue;
-      for (int i = 0; i < 3; ++i) {
-        const uint64_t k = (static_cast<uint64_t>(out_tris[f][i]) << 32) | out_tris[f][(i + 1) % 3];
-        auto [it, inserted] = directed.emplace(k, f);
-        if (!inserted) {
-          bad.push_back(f);
-          bad.push_back(it->second);
-        }
+    if (rep.non_manifold_edges_split > 0 || !rep.orientable) {
+      std::vector<std::pair<uint64_t, uint32_t>> directed;
+      directed.reserve(static_cast<size_t>(nf) * 3);
+      for (uint32_t f = 0; f < nf; ++f) {
+        if (!keep[f]) continue;
+        for (int i = 0; i < 3; ++i)
+          directed.push_back({(static_cast<uint64_t>(out_tris[f][i]) << 32) | out_tris[f][(i + 1) % 3], f});
       }
+      std::sort(directed.begin(), directed.end());
+      for (size_t i = 1; i < directed.size(); ++i)
+        if (directed[i].first == directed[i - 1].first) {
+          bad.push_back(directed[i].second);
+          bad.push_back(directed[i - 1].second);
+        }
     }
     if (bad.empty() || attempt >= 8) {
       if (!bad.empty()) fail(ErrorCode::kInternal, "repair could not separate clashing faces");

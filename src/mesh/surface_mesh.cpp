@@ -1,6 +1,7 @@
 #include "mesh/surface_mesh.h"
 
 #include "core/error.h"
+#include "mesh/edge_sides.h"
 
 #include <algorithm>
 #include <string>
@@ -26,28 +27,15 @@ SurfaceMesh SurfaceMesh::from_triangles(std::vector<Vec3> positions,
 
   // Pair the 3*nf face halfedges by undirected edge: sort (edge key, corner) so that the edge
   // numbering is deterministic, then halfedge 2e is the first face side and 2e+1 its opposite.
-  struct Side {
-    uint64_t key;
-    uint32_t corner;  // 3 * face + i, the side from t[i] to t[(i + 1) % 3]
-  };
-  std::vector<Side> sides(static_cast<size_t>(nf) * 3);
-  for (uint32_t f = 0; f < nf; ++f)
-    for (uint32_t i = 0; i < 3; ++i) {
-      const uint32_t a = triangles[f][i], b = triangles[f][(i + 1) % 3];
-      sides[3 * f + i] = {(static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b), 3 * f + i};
-    }
-  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
-    return x.key != y.key ? x.key < y.key : x.corner < y.corner;
-  });
-
+  const std::vector<EdgeSide> sides = sorted_edge_sides(triangles, nv);
   std::vector<uint32_t> corner_halfedge(sides.size());
   uint32_t n_edges = 0;
   for (size_t i = 0; i < sides.size();) {
     size_t j = i + 1;
-    while (j < sides.size() && sides[j].key == sides[i].key) ++j;
+    while (j < sides.size() && sides[j].lo == sides[i].lo && sides[j].hi == sides[i].hi) ++j;
     if (j - i > 2)
-      fail(ErrorCode::kInvalidMesh, "non-manifold edge (" + std::to_string(sides[i].key >> 32) + ", " +
-                                        std::to_string(sides[i].key & 0xffffffffu) + ") has " +
+      fail(ErrorCode::kInvalidMesh, "non-manifold edge (" + std::to_string(sides[i].lo) + ", " +
+                                        std::to_string(sides[i].hi) + ") has " +
                                         std::to_string(j - i) + " faces");
     if (j - i == 2) {
       const uint32_t c0 = sides[i].corner, c1 = sides[i + 1].corner;
