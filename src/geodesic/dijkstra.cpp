@@ -1,0 +1,117 @@
+#include "geodesic/dijkstra.h"
+
+#include "core/error.h"
+
+#include <algorithm>
+#include <functional>
+#include <string>
+
+namespace topomatch {
+
+DijkstraSolver::DijkstraSolver(const SurfaceMesh& mesh) {
+  const uint32_t n = mesh.n_vertices();
+  const auto& off = mesh.adjacency_offsets();
+  const auto& tgt = mesh.adjacency_targets();
+  if (n > 0 && off.size() != static_cast<size_t>(n) + 1)
+    fail(ErrorCode::kInvalidMesh, "dijkstra: mesh has no vertex adjacency");
+  offsets_ = off;
+  arcs_.resize(tgt.size());
+  for (uint32_t v = 0; v < n; ++v)
+    for (uint32_t k = off[v]; k < off[v + 1]; ++k)
+      arcs_[k] = {tgt[k], (mesh.position(Vertex(tgt[k])) - mesh.position(Vertex(v))).norm()};
+  distance_.assign(n, kInfiniteDistance);
+  predecessor_.assign(n, kInvalidIndex);
+  settled_.reserve(n);
+  touched_.reserve(n);
+}
+
+void DijkstraSolver::run(Vertex source, const DijkstraOptions& options) {
+  run(std::vector<Vertex>{source}, options);
+}
+
+void DijkstraSolver::run(const std::vector<Vertex>& sources, const DijkstraOptions& options) {
+  const uint32_t n = n_vertices();
+  for (Vertex s : sources)
+    if (s.idx >= n) fail(ErrorCode::kInvalidArgument, "dijkstra: source " + std::to_string(s.idx) + " out of range");
+  for (uint32_t v : touched_) {
+    distance_[v] = kInfiniteDistance;
+    predecessor_[v] = kInvalidIndex;
+  }
+  touched_.clear();
+  settled_.clear();
+  heap_.clear();
+  const uint8_t* region = options.region;
+  const double limit = options.max_distance;
+  const auto later = std::greater<std::pair<double, uint32_t>>();
+
+  for (Vertex s : sources) {
+    if (distance_[s.idx] == 0.0) continue;  // repeated source
+    distance_[s.idx] = 0.0;
+    touched_.push_back(s.idx);
+    heap_.emplace_back(0.0, s.idx);
+  }
+  std::make_heap(heap_.begin(), heap_.end(), later);
+  while (!heap_.empty()) {
+    std::pop_heap(heap_.begin(), heap_.end(), later);
+    const auto [d, v] = heap_.back();
+    heap_.pop_back();
+    if (d > distance_[v]) continue;  // stale entry (lazy decrease-key)
+    settled_.push_back(v);
+    for (uint32_t k = offsets_[v], end = offsets_[v + 1]; k < end; ++k) {
+      const Arc& a = arcs_[k];
+      const double nd = d + a.length;
+      if (nd >= distance_[a.to] || nd > limit) continue;
+      if (region && !region[a.to]) continue;
+      if (distance_[a.to] == kInfiniteDistance) touched_.push_back(a.to);
+      distance_[a.to] = nd;
+      predecessor_[a.to] = v;
+      heap_.emplace_back(nd, a.to);
+      std::push_heap(heap_.begin(), heap_.end(), later);
+    }
+  }
+}
+
+std::vector<Vertex> DijkstraSolver::path_to(Vertex v) const {
+  std::vector<Vertex> path;
+  if (v.idx >= n_vertices() || distance_[v.idx] == kInfiniteDistance) return path;
+  // A predecessor chain strictly decreases in distance, so it ends at a source within n steps.
+  for (uint32_t u = v.idx; u != kInvalidIndex && path.size() <= n_vertices(); u = predecessor_[u])
+    path.push_back(Vertex(u));
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<double> dijkstra_distances(const SurfaceMesh& mesh, const std::vector<Vertex>& sources,
+                                       const DijkstraOptions& options) {
+  DijkstraSolver solver(mesh);
+  solver.run(sources, options);
+  return solver.distances();
+}
+
+VertexComponents vertex_components(const SurfaceMesh& mesh) {
+  const uint32_t n = mesh.n_vertices();
+  const auto& off = mesh.adjacency_offsets();
+  const auto& tgt = mesh.adjacency_targets();
+  VertexComponents c;
+  c.label.assign(n, kInvalidIndex);
+  std::vector<uint32_t> stack;
+  for (uint32_t seed = 0; seed < n; ++seed) {
+    if (c.label[seed] != kInvalidIndex) continue;
+    c.label[seed] = c.count;
+    stack.push_back(seed);
+    while (!stack.empty()) {
+      const uint32_t v = stack.back();
+      stack.pop_back();
+      if (off.size() <= v + 1) continue;
+      for (uint32_t k = off[v]; k < off[v + 1]; ++k)
+        if (c.label[tgt[k]] == kInvalidIndex) {
+          c.label[tgt[k]] = c.count;
+          stack.push_back(tgt[k]);
+        }
+    }
+    ++c.count;
+  }
+  return c;
+}
+
+}  // namespace topomatch

@@ -1,0 +1,60 @@
+// Integral geodesic (Hilaga 2001; thesis Eq. 4.1): G(v) = integral over S of g(v, q) dS(q),
+// discretised as sum_q g(v, q) * area(q) with the lumped vertex area, over v's component.
+// Small at the "centre" of a shape, large at its extremities; Eq. 5.11 normalises it to [0, 1].
+#pragma once
+
+#include "geodesic/dijkstra.h"
+#include "geodesic/heat_method.h"
+#include "mesh/surface_mesh.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace topomatch {
+
+enum class GeodesicSolver {
+  kDijkstra,    // edge graph: fast, overestimates by a few percent
+  kHeatMethod,  // accurate to about 1% on reasonable meshes
+};
+
+struct IntegralGeodesicOptions {
+  GeodesicSolver solver = GeodesicSolver::kHeatMethod;
+  HeatMethodOptions heat;
+};
+
+// Holds the distance solver (factorised once) and the vertex areas, so G can be evaluated at
+// many vertices cheaply. Owns an edge-graph DijkstraSolver as well, for callers that need graph
+// sweeps on the same mesh. Not thread-safe.
+class IntegralGeodesicSolver {
+ public:
+  explicit IntegralGeodesicSolver(const SurfaceMesh& mesh, const IntegralGeodesicOptions& options = {});
+
+  // Eq. 4.1 at v. Throws Error(kInvalidArgument) if v is out of range.
+  double evaluate(Vertex v);
+
+  uint32_t evaluations() const { return evaluations_; }
+  const std::vector<double>& vertex_area() const { return mass_; }
+  // The distance field of the last evaluate() (+inf off v's component).
+  const std::vector<double>& last_distances() const { return field_; }
+  DijkstraSolver& graph() { return graph_; }
+
+ private:
+  GeodesicSolver kind_;
+  std::vector<double> mass_;
+  DijkstraSolver graph_;
+  std::unique_ptr<HeatMethodSolver> heat_;
+  std::vector<double> field_;
+  uint32_t evaluations_ = 0;
+};
+
+// G(v) with a solver built for this call.
+double integral_geodesic(const SurfaceMesh& mesh, Vertex v, const IntegralGeodesicOptions& options = {});
+
+// G at every vertex (one field per vertex: O(n) fields, for references and small meshes).
+std::vector<double> integral_geodesic_all(const SurfaceMesh& mesh, const IntegralGeodesicOptions& options = {});
+
+// Eq. 5.11: (G - Gmin) / (Gmax - Gmin), clamped to [0, 1]; 0 when Gmax <= Gmin.
+double normalized_integral_geodesic(double g, double g_min, double g_max);
+
+}  // namespace topomatch
