@@ -1,0 +1,42 @@
+// What a described model stores: a weighted set of features (the EMD "signature" of Rubner
+// 2000), total weight 1. For the thesis's BDLA kind each feature is a topological point (a
+// protrusion tip) or a topological ring (a region boundary) with its effective area as weight
+// and a feature vector: the normalised geodesic sum and the K, A, H 20-band histograms
+// (Sec. 5.3). Other kinds (later) use the same container with their own vector layout.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace topomatch {
+
+enum class SignatureKind : uint32_t {
+  kBdla = 1,  // thesis chapter 5: Bi-Directional LSD Analysis + EMD
+};
+
+enum class FeatureKind : uint8_t {
+  kPoint = 0,  // topological point: tip z of a protrusion region
+  kRing = 1,   // topological ring: boundary R of a protrusion or segment region
+};
+
+constexpr int kHistogramBands = 20;  // thesis Sec. 5.3.2.2: 20 bands for K, A and H
+
+struct BdlaFeature {
+  FeatureKind kind = FeatureKind::kPoint;
+  uint32_t vertex = 0;                 // tip vertex, or the ring vertex closest to the ring centroid
+  std::array<double, 3> position{};    // for visualisation (tip, or ring centroid), mesh coordinates
+  uint32_t region = 0;                 // index of the bounded region it belongs to
+  double weight = 0;                   // effective area, normalised so all weights sum to 1
+  double geodesic_sum = 0;             // G_norm, Eq. 5.11, in [0, 1]
+  std::array<double, kHistogramBands> k{};  // normalised curvature per band (Eq. 5.12), in [0, 1]
+  std::array<double, kHistogramBands> a{};  // area fraction per band (sums to 1)
+  std::array<double, kHistogramBands> h{};  // normalised average distance to component centre per band, in [0, 1]
+};
+
+struct Signature {
+  SignatureKind kind = SignatureKind::kBdla;
+  std::vector<BdlaFeature> features;
+};
+
+}  // namespace topomatch

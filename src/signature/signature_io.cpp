@@ -1,0 +1,131 @@
+#include "signature/signature_io.h"
+
+#include "core/byte_io.h"
+#include "core/checksum.h"
+#include "core/error.h"
+
+#include <cmath>
+#include <string>
+
+namespace topomatch {
+namespace {
+
+constexpr char kMagic[4] = {'T', 'M', 'S', 'G'};
+constexpr uint16_t kByteOrderMark = 0x0102;
+
+uint16_t quantize_unit(double x) {
+  if (!(x > 0)) return 0;  // also NaN
+  if (x >= 1) return 65535;
+  return static_cast<uint16_t>(std::lround(x * 65535.0));
+}
+double dequantize_unit(uint16_t q) { return q / 65535.0; }
+
+}  // namespace
+
+void quantize_signature(Signature& s) {
+  double total = 0;
+  for (BdlaFeature& f : s.features) {
+    for (double& p : f.position) p = static_cast<double>(static_cast<float>(p));
+    for (auto* hist : {&f.k, &f.a, &f.h})
+      for (double& x : *hist) x = dequantize_unit(quantize_unit(x));
+    f.geodesic_sum = std::min(1.0, std::max(0.0, f.geodesic_sum));
+    total += f.weight;
+  }
+  // Renormalise only when off by more than rounding, so that a second call changes nothing.
+  if (total > 0 && std::abs(total - 1.0) > 1e-12)
+    for (BdlaFeature& f : s.features) f.weight /= total;
+}
+
+std::string serialize_signature(const Signature& s) {
+  if (s.features.size() > kMaxSignatureFeatures)
+    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " features");
+  ByteWriter w;
+  w.bytes(kMagic, 4);
+  w.u16(kSignatureFormatVersion);
+  w.u16(kByteOrderMark);
+  w.u32(static_cast<uint32_t>(s.kind));
+  w.u32(kHistogramBands);
+  w.u32(static_cast<uint32_t>(s.features.size()));
+  w.u32(0);
+  for (const BdlaFeature& f : s.features) {
+    w.u8(static_cast<uint8_t>(f.kind));
+    w.u8(0);
+    w.u8(0);
+    w.u8(0);
+    w.u32(f.vertex);
+    w.u32(f.region);
+    for (double p : f.position) w.f32(static_cast<float>(p));
+    w.f64(f.weight);
+    w.f64(f.geodesic_sum);
+    for (const auto* hist : {&f.k, &f.a, &f.h})
+      for (double x : *hist) w.u16(quantize_unit(x));
+  }
+  const uint32_t crc = crc32c(reinterpret_cast<const uint8_t*>(w.buffer().data()), w.size());
+  w.u32(crc);
+  return std::move(w.buffer());
+}
+
+Signature deserialize_signature(const uint8_t* data, size_t size) {
+  if (!data && size) fail(ErrorCode::kInvalidArgument, "signature data is NULL");
+  ByteReader r(data, size, "signature");
+  r.need(kSignatureHeaderBytes);
+  for (int i = 0; i < 4; ++i)
+    if (r.u8() != static_cast<uint8_t>(kMagic[i])) fail(ErrorCode::kMalformed, "not a topomatch signature (bad magic)");
+  const uint16_t version = r.u16();
+  if (version == 0 || version > kSignatureFormatVersion)
+    fail(ErrorCode::kVersionMismatch, "signature format version " + std::to_string(version) + " is not supported (this library reads 1.." +
+                                          std::to_string(kSignatureFormatVersion) + ")");
+  const uint16_t bom = r.u16();
+  if (bom != kByteOrderMark) fail(ErrorCode::kVersionMismatch, "signature byte order is not little-endian");
+  const uint32_t kind = r.u32();
+  if (kind != static_cast<uint32_t>(SignatureKind::kBdla))
+    fail(ErrorCode::kVersionMismatch, "unknown signature kind " + std::to_string(kind));
+  const uint32_t bands = r.u32();
+  if (bands != kHistogramBands) fail(ErrorCode::kVersionMismatch, "signature has " + std::to_string(bands) + " histogram bands, not 20");
+  const uint32_t n = r.u32();
+  const uint32_t flags = r.u32();
+  if (flags != 0) fail(ErrorCode::kMalformed, "signature byte 20: unknown flags");
+  if (n == 0) fail(ErrorCode::kMalformed, "signature byte 16: no features");
+  if (n > kMaxSignatureFeatures) fail(ErrorCode::kLimitExceeded, "signature byte 16: declares " + std::to_string(n) + " features");
+  const uint64_t body = static_cast<uint64_t>(n) * kSignatureFeatureBytes + 4;
+  r.need(body);
+  if (r.remaining() != body)
+    fail(ErrorCode::kMalformed, "signature has " + std::to_string(r.remaining() - body) + " trailing bytes");
+  const size_t crc_offset = kSignatureHeaderBytes + static_cast<size_t>(n) * kSignatureFeatureBytes;
+  uint32_t stored = 0;
+  for (int i = 0; i < 4; ++i) stored |= static_cast<uint32_t>(data[crc_offset + i]) << (8 * i);
+  if (crc32c(data, crc_offset) != stored) fail(ErrorCode::kCorruptData, "signature checksum mismatch");
+
+  Signature s;
+  s.kind = SignatureKind::kBdla;
+  s.features.resize(n);
+  double total = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    BdlaFeature& f = s.features[i];
+    const size_t at = r.offset();
+    const uint8_t kind_byte = r.u8();
+    if (kind_byte > static_cast<uint8_t>(FeatureKind::kRing))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": unknown feature kind");
+    f.kind = static_cast<FeatureKind>(kind_byte);
+    r.u8();
+    r.u8();
+    r.u8();
+    f.vertex = r.u32();
+    f.region = r.u32();
+    for (double& p : f.position) {
+      p = r.f32();
+      if (!std::isfinite(p)) fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite position");
+    }
+    f.weight = r.f64();
+    f.geodesic_sum = r.f64();
+    if (!(f.weight > 0) || !(f.weight <= 1) || !(f.geodesic_sum >= 0) || !(f.geodesic_sum <= 1))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": weight or geodesic sum out of range");
+    total += f.weight;
+    for (auto* hist : {&f.k, &f.a, &f.h})
+      for (double& x : *hist) x = dequantize_unit(r.u16());
+  }
+  if (std::abs(total - 1.0) > 1e-9) fail(ErrorCode::kMalformed, "signature weights sum to " + std::to_string(total) + ", not 1");
+  return s;
+}
+
+}  // namespace topomatch

@@ -1,0 +1,44 @@
+// The saved form of a Signature: little-endian, self-describing, checksummed.
+//
+//   offset  size  field
+//   0       4     magic "TMSG"
+//   4       2     format version (1)
+//   6       2     byte-order mark 0x0102 (read back as 0x0201 on a big-endian writer's file)
+//   8       4     signature kind (SignatureKind)
+//   12      4     histogram bands (20)
+//   16      4     feature count n
+//   20      4     flags (0)
+//   24      n*F   features: kind u8, 3 reserved u8, vertex u32, region u32, position 3 x f32,
+//                 weight f64, geodesic sum f64, K, A, H as 3 x 20 u16 (value * 65535, rounded)
+//   24+n*F  4     CRC-32C of every byte before it
+//
+// F = 160 bytes, so a typical 20-feature signature takes 3.2 KB. Values are quantised when a
+// signature is made (quantize_signature), so a loaded signature equals the computed one exactly
+// and distances do not depend on whether a signature went through a file.
+#pragma once
+
+#include "signature/signature.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace topomatch {
+
+constexpr uint16_t kSignatureFormatVersion = 1;
+constexpr size_t kSignatureHeaderBytes = 24;
+constexpr size_t kSignatureFeatureBytes = 160;
+constexpr uint32_t kMaxSignatureFeatures = 1u << 16;
+
+// Rounds positions to float, histograms to multiples of 1/65535 and renormalises the weights to
+// sum to 1, the values the saved form holds. Idempotent.
+void quantize_signature(Signature& signature);
+
+std::string serialize_signature(const Signature& signature);
+
+// Throws Error: kTruncated (fewer bytes than the header or the counts need), kMalformed (bad magic,
+// unknown flags, out-of-range values), kVersionMismatch (newer format version, other byte order,
+// unknown kind or band count), kCorruptData (checksum mismatch). Trailing bytes are kMalformed.
+Signature deserialize_signature(const uint8_t* data, size_t size);
+
+}  // namespace topomatch
