@@ -3,7 +3,7 @@
 # Runs apt-get as root (or through sudo); does nothing when every package is already there.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtinyobjloader-dev libgtest-dev
-          libgmock-dev libbenchmark-dev python3 xz-utils)
+          libgmock-dev libbenchmark-dev python3 python3-numpy python3-pot xz-utils)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
