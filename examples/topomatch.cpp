@@ -1,9 +1,23 @@
-// topomatch: the command-line tool. Uses the public C ABI only, as any host would.
+// topomatch: the command-line tool. Meshes and signatures go through the public C ABI, as any
+// host's would; the retrieval evaluation and its plots use the library's eval stage directly.
 //
 //   topomatch info MESH... [--method heat|dijkstra] [--exact-centre] [--json]
 //   topomatch generate CLASS -o OUT [--seed N] [--resolution R] [--noise X] [--limb-scale S] [--rest]
+//   topomatch describe MESH... -o OUT
+//   topomatch distance A B        topomatch match A B [--json]
+//   topomatch export-features MESH -o OUT.ply
+//   topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b] [--method bdla] [--out DIR]
 //   topomatch demo [MESH...]
 #include "topomatch.h"
+
+#include "eval/plot_svg.h"
+#include "eval/retrieval_metrics.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include <chrono>
 #include <cmath>
@@ -28,8 +42,13 @@ const char* kUsage =
     "                     geodesic summary (diameter, distance field, surface centre)\n"
     "  generate CLASS     write a synthetic articulated creature (biped, quadruped, hand,\n"
     "                     octopus, snake, table)\n"
-    "  demo [MESH...]     the main job: info on the given meshes, or on one generated creature\n"
-    "                     of every class when none is given\n"
+    "  describe MESH...   meshes to signature files (-o OUT)\n"
+    "  distance A B       EMD between two signatures or meshes\n"
+    "  match A B          the feature correspondence behind the distance (--json)\n"
+    "  export-features M  a PLY coloured by bounded region, rings and points marked\n"
+    "  eval DATASET_DIR   retrieval figures (NN, FT, ST, E, DCG) on a labelled set\n"
+    "  demo [MESH...]     the main job: a retrieval over a generated library of creatures, or\n"
+    "                     info on the given meshes\n"
     "\n"
     "topomatch COMMAND --help shows the options of a command.\n";
 
@@ -53,8 +72,9 @@ const char* kGenerateUsage =
 
 const char* kDemoUsage =
     "usage: topomatch demo [MESH...]\n"
-    "  With meshes: the same as `topomatch info`. Without: generates one creature of every\n"
-    "  class (written to ./topomatch-demo/), then loads each back and prints its summary.\n";
+    "  Without meshes: builds a library of synthetic articulated creatures (six poses of each\n"
+    "  of six classes), describes every one, then queries it with a new pose of each class and\n"
+    "  prints the ranked results. With meshes: the same as `topomatch info`.\n";
 
 struct InfoSettings {
   tm_geodesic_method method = TM_GEODESIC_HEAT;
@@ -290,6 +310,517 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
   return 0;
 }
 
+
+
+// ---- signatures ---------------------------------------------------------------------------
+
+const char* kDescribeUsage =
+    "usage: topomatch describe MESH... -o OUT [--seeds N]\n"
+    "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
+    "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
+    "  --seeds N   Modified LSD seeds (default 2, the farthest pair)\n";
+const char* kDistanceUsage =
+    "usage: topomatch distance A B [--json]\n"
+    "  A and B are signature files (.tms) or meshes (described on the fly). Prints the EMD.\n";
+const char* kMatchUsage =
+    "usage: topomatch match A B [--json]\n"
+    "  The EMD and the flow that realises it: which topological points and rings of A were\n"
+    "  matched to which of B, with how much mass (largest first) and at what ground distance.\n";
+const char* kExportUsage =
+    "usage: topomatch export-features MESH -o OUT.ply\n"
+    "  Writes the mesh as an ascii PLY with a colour per bounded region, ring vertices dark,\n"
+    "  protrusion tips (topological points) white, for any mesh viewer.\n";
+const char* kEvalUsage =
+    "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...] [--method bdla]\n"
+    "                      [--out DIR] [--baseline FILE.json]\n"
+    "  Reads DATASET_DIR/labels.csv (path,class), describes every model, ranks every model\n"
+    "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
+    "  Benchmark definitions, and the median time per stage.\n"
+    "  --out DIR      write pr.csv and pr.svg (precision-recall) there (default: DATASET_DIR's name\n"
+    "                 under ./eval-out)\n"
+    "  --baseline F   add the curves of a baselines JSON file to the plot\n"
+    "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n";
+
+struct Progress {
+  bool enabled = isatty(2) != 0;
+  void show(size_t done, size_t total, const std::string& what) const {
+    if (!enabled) return;
+    const int width = 30;
+    const int filled = total ? static_cast<int>(width * done / total) : width;
+    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu %-30.30s", filled, "##############################", width - filled, "",
+                 done, total, what.c_str());
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+};
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string stem(const std::string& path) {
+  std::string b = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
+  const size_t dot = b.find_last_of('.');
+  return dot == std::string::npos ? b : b.substr(0, dot);
+}
+
+// A signature from a .tms file, or by describing a mesh.
+tm_status obtain_signature(tm_context* ctx, const std::string& path, tm_signature** out, tm_mesh** mesh_out = nullptr) {
+  if (ends_with(path, ".tms")) return tm_signature_load(ctx, path.c_str(), out);
+  tm_mesh* mesh = nullptr;
+  tm_status st = tm_mesh_load(ctx, path.c_str(), nullptr, &mesh);
+  if (st != TM_OK) return st;
+  st = tm_signature_compute(ctx, mesh, nullptr, out);
+  if (mesh_out && st == TM_OK) {
+    *mesh_out = mesh;
+  } else {
+    tm_mesh_destroy(mesh);
+  }
+  return st;
+}
+
+int cmd_describe(tm_context* ctx, int argc, char** argv) {
+  if (has_help(argc, argv)) {
+    std::printf("%s", kDescribeUsage);
+    return 0;
+  }
+  std::vector<std::string> inputs;
+  std::string out;
+  tm_describe_options o;
+  tm_describe_options_init(&o);
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc) {
+      out = argv[++i];
+    } else if (a == "--seeds" && i + 1 < argc) {
+      o.seed_count = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "topomatch: unknown option %s\n%s", a.c_str(), kDescribeUsage);
+      return 1;
+    } else {
+      inputs.push_back(a);
+    }
+  }
+  if (inputs.empty() || out.empty()) {
+    std::fprintf(stderr, "%s", kDescribeUsage);
+    return 1;
+  }
+  const bool folder = inputs.size() > 1;
+  if (folder && std::system(("mkdir -p '" + out + "'").c_str()) != 0) {
+    std::fprintf(stderr, "topomatch: cannot create folder %s\n", out.c_str());
+    return 2;
+  }
+  Progress progress;
+  int rc = 0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    progress.show(i, inputs.size(), inputs[i]);
+    tm_mesh* mesh = nullptr;
+    tm_status st = tm_mesh_load(ctx, inputs[i].c_str(), nullptr, &mesh);
+    tm_signature* sig = nullptr;
+    const auto t0 = Clock::now();
+    if (st == TM_OK) st = tm_signature_compute(ctx, mesh, &o, &sig);
+    const double ms = ms_since(t0);
+    const std::string target = folder ? out + "/" + stem(inputs[i]) + ".tms" : out;
+    if (st == TM_OK) st = tm_signature_save(ctx, sig, target.c_str());
+    if (st != TM_OK) {
+      rc = fail(ctx, st, inputs[i]);
+    } else if (!progress.enabled) {
+      size_t n = 0;
+      tm_signature_feature_count(ctx, sig, &n);
+      std::printf("%s -> %s (%zu features, %.0f ms)\n", inputs[i].c_str(), target.c_str(), n, ms);
+    }
+    tm_signature_destroy(sig);
+    tm_mesh_destroy(mesh);
+  }
+  progress.show(inputs.size(), inputs.size(), "done");
+  return rc;
+}
+
+int cmd_distance(tm_context* ctx, int argc, char** argv) {
+  if (has_help(argc, argv) || argc < 2) {
+    std::printf("%s", kDistanceUsage);
+    return argc < 2 ? 1 : 0;
+  }
+  const bool json = argc > 2 && !std::strcmp(argv[2], "--json");
+  tm_signature *a = nullptr, *b = nullptr;
+  tm_status st = obtain_signature(ctx, argv[0], &a);
+  if (st != TM_OK) return fail(ctx, st, argv[0]);
+  st = obtain_signature(ctx, argv[1], &b);
+  if (st != TM_OK) {
+    tm_signature_destroy(a);
+    return fail(ctx, st, argv[1]);
+  }
+  double d = 0;
+  st = tm_signature_distance(ctx, a, b, nullptr, &d);
+  tm_signature_destroy(a);
+  tm_signature_destroy(b);
+  if (st != TM_OK) return fail(ctx, st, "distance");
+  if (json) {
+    std::printf("{\"a\":\"%s\",\"b\":\"%s\",\"distance\":%.17g}\n", argv[0], argv[1], d);
+  } else {
+    std::printf("%.9g\n", d);
+  }
+  return 0;
+}
+
+int cmd_match(tm_context* ctx, int argc, char** argv) {
+  if (has_help(argc, argv) || argc < 2) {
+    std::printf("%s", kMatchUsage);
+    return argc < 2 ? 1 : 0;
+  }
+  const bool json = argc > 2 && !std::strcmp(argv[2], "--json");
+  tm_signature *a = nullptr, *b = nullptr;
+  tm_status st = obtain_signature(ctx, argv[0], &a);
+  if (st != TM_OK) return fail(ctx, st, argv[0]);
+  st = obtain_signature(ctx, argv[1], &b);
+  if (st != TM_OK) {
+    tm_signature_destroy(a);
+    return fail(ctx, st, argv[1]);
+  }
+  size_t n = 0, na = 0, nb = 0;
+  double d = 0;
+  tm_signature_match(ctx, a, b, nullptr, nullptr, 0, &n, &d);
+  std::vector<tm_flow> flow(n);
+  st = tm_signature_match(ctx, a, b, nullptr, flow.data(), flow.size(), &n, &d);
+  tm_signature_feature_count(ctx, a, &na);
+  tm_signature_feature_count(ctx, b, &nb);
+  std::vector<tm_feature> fa(na), fb(nb);
+  tm_signature_get_features(ctx, a, fa.data(), na);
+  tm_signature_get_features(ctx, b, fb.data(), nb);
+  tm_signature_destroy(a);
+  tm_signature_destroy(b);
+  if (st != TM_OK) return fail(ctx, st, "match");
+  auto kind = [](const tm_feature& f) { return f.kind == TM_FEATURE_RING ? "ring" : "point"; };
+  if (json) {
+    std::printf("{\"distance\":%.17g,\"flow\":[", d);
+    for (size_t i = 0; i < n; ++i) {
+      const tm_feature &x = fa[flow[i].from], &y = fb[flow[i].to];
+      std::printf("%s{\"from\":%u,\"from_kind\":\"%s\",\"from_vertex\":%u,\"to\":%u,\"to_kind\":\"%s\",\"to_vertex\":%u,"
+                  "\"mass\":%.9g,\"cost\":%.9g}",
+                  i ? "," : "", flow[i].from, kind(x), x.vertex, flow[i].to, kind(y), y.vertex, flow[i].mass,
+                  flow[i].cost);
+    }
+    std::printf("]}\n");
+  } else {
+    std::printf("EMD %.9g over %zu flow entries (A: %zu features, B: %zu)\n", d, n, na, nb);
+    std::printf("  %-22s    %-22s %8s %8s\n", "A feature", "B feature", "mass", "cost");
+    for (size_t i = 0; i < n; ++i) {
+      const tm_feature &x = fa[flow[i].from], &y = fb[flow[i].to];
+      char l[64], r[64];
+      std::snprintf(l, sizeof l, "#%u %s @v%u", flow[i].from, kind(x), x.vertex);
+      std::snprintf(r, sizeof r, "#%u %s @v%u", flow[i].to, kind(y), y.vertex);
+      std::printf("  %-22s -> %-22s %8.4f %8.4f\n", l, r, flow[i].mass, flow[i].cost);
+    }
+  }
+  return 0;
+}
+
+int cmd_export_features(tm_context* ctx, int argc, char** argv) {
+  if (has_help(argc, argv)) {
+    std::printf("%s", kExportUsage);
+    return 0;
+  }
+  std::string in, out;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc) {
+      out = argv[++i];
+    } else {
+      in = a;
+    }
+  }
+  if (in.empty() || out.empty()) {
+    std::fprintf(stderr, "%s", kExportUsage);
+    return 1;
+  }
+  tm_signature* sig = nullptr;
+  tm_mesh* mesh = nullptr;
+  tm_status st = obtain_signature(ctx, in, &sig, &mesh);
+  if (st != TM_OK || !mesh) {
+    tm_signature_destroy(sig);
+    return st != TM_OK ? fail(ctx, st, in) : (std::fprintf(stderr, "topomatch: export-features needs a mesh\n"), 1);
+  }
+  tm_mesh_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  tm_mesh_get_info(ctx, mesh, &info);
+  std::vector<double> pos(3 * info.vertex_count);
+  std::vector<uint32_t> idx(3 * info.face_count), region(info.vertex_count);
+  tm_mesh_get_positions(ctx, mesh, pos.data(), pos.size());
+  tm_mesh_get_indices(ctx, mesh, idx.data(), idx.size());
+  st = tm_signature_get_vertex_regions(ctx, sig, region.data(), region.size());
+  size_t nf = 0;
+  tm_signature_feature_count(ctx, sig, &nf);
+  std::vector<tm_feature> features(nf);
+  tm_signature_get_features(ctx, sig, features.data(), nf);
+  tm_signature_destroy(sig);
+  tm_mesh_destroy(mesh);
+  if (st != TM_OK) return fail(ctx, st, in);
+  // A ring vertex is one whose neighbour lies in another region; colour regions by a fixed palette.
+  std::vector<char> ring(info.vertex_count, 0), tip(info.vertex_count, 0);
+  for (size_t f = 0; f < info.face_count; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t u = idx[3 * f + k], v = idx[3 * f + (k + 1) % 3];
+      if (region[u] != region[v]) ring[u] = ring[v] = 1;
+    }
+  for (const tm_feature& f : features)
+    if (f.kind == TM_FEATURE_POINT && f.vertex < info.vertex_count) tip[f.vertex] = 1;
+  static const unsigned char palette[12][3] = {{230, 159, 0},  {86, 180, 233}, {0, 158, 115},  {240, 228, 66},
+                                               {0, 114, 178},  {213, 94, 0},   {204, 121, 167}, {153, 153, 153},
+                                               {166, 206, 227}, {178, 223, 138}, {251, 154, 153}, {202, 178, 214}};
+  std::ostringstream ply;
+  ply << "ply\nformat ascii 1.0\ncomment topomatch export-features: colour = bounded region, dark = ring, white = "
+         "topological point\nelement vertex "
+      << info.vertex_count << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty int region\n"
+      << "element face " << info.face_count << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (size_t v = 0; v < info.vertex_count; ++v) {
+    const unsigned char* c = palette[region[v] % 12];
+    int r = c[0], g = c[1], b = c[2];
+    if (ring[v]) r /= 4, g /= 4, b /= 4;
+    if (tip[v]) r = g = b = 255;
+    ply << static_cast<float>(pos[3 * v]) << ' ' << static_cast<float>(pos[3 * v + 1]) << ' '
+        << static_cast<float>(pos[3 * v + 2]) << ' ' << r << ' ' << g << ' ' << b << ' ' << region[v] << '\n';
+  }
+  for (size_t f = 0; f < info.face_count; ++f) ply << "3 " << idx[3 * f] << ' ' << idx[3 * f + 1] << ' ' << idx[3 * f + 2] << '\n';
+  std::ofstream file(out, std::ios::binary);
+  file << ply.str();
+  if (!file) {
+    std::fprintf(stderr, "topomatch: cannot write %s\n", out.c_str());
+    return 2;
+  }
+  std::printf("wrote %s: %zu features, regions coloured\n", out.c_str(), nf);
+  return 0;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream in(s);
+  while (std::getline(in, cur, sep))
+    if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+int cmd_eval(tm_context* ctx, int argc, char** argv) {
+  if (has_help(argc, argv)) {
+    std::printf("%s", kEvalUsage);
+    return 0;
+  }
+  std::string dir, matrix_path, out_dir, baseline, method = "bdla";
+  std::vector<std::string> classes;
+  bool json = false;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool value = i + 1 < argc;
+    if (a == "--json") {
+      json = true;
+    } else if (a == "--matrix" && value) {
+      matrix_path = argv[++i];
+    } else if (a == "--classes" && value) {
+      classes = split(argv[++i], ',');
+    } else if (a == "--method" && value) {
+      method = argv[++i];
+    } else if (a == "--out" && value) {
+      out_dir = argv[++i];
+    } else if (a == "--baseline" && value) {
+      baseline = argv[++i];
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "topomatch: unknown option %s\n%s", a.c_str(), kEvalUsage);
+      return 1;
+    } else {
+      dir = a;
+    }
+  }
+  if (dir.empty()) {
+    std::fprintf(stderr, "%s", kEvalUsage);
+    return 1;
+  }
+  if (method != "bdla") {
+    std::fprintf(stderr, "topomatch: unknown --method %s (available: bdla)\n", method.c_str());
+    return 1;
+  }
+  std::ifstream labels_file(dir + "/labels.csv");
+  if (!labels_file) {
+    std::fprintf(stderr, "topomatch: cannot read %s/labels.csv\n", dir.c_str());
+    return 2;
+  }
+  std::vector<std::string> paths, labels;
+  std::string line;
+  std::getline(labels_file, line);  // header
+  while (std::getline(labels_file, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const size_t comma = line.find(',');
+    if (comma == std::string::npos) continue;
+    const std::string label = line.substr(comma + 1);
+    if (!classes.empty() && std::find(classes.begin(), classes.end(), label) == classes.end()) continue;
+    paths.push_back(dir + "/" + line.substr(0, comma));
+    labels.push_back(label);
+  }
+  if (paths.size() < 2) {
+    std::fprintf(stderr, "topomatch: fewer than two models to evaluate\n");
+    return 2;
+  }
+  Progress progress;
+  std::vector<tm_signature*> sigs(paths.size(), nullptr);
+  std::vector<double> load_ms, describe_ms, compare_ms;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    progress.show(i, paths.size(), paths[i].substr(dir.size() + 1));
+    tm_mesh* mesh = nullptr;
+    auto t0 = Clock::now();
+    tm_status st = tm_mesh_load(ctx, paths[i].c_str(), nullptr, &mesh);
+    load_ms.push_back(ms_since(t0));
+    t0 = Clock::now();
+    if (st == TM_OK) st = tm_signature_compute(ctx, mesh, nullptr, &sigs[i]);
+    describe_ms.push_back(ms_since(t0));
+    tm_mesh_destroy(mesh);
+    if (st != TM_OK) {
+      for (tm_signature* s : sigs) tm_signature_destroy(s);
+      return fail(ctx, st, paths[i]);
+    }
+  }
+  progress.show(paths.size(), paths.size(), "described");
+  const size_t n = paths.size();
+  std::vector<double> dist(n * n, 0.0);
+  const auto t_all = Clock::now();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) {
+      double d = 0;
+      const auto t0 = Clock::now();
+      const tm_status st = tm_signature_distance(ctx, sigs[i], sigs[j], nullptr, &d);
+      if (compare_ms.size() < 20000) compare_ms.push_back(ms_since(t0));
+      if (st != TM_OK) {
+        for (tm_signature* s : sigs) tm_signature_destroy(s);
+        return fail(ctx, st, "distance");
+      }
+      dist[i * n + j] = dist[j * n + i] = d;
+    }
+  const double all_ms = ms_since(t_all);
+  for (tm_signature* s : sigs) tm_signature_destroy(s);
+
+  topomatch::RetrievalScores scores;
+  try {
+    scores = topomatch::evaluate_retrieval(dist, labels);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "topomatch: evaluation failed: %s\n", e.what());
+    return 2;
+  }
+  if (!matrix_path.empty()) {
+    std::ofstream m(matrix_path);
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = 0; j < n; ++j) m << (j ? "," : "") << dist[i * n + j];
+      m << '\n';
+    }
+  }
+  if (out_dir.empty()) out_dir = "eval-out/" + stem(dir);
+  std::system(("mkdir -p '" + out_dir + "'").c_str());
+  std::vector<topomatch::NamedCurve> curves = {topomatch::precision_recall_curve(scores, "topomatch " + method)};
+  if (!baseline.empty()) {
+    try {
+      for (auto& c : topomatch::read_baseline_curves(baseline)) curves.push_back(c);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "topomatch: baseline %s: %s\n", baseline.c_str(), e.what());
+    }
+  }
+  std::ofstream(out_dir + "/pr.csv") << topomatch::precision_recall_csv(curves);
+  std::ofstream(out_dir + "/pr.svg") << topomatch::precision_recall_svg(curves, "Precision-recall: " + stem(dir));
+  const double med_load = median(load_ms), med_describe = median(describe_ms), med_compare = median(compare_ms);
+  if (json) {
+    std::printf("{\"dataset\":\"%s\",\"method\":\"%s\",\"models\":%zu,\"nn\":%.6f,\"ft\":%.6f,\"st\":%.6f,\"e\":%.6f,"
+                "\"dcg\":%.6f,\"median_ms\":{\"load_repair\":%.3f,\"describe\":%.3f,\"compare\":%.5f},"
+                "\"all_pairs_s\":%.3f,\"pr\":[",
+                dir.c_str(), method.c_str(), n, scores.nn, scores.ft, scores.st, scores.e, scores.dcg, med_load,
+                med_describe, med_compare, all_ms / 1000);
+    for (size_t i = 0; i < scores.recall.size(); ++i)
+      std::printf("%s[%.4f,%.6f]", i ? "," : "", scores.recall[i], scores.precision[i]);
+    std::printf("]}\n");
+  } else {
+    std::printf("%s: %zu models, %zu classes, method %s\n", dir.c_str(), n, scores.classes.size(), method.c_str());
+    std::printf("  NN %.3f  FT %.3f  ST %.3f  E %.3f  DCG %.3f\n", scores.nn, scores.ft, scores.st, scores.e, scores.dcg);
+    std::printf("  median per mesh: load + repair %.1f ms, describe %.1f ms; per comparison %.4f ms (all %zu pairs: %.2f s)\n",
+                med_load, med_describe, med_compare, n * (n - 1) / 2, all_ms / 1000);
+    std::printf("  precision-recall: %s/pr.csv, %s/pr.svg\n", out_dir.c_str(), out_dir.c_str());
+  }
+  return 0;
+}
+
+
+// The main job: a library of synthetic creatures (several poses of every class), each described
+// once; then held-out poses query it and the ranked results are printed.
+int demo_retrieval(tm_context* ctx, const InfoSettings& s) {
+  const int poses = 6;
+  struct Item {
+    std::string name;
+    tm_creature_class creature;
+    tm_signature* sig = nullptr;
+  };
+  std::vector<Item> library;
+  std::vector<double> describe_ms;
+  auto make = [&](tm_creature_class c, uint64_t seed, tm_signature** out, double* ms) -> tm_status {
+    tm_creature_options o;
+    tm_creature_options_init(&o);
+    o.creature = c;
+    o.seed = seed;
+    o.resolution = 64;
+    tm_mesh* mesh = nullptr;
+    tm_status st = tm_mesh_create_creature(ctx, &o, nullptr, &mesh);
+    const auto t0 = Clock::now();
+    if (st == TM_OK) st = tm_signature_compute(ctx, mesh, nullptr, out);
+    *ms = ms_since(t0);
+    tm_mesh_destroy(mesh);
+    return st;
+  };
+  std::printf("Building a library of synthetic creatures (%d poses of each class)...\n", poses);
+  Progress progress;
+  const int classes = 6;
+  for (tm_creature_class c = 0; c < classes; ++c)
+    for (int p = 0; p < poses; ++p) {
+      progress.show(library.size(), classes * poses, tm_creature_class_name(c));
+      Item it;
+      it.creature = c;
+      it.name = std::string(tm_creature_class_name(c)) + "_" + std::to_string(p);
+      double ms = 0;
+      const tm_status st = make(c, 1000 + 17 * static_cast<uint64_t>(c) + static_cast<uint64_t>(p), &it.sig, &ms);
+      if (st != TM_OK) return fail(ctx, st, it.name);
+      describe_ms.push_back(ms);
+      library.push_back(it);
+    }
+  progress.show(library.size(), library.size(), "library ready");
+  std::printf("%zu models described, median %.0f ms each\n\n", library.size(), median(describe_ms));
+  int correct = 0;
+  for (tm_creature_class c = 0; c < classes; ++c) {
+    tm_signature* q = nullptr;
+    double ms = 0;
+    const tm_status st = make(c, 90000 + static_cast<uint64_t>(c), &q, &ms);
+    if (st != TM_OK) return fail(ctx, st, "query");
+    std::vector<std::pair<double, size_t>> ranked;
+    for (size_t i = 0; i < library.size(); ++i) {
+      double d = 0;
+      tm_signature_distance(ctx, q, library[i].sig, nullptr, &d);
+      ranked.push_back({d, i});
+    }
+    std::sort(ranked.begin(), ranked.end());
+    correct += library[ranked[0].second].creature == c;
+    std::printf("query: a new pose of a %s (described in %.0f ms)\n", tm_creature_class_name(c), ms);
+    for (int r = 0; r < 5; ++r) {
+      const Item& it = library[ranked[r].second];
+      std::printf("  %d. %-14s distance %.4f %s\n", r + 1, it.name.c_str(), ranked[r].first,
+                  it.creature == c ? "" : "  <- other class");
+    }
+    tm_signature_destroy(q);
+  }
+  std::printf("\nnearest neighbour in the query's class for %d of %d queries\n", correct, classes);
+  for (Item& it : library) tm_signature_destroy(it.sig);
+  (void)s;
+  return 0;
+}
+
 int cmd_demo(tm_context* ctx, int argc, char** argv) {
   if (has_help(argc, argv)) {
     std::printf("%s", kDemoUsage);
@@ -298,26 +829,7 @@ int cmd_demo(tm_context* ctx, int argc, char** argv) {
   InfoSettings s;
   std::vector<const char*> paths;
   if (parse_info_args(argc, argv, s, paths)) return 1;
-  std::vector<std::string> generated;
-  if (paths.empty()) {
-    std::system("mkdir -p topomatch-demo");
-    for (tm_creature_class c = 0; tm_creature_class_name(c); ++c) {
-      tm_creature_options o;
-      tm_creature_options_init(&o);
-      o.creature = c;
-      o.seed = 7 + static_cast<uint64_t>(c);
-      o.resolution = 96;
-      tm_mesh* mesh = nullptr;
-      tm_status st = tm_mesh_create_creature(ctx, &o, nullptr, &mesh);
-      if (st != TM_OK) return fail(ctx, st, "generate");
-      generated.push_back(std::string("topomatch-demo/") + tm_creature_class_name(c) + ".off");
-      st = tm_mesh_save(ctx, mesh, generated.back().c_str(), TM_FORMAT_OFF, 0);
-      tm_mesh_destroy(mesh);
-      if (st != TM_OK) return fail(ctx, st, generated.back());
-    }
-    std::printf("generated %zu synthetic creatures in topomatch-demo/ (no mesh given)\n\n", generated.size());
-    for (const std::string& g : generated) paths.push_back(g.c_str());
-  }
+  if (paths.empty()) return demo_retrieval(ctx, s);
   int rc = 0;
   for (const char* p : paths) rc = std::max(rc, info_one(ctx, p, s));
   return rc;
@@ -346,6 +858,16 @@ int main(int argc, char** argv) {
     rc = cmd_info(ctx, argc - 2, argv + 2);
   } else if (cmd == "generate") {
     rc = cmd_generate(ctx, argc - 2, argv + 2);
+  } else if (cmd == "describe") {
+    rc = cmd_describe(ctx, argc - 2, argv + 2);
+  } else if (cmd == "distance") {
+    rc = cmd_distance(ctx, argc - 2, argv + 2);
+  } else if (cmd == "match") {
+    rc = cmd_match(ctx, argc - 2, argv + 2);
+  } else if (cmd == "export-features") {
+    rc = cmd_export_features(ctx, argc - 2, argv + 2);
+  } else if (cmd == "eval") {
+    rc = cmd_eval(ctx, argc - 2, argv + 2);
   } else if (cmd == "demo") {
     rc = cmd_demo(ctx, argc - 2, argv + 2);
   } else {

@@ -261,6 +261,88 @@ TM_API tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_
 /* "biped", "quadruped", ... for a tm_creature_class; NULL for an unknown value. */
 TM_API const char* tm_creature_class_name(tm_creature_class creature);
 
+/* ---------------------------------------------------------------------------------------------- */
+/* Signatures (thesis chapter 5: Bi-Directional LSD Analysis features, compared by EMD)            */
+
+typedef struct tm_signature_s tm_signature;
+
+typedef int32_t tm_signature_kind;
+enum { TM_SIGNATURE_BDLA = 1 };
+
+/* How a mesh is described. A signature is immutable and may be read by many threads at once. */
+typedef struct tm_describe_options {
+  uint32_t struct_size;
+  tm_signature_kind kind;            /* default TM_SIGNATURE_BDLA */
+  uint32_t seed_count;               /* Modified LSD seeds: 2 = the farthest pair (Sec. 5.2); more by
+                                      * farthest-point sampling against the slicing-direction problem */
+  double normal_angle_threshold_deg; /* Eq. 5.6 protrusion noise filter, default 50 */
+} tm_describe_options;
+
+/* How two signatures are compared: the weights W1..W4 of Eq. 5.18, which must sum to 1. */
+typedef struct tm_distance_options {
+  uint32_t struct_size;
+  double w_geodesic;   /* normalised geodesic sum */
+  double w_curvature;  /* K histogram */
+  double w_area;       /* A histogram */
+  double w_distance;   /* H histogram */
+} tm_distance_options;
+
+TM_API void tm_describe_options_init(tm_describe_options* options);
+TM_API void tm_distance_options_init(tm_distance_options* options);
+
+/* Describe a mesh. Deterministic: the same mesh and options give a byte-identical signature. */
+TM_API tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const tm_describe_options* options,
+                                      tm_signature** out_signature);
+TM_API void tm_signature_destroy(tm_signature* signature);
+
+/* EMD between two signatures (a metric). options may be NULL. */
+TM_API tm_status tm_signature_distance(tm_context* context, const tm_signature* a, const tm_signature* b,
+                                       const tm_distance_options* options, double* out_distance);
+
+/* One entry of a correspondence: mass moved from feature `from` of a to feature `to` of b. */
+typedef struct tm_flow {
+  uint32_t from;
+  uint32_t to;
+  double mass;
+  double cost; /* ground distance between the two features */
+} tm_flow;
+
+/* The distance and the flow that realises it, largest masses first. out may be NULL with
+ * capacity 0 to ask for the count; *out_count is always set to the number of entries. */
+TM_API tm_status tm_signature_match(tm_context* context, const tm_signature* a, const tm_signature* b,
+                                    const tm_distance_options* options, tm_flow* out, size_t capacity,
+                                    size_t* out_count, double* out_distance);
+
+typedef int32_t tm_feature_kind;
+enum { TM_FEATURE_POINT = 0, TM_FEATURE_RING = 1 };
+
+typedef struct tm_feature {
+  tm_feature_kind kind;   /* topological point (protrusion tip) or ring (region boundary) */
+  uint32_t vertex;        /* tip, or the ring vertex nearest the ring's centroid */
+  uint32_t region;        /* bounded region the feature belongs to */
+  double position[3];     /* in the described mesh's coordinates */
+  double weight;          /* effective area; the weights of a signature sum to 1 */
+  double geodesic_sum;    /* normalised geodesic sum, Eq. 5.11 */
+} tm_feature;
+
+TM_API tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count);
+TM_API tm_status tm_signature_get_features(tm_context* context, const tm_signature* signature, tm_feature* out,
+                                           size_t capacity);
+/* The region of every vertex of the described mesh (capacity >= vertex count). Only for a
+ * signature computed in this process: a deserialised one has no regions (TM_ERROR_INVALID_ARGUMENT). */
+TM_API tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,
+                                                 size_t capacity);
+
+/* Serialised form: self-describing, versioned, checksummed, little-endian. With out == NULL only
+ * *out_size is set (the bytes needed). */
+TM_API tm_status tm_signature_serialize(tm_context* context, const tm_signature* signature, void* out, size_t capacity,
+                                        size_t* out_size);
+TM_API tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t size,
+                                          tm_signature** out_signature);
+/* Written to a temporary file, flushed and renamed over path: a failure never leaves half a file. */
+TM_API tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path);
+TM_API tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature);
+
 #ifdef __cplusplus
 }
 #endif

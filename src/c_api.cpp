@@ -4,6 +4,7 @@
 #include "topomatch.h"
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/farthest_pair.h"
 #include "geodesic/heat_method.h"
@@ -11,8 +12,11 @@
 #include "geodesic/surface_centre.h"
 #include "geometry/measures.h"
 #include "io/mesh_io.h"
+#include "match/signature_distance.h"
 #include "mesh/repair.h"
 #include "mesh/topology.h"
+#include "signature/describe.h"
+#include "signature/signature_io.h"
 #include "synth/articulated.h"
 
 #include <algorithm>
@@ -20,6 +24,7 @@
 #include <cstdio>
 #include <fstream>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <new>
 #include <string>
@@ -69,6 +74,11 @@ struct tm_context_s {
     if (options.log_callback && level <= options.log_level)
       options.log_callback(options.log_user_data, level, message.c_str());
   }
+};
+
+struct tm_signature_s {
+  tp::Signature signature;
+  std::vector<uint32_t> region_of_vertex;  // empty when deserialised
 };
 
 struct tm_mesh_s {
@@ -457,21 +467,7 @@ tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* pat
   for (const tp::Vec3& p : mesh->mesh.positions()) soup.positions.push_back({p.x(), p.y(), p.z()});
   soup.triangles = mesh->mesh.triangles();
   const std::string bytes = tp::write_mesh(soup, f, binary != 0);
-  const std::string tmp = std::string(path) + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return report(context, TM_ERROR_IO, "cannot write " + tmp);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      return report(context, TM_ERROR_IO, "cannot write " + tmp);
-    }
-  }
-  if (std::rename(tmp.c_str(), path) != 0) {
-    std::remove(tmp.c_str());
-    return report(context, TM_ERROR_IO, std::string("cannot rename onto ") + path);
-  }
+  tp::write_file_atomically(path, bytes.data(), bytes.size());
   return TM_OK;
   TM_CATCH(context)
 }
@@ -599,6 +595,221 @@ tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options
   o.resolution = c.resolution;
   o.noise = c.noise;
   *out_mesh = make_mesh(tp::make_creature(o), s);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+void tm_describe_options_init(tm_describe_options* options) {
+  if (!options) return;
+  std::memset(options, 0, sizeof(*options));
+  const tp::BdlaOptions d;
+  options->struct_size = sizeof(*options);
+  options->kind = TM_SIGNATURE_BDLA;
+  options->seed_count = d.seed_count;
+  options->normal_angle_threshold_deg = d.normal_angle_threshold_deg;
+}
+
+void tm_distance_options_init(tm_distance_options* options) {
+  if (!options) return;
+  std::memset(options, 0, sizeof(*options));
+  const tp::GroundDistanceOptions d;
+  options->struct_size = sizeof(*options);
+  options->w_geodesic = d.w_geodesic;
+  options->w_curvature = d.w_curvature;
+  options->w_area = d.w_area;
+  options->w_distance = d.w_distance;
+}
+
+namespace {
+
+bool to_ground(const tm_context* ctx, const tm_distance_options* options, tp::GroundDistanceOptions& g, tm_status& st) {
+  tm_distance_options o;
+  tm_distance_options_init(&o);
+  if (!read_options(options, o, sizeof(tm_distance_options))) {
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_distance_options.struct_size is too small");
+    return false;
+  }
+  g.w_geodesic = o.w_geodesic;
+  g.w_curvature = o.w_curvature;
+  g.w_area = o.w_area;
+  g.w_distance = o.w_distance;
+  try {
+    tp::check_ground_distance_options(g);
+  } catch (const tp::Error& e) {
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, e.what());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const tm_describe_options* options,
+                               tm_signature** out_signature) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_signature, "out_signature is NULL");
+  *out_signature = nullptr;
+  TM_REQUIRE(context, mesh, "mesh is NULL");
+  tm_describe_options o;
+  tm_describe_options_init(&o);
+  TM_REQUIRE(context, read_options(options, o, sizeof(tm_describe_options)), "tm_describe_options.struct_size is too small");
+  TM_REQUIRE(context, o.kind == TM_SIGNATURE_BDLA, "unknown tm_signature_kind");
+  TM_REQUIRE(context, o.seed_count >= 2 && o.seed_count <= 64, "seed_count must be in [2, 64]");
+  TM_REQUIRE(context, std::isfinite(o.normal_angle_threshold_deg) && o.normal_angle_threshold_deg >= 0 &&
+                          o.normal_angle_threshold_deg <= 180,
+             "normal_angle_threshold_deg must be in [0, 180]");
+  TM_TRY
+  tp::DescribeOptions d;
+  d.topology.seed_count = o.seed_count;
+  d.topology.normal_angle_threshold_deg = o.normal_angle_threshold_deg;
+  tp::BdlaResult regions;
+  auto sig = std::make_unique<tm_signature_s>();
+  sig->signature = tp::describe_mesh(mesh->mesh, d, &regions);
+  sig->region_of_vertex = std::move(regions.region_of_vertex);
+  *out_signature = sig.release();
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+void tm_signature_destroy(tm_signature* signature) { delete signature; }
+
+tm_status tm_signature_distance(tm_context* context, const tm_signature* a, const tm_signature* b,
+                                const tm_distance_options* options, double* out_distance) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, a && b, "signature is NULL");
+  TM_REQUIRE(context, out_distance, "out_distance is NULL");
+  tp::GroundDistanceOptions g;
+  tm_status st;
+  if (!to_ground(context, options, g, st)) return st;
+  TM_TRY
+  *out_distance = tp::signature_distance(a->signature, b->signature, g);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_signature_match(tm_context* context, const tm_signature* a, const tm_signature* b,
+                             const tm_distance_options* options, tm_flow* out, size_t capacity, size_t* out_count,
+                             double* out_distance) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, a && b, "signature is NULL");
+  TM_REQUIRE(context, out_count, "out_count is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  tp::GroundDistanceOptions g;
+  tm_status st;
+  if (!to_ground(context, options, g, st)) return st;
+  TM_TRY
+  const tp::SignatureMatch m = tp::signature_match(a->signature, b->signature, g);
+  *out_count = m.flow.size();
+  if (out_distance) *out_distance = m.distance;
+  if (!out) return TM_OK;
+  if (capacity < m.flow.size())
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the flow has " + std::to_string(m.flow.size()) + " entries");
+  for (size_t i = 0; i < m.flow.size(); ++i) out[i] = {m.flow[i].from, m.flow[i].to, m.flow[i].mass, m.cost[i]};
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, signature && out_count, "NULL argument");
+  *out_count = signature->signature.features.size();
+  return TM_OK;
+}
+
+tm_status tm_signature_get_features(tm_context* context, const tm_signature* signature, tm_feature* out,
+                                    size_t capacity) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, signature, "signature is NULL");
+  const auto& f = signature->signature.features;
+  TM_REQUIRE(context, out || f.empty(), "out is NULL");
+  if (capacity < f.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has " + std::to_string(f.size()) + " features");
+  for (size_t i = 0; i < f.size(); ++i) {
+    tm_feature& o = out[i];
+    o.kind = f[i].kind == tp::FeatureKind::kRing ? TM_FEATURE_RING : TM_FEATURE_POINT;
+    o.vertex = f[i].vertex;
+    o.region = f[i].region;
+    for (int k = 0; k < 3; ++k) o.position[k] = f[i].position[k];
+    o.weight = f[i].weight;
+    o.geodesic_sum = f[i].geodesic_sum;
+  }
+  return TM_OK;
+}
+
+tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,
+                                          size_t capacity) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, signature, "signature is NULL");
+  const auto& r = signature->region_of_vertex;
+  TM_REQUIRE(context, !r.empty(), "this signature was loaded, not computed: it has no vertex regions");
+  TM_REQUIRE(context, out, "out is NULL");
+  if (capacity < r.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "regions need " + std::to_string(r.size()) + " values");
+  std::copy(r.begin(), r.end(), out);
+  return TM_OK;
+}
+
+tm_status tm_signature_serialize(tm_context* context, const tm_signature* signature, void* out, size_t capacity,
+                                 size_t* out_size) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, signature && out_size, "NULL argument");
+  TM_TRY
+  const std::string bytes = tp::serialize_signature(signature->signature);
+  *out_size = bytes.size();
+  if (!out) return TM_OK;
+  if (capacity < bytes.size())
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature needs " + std::to_string(bytes.size()) + " bytes");
+  std::memcpy(out, bytes.data(), bytes.size());
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t size, tm_signature** out_signature) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_signature, "out_signature is NULL");
+  *out_signature = nullptr;
+  TM_REQUIRE(context, data || size == 0, "data is NULL");
+  TM_TRY
+  auto sig = std::make_unique<tm_signature_s>();
+  sig->signature = tp::deserialize_signature(static_cast<const uint8_t*>(data), size);
+  *out_signature = sig.release();
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, signature, "signature is NULL");
+  TM_REQUIRE(context, path && *path, "path is NULL or empty");
+  TM_TRY
+  const std::string bytes = tp::serialize_signature(signature->signature);
+  tp::write_file_atomically(path, bytes.data(), bytes.size());
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_signature, "out_signature is NULL");
+  *out_signature = nullptr;
+  TM_REQUIRE(context, path && *path, "path is NULL or empty");
+  TM_TRY
+  const std::vector<uint8_t> bytes = tp::read_whole_file(path, 1u << 26);
+  auto sig = std::make_unique<tm_signature_s>();
+  try {
+    sig->signature = tp::deserialize_signature(bytes.data(), bytes.size());
+  } catch (const tp::Error& e) {
+    throw tp::Error(e.code(), std::string(path) + ": " + e.what());
+  }
+  *out_signature = sig.release();
   return TM_OK;
   TM_CATCH(context)
 }

@@ -1,0 +1,50 @@
+#include "match/signature_distance.h"
+
+#include "core/error.h"
+
+#include <algorithm>
+
+namespace topomatch {
+namespace {
+
+void masses(const Signature& s, std::vector<double>& out) {
+  out.resize(s.features.size());
+  for (size_t i = 0; i < s.features.size(); ++i) out[i] = s.features[i].weight;
+}
+
+}  // namespace
+
+double signature_distance(const Signature& a, const Signature& b, const GroundDistanceOptions& options,
+                          EmdSolver* solver) {
+  if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
+  const std::vector<double> cost = ground_distance_matrix(a, b, options);
+  std::vector<double> wa, wb;
+  masses(a, wa);
+  masses(b, wb);
+  const auto n = static_cast<uint32_t>(wa.size()), m = static_cast<uint32_t>(wb.size());
+  if (solver) return solver->solve(wa.data(), n, wb.data(), m, cost.data()).distance;
+  return earth_movers_distance(wa.data(), n, wb.data(), m, cost.data()).distance;
+}
+
+SignatureMatch signature_match(const Signature& a, const Signature& b, const GroundDistanceOptions& options) {
+  if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
+  const std::vector<double> cost = ground_distance_matrix(a, b, options);
+  std::vector<double> wa, wb;
+  masses(a, wa);
+  masses(b, wb);
+  EmdOptions o;
+  o.compute_flow = true;
+  const uint32_t m = static_cast<uint32_t>(wb.size());
+  EmdResult r = earth_movers_distance(wa.data(), static_cast<uint32_t>(wa.size()), wb.data(), m, cost.data(), o);
+  SignatureMatch match;
+  match.distance = r.distance;
+  match.flow = std::move(r.flow);
+  std::stable_sort(match.flow.begin(), match.flow.end(), [](const EmdFlow& x, const EmdFlow& y) {
+    return x.mass != y.mass ? x.mass > y.mass : (x.from != y.from ? x.from < y.from : x.to < y.to);
+  });
+  match.cost.reserve(match.flow.size());
+  for (const EmdFlow& f : match.flow) match.cost.push_back(cost[static_cast<size_t>(f.from) * m + f.to]);
+  return match;
+}
+
+}  // namespace topomatch
