@@ -1,2 +1,4 @@
 add_executable(bench_foundation bench_foundation.cpp)
 target_link_libraries(bench_foundation PRIVATE topomatch_static benchmark::benchmark)
+add_executable(bench_emd bench_emd.cpp)
+target_link_libraries(bench_emd PRIVATE topomatch_static benchmark::benchmark)

@@ -1,0 +1,208 @@
+// EMD timings (Google Benchmark, single thread) and the comparison with POT's network simplex.
+// Problems are signature-like: n x m features at random points of R^3 with random positive masses
+// (total 1) and Euclidean ground distance. The 30 x 30 set is written to a file that
+// bench/pot_emd_bench.py times with POT in the same run (skipped if /usr/bin/python3 or POT is missing),
+// and the per-call ratio is printed at the end.
+//
+//   build/release/bench/bench_emd --benchmark_min_time=0.5
+//   (TOPOMATCH_EMD_BENCH_FILE overrides the problem file, default /tmp/topomatch_emd_bench_30x30.bin)
+#include "match/emd.h"
+
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace topomatch {
+namespace {
+
+struct Problem {
+  uint32_t n = 0, m = 0;
+  std::vector<double> a, b, cost;
+};
+
+constexpr int kProblemCount = 200;
+
+std::vector<double> masses(std::mt19937_64& rng, uint32_t count) {
+  std::uniform_real_distribution<double> u(0.05, 1.0);
+  std::vector<double> w(count);
+  double total = 0;
+  for (double& x : w) total += (x = u(rng));
+  for (double& x : w) x /= total;
+  return w;
+}
+
+const std::vector<Problem>& problems(uint32_t size) {
+  static std::map<uint32_t, std::vector<Problem>> cache;
+  std::vector<Problem>& set = cache[size];
+  if (set.empty()) {
+    std::mt19937_64 rng(1000 + size);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (int k = 0; k < kProblemCount; ++k) {
+      Problem p;
+      p.n = p.m = size;
+      p.a = masses(rng, size);
+      p.b = masses(rng, size);
+      std::vector<double> x(size * 3), y(size * 3);
+      for (double& v : x) v = u(rng);
+      for (double& v : y) v = u(rng);
+      p.cost.resize(static_cast<size_t>(size) * size);
+      for (uint32_t i = 0; i < size; ++i) {
+        for (uint32_t j = 0; j < size; ++j) {
+          double s = 0;
+          for (int d = 0; d < 3; ++d) s += (x[i * 3 + d] - y[j * 3 + d]) * (x[i * 3 + d] - y[j * 3 + d]);
+          p.cost[i * size + j] = std::sqrt(s);
+        }
+      }
+      set.push_back(std::move(p));
+    }
+  }
+  return set;
+}
+
+// Reused solver: the index's situation (no allocation per call).
+void BM_emd_solver(benchmark::State& state) {
+  const auto& set = problems(static_cast<uint32_t>(state.range(0)));
+  EmdSolver solver;
+  size_t k = 0;
+  uint64_t pivots = 0, calls = 0;
+  for (auto _ : state) {
+    const Problem& p = set[k];
+    const EmdResult r = solver.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data());
+    benchmark::DoNotOptimize(r.distance);
+    pivots += r.iterations;
+    ++calls;
+    k = (k + 1) % set.size();
+  }
+  state.counters["pivots"] = static_cast<double>(pivots) / static_cast<double>(std::max<uint64_t>(calls, 1));
+}
+BENCHMARK(BM_emd_solver)->Arg(10)->Arg(30)->Arg(60)->Arg(120);
+
+// Free function: allocates its scratch each call.
+void BM_emd_free_function(benchmark::State& state) {
+  const auto& set = problems(static_cast<uint32_t>(state.range(0)));
+  size_t k = 0;
+  for (auto _ : state) {
+    const Problem& p = set[k];
+    benchmark::DoNotOptimize(earth_movers_distance(p.a.data(), p.n, p.b.data(), p.m, p.cost.data()).distance);
+    k = (k + 1) % set.size();
+  }
+}
+BENCHMARK(BM_emd_free_function)->Arg(30);
+
+void BM_emd_solver_with_flow(benchmark::State& state) {
+  const auto& set = problems(static_cast<uint32_t>(state.range(0)));
+  EmdSolver solver;
+  EmdOptions o;
+  o.compute_flow = true;
+  size_t k = 0;
+  for (auto _ : state) {
+    const Problem& p = set[k];
+    benchmark::DoNotOptimize(solver.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data(), o).distance);
+    k = (k + 1) % set.size();
+  }
+}
+BENCHMARK(BM_emd_solver_with_flow)->Arg(30);
+
+void write_problems(const std::string& path, const std::vector<Problem>& set) {
+  std::ofstream f(path, std::ios::binary);
+  const auto u32 = [&](uint32_t v) { f.write(reinterpret_cast<const char*>(&v), sizeof v); };
+  const auto f64 = [&](const std::vector<double>& v) {
+    f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(double)));
+  };
+  u32(static_cast<uint32_t>(set.size()));
+  for (const Problem& p : set) {
+    u32(p.n);
+    u32(p.m);
+    f64(p.a);
+    f64(p.b);
+    f64(p.cost);
+  }
+}
+
+// Best of 5 passes of >= 0.2 s each over the whole set, microseconds per call.
+double our_us_per_call(const std::vector<Problem>& set, double* distance_sum) {
+  EmdSolver solver;
+  double best = 1e300;
+  for (int pass = 0; pass < 5; ++pass) {
+    uint64_t calls = 0;
+    const auto start = std::chrono::steady_clock::now();
+    double elapsed = 0;
+    do {
+      double sum = 0;
+      for (const Problem& p : set) sum += solver.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data()).distance;
+      *distance_sum = sum;
+      calls += set.size();
+      elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    } while (elapsed < 0.2);
+    best = std::min(best, elapsed / static_cast<double>(calls));
+  }
+  return best * 1e6;
+}
+
+void compare_with_pot() {
+  const char* env = std::getenv("TOPOMATCH_EMD_BENCH_FILE");
+  const std::string path = env != nullptr ? env : "/tmp/topomatch_emd_bench_30x30.bin";
+  const std::vector<Problem>& set = problems(30);
+  write_problems(path, set);
+  double ours_sum = 0;
+  const double ours = our_us_per_call(set, &ours_sum);
+  std::printf("\nEMD 30x30, %d problems (%s)\n  topomatch EmdSolver: %.3f us/call\n", kProblemCount, path.c_str(), ours);
+
+  std::string here = __FILE__;
+  const std::string script = here.substr(0, here.find_last_of('/') + 1) + "pot_emd_bench.py";
+  if (access("/usr/bin/python3", X_OK) != 0 || access(script.c_str(), R_OK) != 0) {
+    std::printf("  POT comparison skipped (/usr/bin/python3 or %s missing)\n", script.c_str());
+    return;
+  }
+  const std::string command = "/usr/bin/python3 " + script + " " + path + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return;
+  std::map<std::string, double> pot;
+  char key[64];
+  double value = 0;
+  char line[512];
+  while (std::fgets(line, sizeof line, pipe) != nullptr) {
+    if (std::sscanf(line, "%63s %lf", key, &value) == 2) {
+      pot[key] = value;
+    } else {
+      std::printf("  pot_emd_bench.py: %s", line);
+    }
+  }
+  if (pclose(pipe) != 0 || pot.count("emd_c_us") == 0) {
+    std::printf("  POT comparison failed (is python3-pot installed?)\n");
+    return;
+  }
+  const double emd_c = pot["emd_c_us"], emd2 = pot["emd2_us"], overhead = pot["overhead_us"];
+  std::printf("  POT ot.lp.emd_c:     %.3f us/call   ratio ours/POT = %.3f\n", emd_c, ours / emd_c);
+  std::printf("  POT ot.emd2:         %.3f us/call   ratio ours/POT = %.3f\n", emd2, ours / emd2);
+  std::printf("  POT emd_c on 1x1:    %.3f us/call   (Python call + wrapper overhead)\n", overhead);
+  if (emd_c > overhead) {
+    std::printf("  POT emd_c minus 1x1 overhead: %.3f us/call   ratio ours/that = %.3f\n", emd_c - overhead,
+                ours / (emd_c - overhead));
+  }
+  std::printf("  distance sums: ours %.17g, POT %.17g (relative difference %.2e)\n", ours_sum, pot["distance_sum"],
+              std::fabs(ours_sum - pot["distance_sum"]) / std::fabs(pot["distance_sum"]));
+}
+
+}  // namespace
+}  // namespace topomatch
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  topomatch::compare_with_pot();
+  return 0;
+}
