@@ -1,6 +1,7 @@
 // Every mesh of the real evaluation sets loads, repairs and has the topology the sets' README
 // states: SHREC 2007 watertight models are closed, manifold, one component (cups genus 1, chairs
 // genus 1-4, the rest mostly genus 0); TOSCA models are closed single components.
+#include "geodesic/surface_centre.h"
 #include "geometry/measures.h"
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
 
 namespace topomatch {
@@ -71,6 +73,29 @@ TEST(RealData, tosca_meshes_are_closed_single_components) {
   const SetSummary s = check_set("tosca5k", 81);
   if (s.meshes == 0) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR (scripts/test.sh unpacks it)";
   EXPECT_EQ(s.genus_by_class.size(), 9u);
+}
+
+// The thesis's hierarchical centre search against the exact argmin of the integral geodesic, on
+// the smallest real meshes of each set (the exact search costs one distance field per vertex).
+TEST(RealData, hierarchical_centre_is_within_one_percent_of_the_exact_minimum) {
+  std::vector<std::pair<size_t, std::string>> by_size;
+  for (const std::string set : {"shrec07-watertight", "tosca5k"}) {
+    std::vector<std::pair<size_t, std::string>> sizes;
+    for (const auto& row : topomatch::testing::labelled_set(set))
+      sizes.push_back({read_mesh_file(row.path, MeshFormat::kAuto).positions.size(), row.path});
+    std::sort(sizes.begin(), sizes.end());
+    for (size_t i = 0; i < std::min<size_t>(3, sizes.size()); ++i) by_size.push_back(sizes[i]);
+  }
+  if (by_size.empty()) GTEST_SKIP() << "real data not found under $TOPOMATCH_DATA_DIR";
+  for (const auto& [n, path] : by_size) {
+    SCOPED_TRACE(path);
+    const SurfaceMesh mesh = repair_mesh(read_mesh_file(path, MeshFormat::kAuto)).mesh;
+    const SurfaceCentre h = hierarchical_surface_centre(mesh);
+    const SurfaceCentre e = exact_surface_centre(mesh);
+    EXPECT_LE(h.integral_geodesic, e.integral_geodesic * 1.01) << n << " vertices";
+    EXPECT_GE(h.integral_geodesic, e.integral_geodesic * (1 - 1e-12));
+    EXPECT_LT(h.evaluations, e.evaluations);
+  }
 }
 
 }  // namespace
