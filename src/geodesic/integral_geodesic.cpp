@@ -11,6 +11,7 @@ namespace topomatch {
 IntegralGeodesicSolver::IntegralGeodesicSolver(const SurfaceMesh& mesh, const IntegralGeodesicOptions& options)
     : kind_(options.solver), mass_(lumped_mass(mesh)), graph_(mesh) {
   if (kind_ == GeodesicSolver::kHeatMethod) heat_ = std::make_unique<HeatMethodSolver>(mesh, options.heat);
+  if (kind_ == GeodesicSolver::kFastMarching) marching_ = std::make_unique<FastMarchingSolver>(mesh);
   field_.reserve(mesh.n_vertices());
 }
 
@@ -18,6 +19,9 @@ double IntegralGeodesicSolver::evaluate(Vertex v) {
   if (v.idx >= mass_.size()) fail(ErrorCode::kInvalidArgument, "integral geodesic: vertex out of range");
   if (heat_) {
     heat_->compute({v}, field_);
+  } else if (marching_) {
+    marching_->run(v);
+    field_ = marching_->distances();  // same size every time: copies without allocating
   } else {
     graph_.run(v);
     field_ = graph_.distances();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "geodesic/dijkstra.h"
+#include "geodesic/fast_marching.h"
 #include "geodesic/heat_method.h"
 #include "mesh/surface_mesh.h"
 
@@ -14,8 +15,9 @@
 namespace topomatch {
 
 enum class GeodesicSolver {
-  kDijkstra,    // edge graph: fast, overestimates by a few percent
-  kHeatMethod,  // accurate to about 1% on reasonable meshes
+  kDijkstra,      // edge graph: fast, overestimates by a few percent
+  kHeatMethod,    // accurate to about 1% on reasonable meshes
+  kFastMarching,  // well under 1%, robust on every valid mesh (fast_marching.h)
 };
 
 struct IntegralGeodesicOptions {
@@ -23,7 +25,7 @@ struct IntegralGeodesicOptions {
   HeatMethodOptions heat;
 };
 
-// Holds the distance solver (factorised once) and the vertex areas, so G can be evaluated at
+// Holds the distance solver (factorised or precomputed once) and the vertex areas, so G can be evaluated at
 // many vertices cheaply. Owns an edge-graph DijkstraSolver as well, for callers that need graph
 // sweeps on the same mesh. Not thread-safe.
 class IntegralGeodesicSolver {
@@ -44,6 +46,7 @@ class IntegralGeodesicSolver {
   std::vector<double> mass_;
   DijkstraSolver graph_;
   std::unique_ptr<HeatMethodSolver> heat_;
+  std::unique_ptr<FastMarchingSolver> marching_;
   std::vector<double> field_;
   uint32_t evaluations_ = 0;
 };

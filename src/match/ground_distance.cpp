@@ -1,0 +1,105 @@
+#include "match/ground_distance.h"
+
+#include "core/error.h"
+
+#include <cmath>
+
+namespace topomatch {
+namespace {
+
+constexpr size_t kBands = static_cast<size_t>(kHistogramBands);
+constexpr size_t kOffsetK = 1;
+constexpr size_t kOffsetA = kOffsetK + kBands;
+constexpr size_t kOffsetH = kOffsetA + kBands;
+constexpr size_t kOffsetKind = kOffsetH + kBands;
+
+// Eq. 5.18 as per-coordinate scales: W / (largest L1 of the block), so d = sum scale_i |x_i - y_i|.
+struct Scales {
+  double g, k, a, h, kind;
+};
+
+Scales scales(const GroundDistanceOptions& o) {
+  return {o.w_geodesic, o.w_curvature / kHistogramBands, o.w_area / 2.0, o.w_distance / kHistogramBands,
+          o.kind_penalty};
+}
+
+double weighted_l1(const FeatureVector& x, const FeatureVector& y, const Scales& s) {
+  double k = 0, a = 0, h = 0;
+  for (size_t b = 0; b < kBands; ++b) {
+    k += std::abs(x[kOffsetK + b] - y[kOffsetK + b]);
+    a += std::abs(x[kOffsetA + b] - y[kOffsetA + b]);
+    h += std::abs(x[kOffsetH + b] - y[kOffsetH + b]);
+  }
+  return s.g * std::abs(x[0] - y[0]) + s.k * k + s.a * a + s.h * h +
+         s.kind * std::abs(x[kOffsetKind] - y[kOffsetKind]);
+}
+
+bool finite_weight(double w) { return std::isfinite(w) && w >= 0; }
+
+}  // namespace
+
+void check_ground_distance_options(const GroundDistanceOptions& o) {
+  if (!finite_weight(o.w_geodesic) || !finite_weight(o.w_curvature) || !finite_weight(o.w_area) ||
+      !finite_weight(o.w_distance))
+    fail(ErrorCode::kInvalidArgument, "ground distance: weights must be finite and non-negative");
+  if (std::abs(o.w_geodesic + o.w_curvature + o.w_area + o.w_distance - 1.0) > 1e-9)
+    fail(ErrorCode::kInvalidArgument, "ground distance: W1 + W2 + W3 + W4 must be 1 (Eq. 5.18)");
+  if (!finite_weight(o.kind_penalty))
+    fail(ErrorCode::kInvalidArgument, "ground distance: kind_penalty must be finite and non-negative");
+}
+
+FeatureVector feature_vector(const BdlaFeature& f) {
+  FeatureVector x{};
+  x[0] = f.geodesic_sum;
+  for (size_t b = 0; b < kBands; ++b) {
+    x[kOffsetK + b] = f.k[b];
+    x[kOffsetA + b] = f.a[b];
+    x[kOffsetH + b] = f.h[b];
+  }
+  x[kOffsetKind] = f.kind == FeatureKind::kRing ? 1.0 : 0.0;
+  for (double v : x)
+    if (!std::isfinite(v)) fail(ErrorCode::kInvalidArgument, "ground distance: feature value is not finite");
+  return x;
+}
+
+double ground_distance(const FeatureVector& a, const FeatureVector& b, const GroundDistanceOptions& options) {
+  check_ground_distance_options(options);
+  return weighted_l1(a, b, scales(options));
+}
+
+double ground_distance(const BdlaFeature& a, const BdlaFeature& b, const GroundDistanceOptions& options) {
+  return ground_distance(feature_vector(a), feature_vector(b), options);
+}
+
+std::vector<double> ground_distance_matrix(const Signature& a, const Signature& b,
+                                           const GroundDistanceOptions& options) {
+  check_ground_distance_options(options);
+  if (a.kind != SignatureKind::kBdla || b.kind != SignatureKind::kBdla)
+    fail(ErrorCode::kInvalidArgument, "ground distance: signatures must be of the BDLA kind");
+  std::vector<FeatureVector> xa, xb;
+  xa.reserve(a.features.size());
+  xb.reserve(b.features.size());
+  for (const BdlaFeature& f : a.features) xa.push_back(feature_vector(f));
+  for (const BdlaFeature& f : b.features) xb.push_back(feature_vector(f));
+  const Scales s = scales(options);
+  std::vector<double> cost(xa.size() * xb.size());
+  for (size_t i = 0; i < xa.size(); ++i)
+    for (size_t j = 0; j < xb.size(); ++j) cost[i * xb.size() + j] = weighted_l1(xa[i], xb[j], s);
+  return cost;
+}
+
+FeatureVector weighted_centroid(const Signature& signature) {
+  FeatureVector c{};
+  double total = 0;
+  for (const BdlaFeature& f : signature.features) {
+    if (!finite_weight(f.weight)) fail(ErrorCode::kInvalidArgument, "ground distance: bad feature weight");
+    const FeatureVector x = feature_vector(f);
+    for (size_t i = 0; i < c.size(); ++i) c[i] += f.weight * x[i];
+    total += f.weight;
+  }
+  if (total > 0)
+    for (double& v : c) v /= total;
+  return c;
+}
+
+}  // namespace topomatch
