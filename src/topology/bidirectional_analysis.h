@@ -4,6 +4,7 @@
 // into bounded regions, with their topological points (protrusion tips) and rings (boundaries).
 #pragma once
 
+#include "geodesic/heat_method.h"
 #include "mesh/surface_mesh.h"
 #include "topology/level_set_diagram.h"
 
@@ -21,16 +22,16 @@ enum class RegionKind : uint8_t {
 
 struct BoundedRegion {
   RegionKind kind = RegionKind::kFinal;
-  std::vector<uint32_t> vertices;  // the vertices of the region, ascending
-  std::vector<uint32_t> ring;      // boundary ring R (Eq. 5.5 / 5.8): the region's vertices with a
-                                   // neighbour outside all regions extracted so far; ascending;
-                                   // empty for the final region
-  uint32_t tip = kInvalidIndex;    // topological point z of a protrusion region (Eq. 5.3's seed)
-  uint32_t parent = kInvalidIndex; // the region grown next from this one's ring (toward the body);
-                                   // kInvalidIndex for the final region (and for a region whose
-                                   // ring nothing else grew from, which then hangs off the final one)
-  std::vector<uint32_t> children;  // regions whose parent this is, ascending
-  double area = 0;                 // sum of the region's vertex areas
+  std::vector<uint32_t> vertices;   // the vertices of the region, ascending
+  std::vector<uint32_t> ring;       // boundary ring R (Eq. 5.5 / 5.8): the region's vertices with a
+                                    // neighbour outside all regions extracted so far; ascending;
+                                    // empty for the final region
+  uint32_t tip = kInvalidIndex;     // topological point z of a protrusion region (Eq. 5.3's seed)
+  uint32_t parent = kInvalidIndex;  // the region grown next from this one's ring (toward the body);
+                                    // kInvalidIndex for the final region (and for a region whose
+                                    // ring nothing else grew from, which then hangs off the final one)
+  std::vector<uint32_t> children;   // regions whose parent this is, ascending
+  double area = 0;                  // sum of the region's vertex areas
 };
 
 struct BdlaResult {
@@ -40,5 +41,32 @@ struct BdlaResult {
   std::vector<BoundedRegion> regions;             // extraction order; the final region is last
   std::vector<uint32_t> region_of_vertex;         // region index per vertex (every vertex has one)
 };
+
+constexpr uint32_t kMaxBdlaSeeds = 64;
+
+struct BdlaOptions {
+  // LSD sources: the farthest pair, then (seed_count > 2) farthest-point sampling, the thesis's
+  // remedy for the slicing direction (Sec. 6.2.1, 7.2). In [1, kMaxBdlaSeeds].
+  uint32_t seed_count = 2;
+  // Eq. 5.6: a protrusion region is kept when its average normal angle exceeds this.
+  double normal_angle_threshold_deg = 50.0;
+  // A maximum whose LSD parent is the source itself has no saddle to bound it (a tube, a sphere):
+  // the source's distance to z then counts only this fraction in Eq. 5.3.
+  double source_parent_fraction = 1.0 / 3.0;
+  // A segment region is not extracted when it would leave less than this fraction of the
+  // component's area for the final region (the body), in [0, 1].
+  double min_final_fraction = 0.1;
+  MlsdOptions lsd;  // lsd.distance_field must stay unset (each source has its own field)
+  // Sweep the LSDs over heat-method distances instead of edge Dijkstra (one factorisation per
+  // mesh, tens of milliseconds at 10k vertices); the regions' geodesic balls stay edge Dijkstra.
+  bool heat_method_lsd = false;
+  HeatMethodOptions heat;
+};
+
+// The Bi-Directional LSD Analysis of the largest connected component (by area); the vertices of
+// every other component (and isolated vertices) join the final region, so every vertex has a
+// region. Deterministic. Throws Error(kEmptyMesh) for a mesh without vertices and
+// Error(kInvalidArgument) for an option out of range (or lsd.distance_field set).
+BdlaResult bidirectional_lsd_analysis(const SurfaceMesh& mesh, const BdlaOptions& options = {});
 
 }  // namespace topomatch
