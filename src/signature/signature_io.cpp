@@ -5,6 +5,7 @@
 #include "core/error.h"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 
 namespace topomatch {
@@ -20,12 +21,24 @@ uint16_t quantize_unit(double x) {
 }
 double dequantize_unit(uint16_t q) { return q / 65535.0; }
 
+// Through the float's bit pattern: GCC 12 at -O2 dropped a plain double->float->double round
+// trip for some elements of this loop (seen in the round-trip test), so make the rounding a
+// value the optimiser cannot see through.
+double to_float_precision(double x) {
+  const float f = static_cast<float>(x);
+  uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  float back;
+  std::memcpy(&back, &bits, sizeof back);
+  return static_cast<double>(back);
+}
+
 }  // namespace
 
 void quantize_signature(Signature& s) {
   double total = 0;
   for (BdlaFeature& f : s.features) {
-    for (double& p : f.position) p = static_cast<double>(static_cast<float>(p));
+    for (double& p : f.position) p = to_float_precision(p);
     for (auto* hist : {&f.k, &f.a, &f.h})
       for (double& x : *hist) x = dequantize_unit(quantize_unit(x));
     f.geodesic_sum = std::min(1.0, std::max(0.0, f.geodesic_sum));
