@@ -28,8 +28,12 @@ struct Problem {
 
 using Rng = std::mt19937_64;
 
-double uniform(Rng& rng, double lo = 0, double hi = 1) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
-int uniform_int(Rng& rng, int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); }
+double uniform(Rng& rng, double lo = 0, double hi = 1) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+int uniform_int(Rng& rng, int lo, int hi) {
+  return std::uniform_int_distribution<int>(lo, hi)(rng);
+}
 
 // Random masses with about `zero_fraction` exact zeros (at least one positive), normalised to total 1.
 std::vector<double> random_masses(Rng& rng, uint32_t count, double zero_fraction) {
@@ -128,7 +132,9 @@ void expect_feasible(const Problem& p, const EmdResult& r) {
   ASSERT_LE(r.flow.size(), static_cast<size_t>(p.n + p.m - 1));
 }
 
-void write_u32(std::ofstream& f, uint32_t v) { f.write(reinterpret_cast<const char*>(&v), sizeof v); }
+void write_u32(std::ofstream& f, uint32_t v) {
+  f.write(reinterpret_cast<const char*>(&v), sizeof v);
+}
 void write_doubles(std::ofstream& f, const std::vector<double>& v) {
   f.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(double)));
 }
@@ -221,7 +227,8 @@ TEST(Emd, emd_flow_is_a_feasible_transport_plan) {
 TEST(Emd, emd_on_a_line_equals_area_between_cumulative_distributions) {
   Rng rng(11);
   for (int k = 0; k < 300; ++k) {
-    const uint32_t n = static_cast<uint32_t>(uniform_int(rng, 1, 40)), m = static_cast<uint32_t>(uniform_int(rng, 1, 40));
+    const uint32_t n = static_cast<uint32_t>(uniform_int(rng, 1, 40)),
+                   m = static_cast<uint32_t>(uniform_int(rng, 1, 40));
     const std::vector<double> x = random_points(rng, n, 1), y = random_points(rng, m, 1);
     const std::vector<double> a = random_masses(rng, n, 0.2), b = random_masses(rng, m, 0.2);
     const std::vector<double> cost = point_distances(x, y, 1, true);
@@ -236,6 +243,30 @@ TEST(Emd, emd_on_a_line_equals_area_between_cumulative_distributions) {
     }
     const double d = earth_movers_distance(a.data(), n, b.data(), m, cost.data()).distance;
     ASSERT_NEAR(d, area, 1e-12 + 1e-10 * area) << "problem " << k;
+  }
+}
+
+TEST(Emd, emd_on_a_line_is_exact_for_rows_longer_than_a_pricing_segment) {
+  // Rows of 90 to 300 arcs (the pricing works on row segments of at most 64) and the transposed shape, on
+  // the 1-D closed form above; masses with zeros, so the compacted row length is not the input's.
+  Rng rng(12);
+  for (int k = 0; k < 40; ++k) {
+    uint32_t n = static_cast<uint32_t>(uniform_int(rng, 2, 12)), m = static_cast<uint32_t>(uniform_int(rng, 90, 300));
+    if (k % 2 == 1) std::swap(n, m);
+    const std::vector<double> x = random_points(rng, n, 1), y = random_points(rng, m, 1);
+    const std::vector<double> a = random_masses(rng, n, 0.2), b = random_masses(rng, m, 0.2);
+    const std::vector<double> cost = point_distances(x, y, 1, true);
+    std::vector<std::pair<double, double>> events;  // position, signed mass
+    for (uint32_t i = 0; i < n; ++i) events.push_back({x[i], a[i]});
+    for (uint32_t j = 0; j < m; ++j) events.push_back({y[j], -b[j]});
+    std::sort(events.begin(), events.end());
+    double cdf = 0, area = 0;
+    for (size_t e = 0; e + 1 < events.size(); ++e) {
+      cdf += events[e].second;
+      area += std::fabs(cdf) * (events[e + 1].first - events[e].first);
+    }
+    const double d = earth_movers_distance(a.data(), n, b.data(), m, cost.data()).distance;
+    ASSERT_NEAR(d, area, 1e-12 + 1e-10 * area) << "problem " << k << " (" << n << " x " << m << ")";
   }
 }
 

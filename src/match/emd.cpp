@@ -4,7 +4,9 @@
 // cost M > max |cost|), the entering arc comes from block search and the leaving arc is the first blocking
 // arc on the source side, the last on the target side, which keeps the tree strongly feasible and rules
 // out cycling on the many degenerate pivots of a transportation basis. Unlike LEMON the start is a
-// greedy (matrix-minimum) basis, which halves the pivots on dense 30 x 30 problems.
+// greedy (matrix-minimum) basis, which halves the pivots on dense 30 x 30 problems. The hot loops (pricing,
+// row minima) are SSE2-vectorised with a scalar fallback and no integer division is left on the pivot path;
+// arcs are addressed by (row, column) where it matters.
 #include "match/emd.h"
 
 #include "core/error.h"
@@ -13,6 +15,10 @@
 #include <cmath>
 #include <limits>
 #include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace topomatch {
 namespace {
@@ -40,6 +46,79 @@ void validate_masses(const double* w, uint32_t count, const char* name, double* 
   }
   if (!std::isfinite(sum)) fail(ErrorCode::kInvalidArgument, std::string("emd: total mass of ") + name + " overflows");
   *total = sum;
+}
+
+// Position of the first minimum of x[k] + add[k] over k < len (len >= 1), its value in *value: the minimum
+// vectorised, then its first position. Used on the greedy start's row minima (add: +inf on dead columns).
+inline int first_min_sum(const double* x, const double* add, int len, double* value) {
+  int k = 0;
+  double best = std::numeric_limits<double>::infinity();
+#if defined(__SSE2__)
+  __m128d m0 = _mm_set1_pd(best), m1 = m0;
+  for (; k + 4 <= len; k += 4) {
+    m0 = _mm_min_pd(m0, _mm_add_pd(_mm_loadu_pd(x + k), _mm_loadu_pd(add + k)));
+    m1 = _mm_min_pd(m1, _mm_add_pd(_mm_loadu_pd(x + k + 2), _mm_loadu_pd(add + k + 2)));
+  }
+  m0 = _mm_min_pd(m0, m1);
+  m0 = _mm_min_sd(m0, _mm_unpackhi_pd(m0, m0));
+  best = _mm_cvtsd_f64(m0);
+#endif
+  for (; k < len; ++k) best = std::min(best, x[k] + add[k]);
+  *value = best;
+  k = 0;
+  while (k + 1 < len && !(x[k] + add[k] == best)) ++k;
+  return k;
+}
+
+// Position of the first minimum of x[k] over k < len (len >= 1): the minimum vectorised, then its position.
+inline int first_min(const double* x, int len) {
+  int k = 0;
+  double best = std::numeric_limits<double>::infinity();
+#if defined(__SSE2__)
+  __m128d m0 = _mm_set1_pd(best), m1 = m0;
+  for (; k + 4 <= len; k += 4) {
+    m0 = _mm_min_pd(m0, _mm_loadu_pd(x + k));
+    m1 = _mm_min_pd(m1, _mm_loadu_pd(x + k + 2));
+  }
+  m0 = _mm_min_pd(m0, m1);
+  m0 = _mm_min_sd(m0, _mm_unpackhi_pd(m0, m0));
+  best = _mm_cvtsd_f64(m0);
+#endif
+  for (; k < len; ++k) best = std::min(best, x[k]);
+  k = 0;
+  while (k + 1 < len && !(x[k] == best)) ++k;
+  return k;
+}
+
+// Longest row segment priced in one go (the reduced costs are kept on the stack).
+constexpr int kSegment = 64;
+
+// Reduced costs state * (cost + pi_s - pi_t) of one row segment (len <= kSegment) into r; returns the smallest.
+inline double price_segment(const double* c, const double* st, const double* pt, double ps, int len, double* r) {
+  int k = 0;
+  double best = std::numeric_limits<double>::infinity();
+#if defined(__SSE2__)
+  const __m128d vps = _mm_set1_pd(ps);
+  __m128d m0 = _mm_set1_pd(best), m1 = m0;
+  for (; k + 4 <= len; k += 4) {
+    const __m128d r0 =
+        _mm_mul_pd(_mm_loadu_pd(st + k), _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k)));
+    const __m128d r1 = _mm_mul_pd(_mm_loadu_pd(st + k + 2),
+                                  _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k + 2), vps), _mm_loadu_pd(pt + k + 2)));
+    _mm_storeu_pd(r + k, r0);
+    _mm_storeu_pd(r + k + 2, r1);
+    m0 = _mm_min_pd(m0, r0);
+    m1 = _mm_min_pd(m1, r1);
+  }
+  m0 = _mm_min_pd(m0, m1);
+  m0 = _mm_min_sd(m0, _mm_unpackhi_pd(m0, m0));
+  best = _mm_cvtsd_f64(m0);
+#endif
+  for (; k < len; ++k) {
+    r[k] = st[k] * (c[k] + ps - pt[k]);
+    if (r[k] < best) best = r[k];
+  }
+  return best;
 }
 
 }  // namespace
@@ -99,7 +178,7 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
   node_num_ = n_ + m_;
   arc_num_ = n_ * m_;
   block_size_ = std::max(10, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(arc_num_)))));
-  next_arc_ = 0;
+  next_row_ = next_col_ = 0;
   iterations_ = 0;
   // Automatic bound: typical runs need a few pivots per node; this is orders of magnitude above that.
   const uint64_t automatic = std::max<uint64_t>(100000, 50 * (static_cast<uint64_t>(arc_num_) + node_num_));
@@ -125,12 +204,16 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
     const int e = pred_[u];
     if (e >= arc_num_ || flow_[e] <= 0) continue;
     result.distance += flow_[e] * cost_[e];
-    if (options.compute_flow) result.flow.push_back({rows_[e / m_], cols_[e % m_], flow_[e]});
+    if (options.compute_flow) {
+      // A tree arc joins the node and its parent, one supply and one demand node.
+      const int i = u < n_ ? u : parent_[u];
+      const int j = (u < n_ ? parent_[u] : u) - n_;
+      result.flow.push_back({rows_[i], cols_[j], flow_[e]});
+    }
   }
   if (options.compute_flow) {
-    std::sort(result.flow.begin(), result.flow.end(), [](const EmdFlow& x, const EmdFlow& y) {
-      return x.from != y.from ? x.from < y.from : x.to < y.to;
-    });
+    std::sort(result.flow.begin(), result.flow.end(),
+              [](const EmdFlow& x, const EmdFlow& y) { return x.from != y.from ? x.from < y.from : x.to < y.to; });
   }
   result.iterations = iterations_;
   return result;
@@ -143,6 +226,7 @@ void EmdSolver::init_tree(const double* a, const double* b, const double* cost, 
   flow_.resize(all_arcs);
   state_.resize(arc_num_);
   pi_.resize(nodes);
+  path_.resize(2 * static_cast<size_t>(nodes));
   parent_.resize(nodes);
   pred_.resize(nodes);
   pred_dir_.resize(nodes);
@@ -180,45 +264,24 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
   const int root = node_num_;
   residual_.resize(node_num_);
   row_best_.resize(n_);
-  alive_.resize(node_num_);
+  row_best_cost_.resize(n_);
+  col_dead_.assign(m_, 0.0);
   greedy_arcs_.clear();
   for (int i = 0; i < n_; ++i) residual_[i] = a[rows_[i]];
   for (int j = 0; j < m_; ++j) residual_[n_ + j] = b[cols_[j]];
-  std::fill(alive_.begin(), alive_.end(), static_cast<unsigned char>(1));
   const double* cost = cost_.data();
-  // Columns with mass left, kept compact (swap-remove) so that row minima scan only those.
-  live_cols_.resize(m_);
-  live_pos_.resize(m_);
-  for (int j = 0; j < m_; ++j) live_cols_[j] = live_pos_[j] = j;
-  int cols_left = m_;
+  const double* dead = col_dead_.data();  // +inf on exhausted columns, so they never win a row minimum
   const auto cheapest_column = [&](int i) {
     const double* row = cost + static_cast<size_t>(i) * m_;
-    int best = live_cols_[0];
-    double best_cost = row[best];
-    for (int k = 1; k < cols_left; ++k) {
-      const int j = live_cols_[k];
-      if (row[j] < best_cost) {
-        best_cost = row[j];
-        best = j;
-      }
-    }
-    return best;
+    row_best_[i] = first_min_sum(row, dead, m_, &row_best_cost_[i]);
   };
-  for (int i = 0; i < n_; ++i) row_best_[i] = cheapest_column(i);
-  int rows_left = n_;
+  for (int i = 0; i < n_; ++i) cheapest_column(i);
+  int rows_left = n_, cols_left = m_;
   while (rows_left > 0 && cols_left > 0) {
-    int i = -1;
-    double best_cost = 0;
-    for (int r = 0; r < n_; ++r) {
-      if (!alive_[r]) continue;
-      const double c = cost[static_cast<size_t>(r) * m_ + row_best_[r]];
-      if (i < 0 || c < best_cost) {
-        i = r;
-        best_cost = c;
-      }
-    }
+    const int i = first_min(row_best_cost_.data(), n_);
     const int j = row_best_[i];
-    greedy_arcs_.push_back(i * m_ + j);
+    greedy_arcs_.push_back(i);
+    greedy_arcs_.push_back(j);
     double& ra = residual_[i];
     double& rb = residual_[n_ + j];
     const bool row_done = ra <= rb;
@@ -227,33 +290,33 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
     ra -= x;
     rb -= x;
     if (row_done) {
-      alive_[i] = 0;
+      row_best_[i] = -1;
+      row_best_cost_[i] = std::numeric_limits<double>::infinity();
       --rows_left;
     }
     if (col_done) {
-      alive_[n_ + j] = 0;
-      const int moved = live_cols_[--cols_left];
-      live_cols_[live_pos_[j]] = moved;
-      live_pos_[moved] = live_pos_[j];
-      if (cols_left == 0) break;
+      col_dead_[j] = std::numeric_limits<double>::infinity();
+      if (--cols_left == 0) break;
       for (int r = 0; r < n_; ++r) {
-        if (alive_[r] && row_best_[r] == j) row_best_[r] = cheapest_column(r);
+        if (row_best_[r] == j) cheapest_column(r);
       }
     }
   }
 
   // Adjacency of the forest (CSR), then a DFS from the root gives the preorder thread.
   adj_start_.assign(nodes + 1, 0);
-  for (const int e : greedy_arcs_) {
-    ++adj_start_[e / m_ + 1];
-    ++adj_start_[n_ + e % m_ + 1];
+  const int greedy_count = static_cast<int>(greedy_arcs_.size() / 2);
+  for (int g = 0; g < greedy_count; ++g) {
+    ++adj_start_[greedy_arcs_[2 * g] + 1];
+    ++adj_start_[n_ + greedy_arcs_[2 * g + 1] + 1];
   }
   for (int u = 0; u < nodes; ++u) adj_start_[u + 1] += adj_start_[u];
-  adj_.resize(2 * greedy_arcs_.size());
+  adj_.resize(greedy_arcs_.size());
   order_.assign(adj_start_.begin(), adj_start_.end() - 1);  // fill cursors
-  for (const int e : greedy_arcs_) {
-    adj_[order_[e / m_]++] = e;
-    adj_[order_[n_ + e % m_]++] = e;
+  for (int g = 0; g < greedy_count; ++g) {
+    const int i = greedy_arcs_[2 * g], t = n_ + greedy_arcs_[2 * g + 1];
+    adj_[order_[i]++] = t;  // neighbour nodes; the arc index follows from the pair
+    adj_[order_[t]++] = i;
   }
   order_.clear();
   std::fill(parent_.begin(), parent_.end(), -2);  // -2: not reached yet
@@ -273,11 +336,10 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
       order_.push_back(u);
       // Push in reverse so that the neighbours are visited in arc order.
       for (int k = adj_start_[u + 1] - 1; k >= adj_start_[u]; --k) {
-        const int e = adj_[k];
-        const int v = u < n_ ? n_ + e % m_ : e / m_;
+        const int v = adj_[k];
         if (parent_[v] != -2) continue;
         parent_[v] = u;
-        pred_[v] = e;
+        pred_[v] = u < n_ ? u * m_ + (v - n_) : v * m_ + (u - n_);
         pred_dir_[v] = v < n_ ? kUp : kDown;  // real arcs point supply -> demand
         stack_.push_back(v);
       }
@@ -326,53 +388,55 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
 // reduced cost of the first block that has one. Returns -1 when no arc prices out.
 int EmdSolver::find_entering_arc() {
   double best_cost = -eps_;
-  int best = -1;
+  int best_i = -1, best_j = -1;
   int count = block_size_;
-  int e = next_arc_;
-  int i = e / m_;
-  int j = e - i * m_;
+  int i = next_row_;
+  int j = next_col_;
   const double* cost = cost_.data();
   const double* state = state_.data();
   const double* pi_s = pi_.data();
   const double* pi_t = pi_.data() + n_;
-  // Row segments keep the inner loop free of index wrap-around.
+  double reduced[kSegment];
+  // Row segments keep the inner loop free of index wrap-around; a segment's minimum is found vectorised and
+  // its position (the first, as a scalar scan would pick) only when it beats the best so far.
   for (int remaining = arc_num_; remaining > 0;) {
-    const int len = std::min(std::min(m_ - j, count), remaining);
+    const int len = std::min(std::min(std::min(m_ - j, count), remaining), kSegment);
+    const size_t e = static_cast<size_t>(i) * m_ + j;
     const double* c = cost + e;
     const double* st = state + e;
     const double* pt = pi_t + j;
     const double ps = pi_s[i];
-    for (int k = 0; k < len; ++k) {
-      const double r = st[k] * (c[k] + ps - pt[k]);
-      if (r < best_cost) {
-        best_cost = r;
-        best = e + k;
-      }
+    const double segment_best = price_segment(c, st, pt, ps, len, reduced);
+    if (segment_best < best_cost) {
+      int k = 0;
+      while (reduced[k] != segment_best) ++k;  // first position of the minimum (it is in reduced)
+      best_cost = segment_best;
+      best_i = i;
+      best_j = j + k;
     }
-    e += len;
     j += len;
     remaining -= len;
     count -= len;
     if (j == m_) {
       j = 0;
-      if (++i == n_) {
-        i = 0;
-        e = 0;
-      }
+      if (++i == n_) i = 0;
     }
     if (count == 0) {
-      if (best >= 0) break;
+      if (best_i >= 0) break;
       count = block_size_;
     }
   }
-  next_arc_ = e;
-  return best;
+  next_row_ = i;
+  next_col_ = j;
+  in_row_ = best_i;
+  in_col_ = best_j;
+  return best_i < 0 ? -1 : best_i * m_ + best_j;
 }
 
 void EmdSolver::check_iteration_limit() const {
   if (iterations_ >= max_iterations_) {
-    fail(ErrorCode::kInternal, "emd: network simplex did not converge within " + std::to_string(max_iterations_) +
-                                   " pivots");
+    fail(ErrorCode::kInternal,
+         "emd: network simplex did not converge within " + std::to_string(max_iterations_) + " pivots");
   }
 }
 
@@ -380,55 +444,67 @@ void EmdSolver::pivot(int in_arc) {
   check_iteration_limit();
   ++iterations_;
   in_arc_ = in_arc;
-  const int source = in_arc / m_;
-  const int target = n_ + in_arc % m_;
+  const int source = in_row_;
+  const int target = n_ + in_col_;
 
-  // Join node: the first common ancestor, found by climbing from the side with the smaller subtree.
+  // Join node: the first common ancestor, found by climbing from the side with the smaller subtree. The
+  // climb visits each side's path upwards, so it also records the paths and finds the leaving arc: pushing
+  // flow along in_arc (source -> target) decreases the up arcs on the source side and the down arcs on the
+  // target side. Ties go to the last blocking arc in cycle order (strong feasibility): the first minimum
+  // on the source side ('<' climbing up), the last on the target side ('<=' climbing up), and the target
+  // side on a tie between the sides.
+  int* source_path = path_.data();
+  int* target_path = path_.data() + node_num_ + 1;
+  int source_len = 0, target_len = 0;
+  double source_delta = std::numeric_limits<double>::infinity(), target_delta = source_delta;
+  int source_out = -1, target_out = -1;
   int u = source, v = target;
   while (u != v) {
     if (succ_num_[u] < succ_num_[v]) {
+      source_path[source_len++] = u;
+      if (pred_dir_[u] == kUp && flow_[pred_[u]] < source_delta) {
+        source_delta = flow_[pred_[u]];
+        source_out = u;
+      }
       u = parent_[u];
     } else {
+      target_path[target_len++] = v;
+      if (pred_dir_[v] == kDown && flow_[pred_[v]] <= target_delta) {
+        target_delta = flow_[pred_[v]];
+        target_out = v;
+      }
       v = parent_[v];
     }
   }
   join_ = u;
-
-  // Leaving arc: pushing flow along in_arc (source -> target) decreases the up arcs on the source side
-  // and the down arcs on the target side. Ties go to the last blocking arc in cycle order (strong
-  // feasibility): '<' on the source side, '<=' on the target side.
-  double delta = std::numeric_limits<double>::infinity();
-  int side = 0;
-  for (int w = source; w != join_; w = parent_[w]) {
-    if (pred_dir_[w] == kUp && flow_[pred_[w]] < delta) {
-      delta = flow_[pred_[w]];
-      u_out_ = w;
-      side = 1;
-    }
-  }
-  for (int w = target; w != join_; w = parent_[w]) {
-    if (pred_dir_[w] == kDown && flow_[pred_[w]] <= delta) {
-      delta = flow_[pred_[w]];
-      u_out_ = w;
-      side = 2;
-    }
-  }
-  // The transportation graph is acyclic, so every cycle has a blocking arc.
-  if (side == 0) fail(ErrorCode::kInternal, "emd: unbounded pivot cycle");
-  if (side == 1) {
+  double delta = 0;
+  if (target_out >= 0 && target_delta <= source_delta) {
+    delta = target_delta;
+    u_out_ = target_out;
+    u_in_ = target;
+    v_in_ = source;
+  } else if (source_out >= 0) {
+    delta = source_delta;
+    u_out_ = source_out;
     u_in_ = source;
     v_in_ = target;
   } else {
-    u_in_ = target;
-    v_in_ = source;
+    // The transportation graph is acyclic, so every cycle has a blocking arc.
+    fail(ErrorCode::kInternal, "emd: unbounded pivot cycle");
   }
 
   // Augment along the cycle. Rounding is monotone, so flow >= delta keeps flow - delta >= 0.
   const int out_arc = pred_[u_out_];
   if (delta > 0) {
     flow_[in_arc] += delta;
-    for (int w = source; w != join_; w = parent_[w]) flow_[pred_[w]] += pred_dir_[w] == kUp ? -delta : delta;
-    for (int w = target; w != join_; w = parent_[w]) flow_[pred_[w]] += pred_dir_[w] == kUp ? delta : -delta;
+    for (int k = 0; k < source_len; ++k) {
+      const int w = source_path[k];
+      flow_[pred_[w]] += pred_dir_[w] == kUp ? -delta : delta;
+    }
+    for (int k = 0; k < target_len; ++k) {
+      const int w = target_path[k];
+      flow_[pred_[w]] += pred_dir_[w] == kUp ? delta : -delta;
+    }
   }
   flow_[out_arc] = 0;
   state_[in_arc] = 0;
@@ -438,8 +514,15 @@ void EmdSolver::pivot(int in_arc) {
 
   // Shift the potentials of the re-hung subtree so that in_arc has zero reduced cost.
   const double sigma = pi_[v_in_] - pi_[u_in_] - pred_dir_[u_in_] * cost_[in_arc];
-  const int end = thread_[last_succ_[u_in_]];
-  for (int w = u_in_; w != end; w = thread_[w]) pi_[w] += sigma;
+  // Potentials matter only up to a common shift, so the smaller side of the cut moves: the subtree is the
+  // thread segment u_in .. last_succ[u_in], the rest of the tree the remainder of the cyclic thread.
+  const int last = last_succ_[u_in_];
+  if (2 * succ_num_[u_in_] <= node_num_ + 1) {
+    const int end = thread_[last];
+    for (int w = u_in_; w != end; w = thread_[w]) pi_[w] += sigma;
+  } else {
+    for (int w = thread_[last]; w != u_in_; w = thread_[w]) pi_[w] -= sigma;
+  }
 }
 
 // Replace the tree arc above u_out by in_arc: the subtree of u_out is cut off, re-rooted at u_in (the

@@ -59,13 +59,13 @@ class EmdSolver {
 
   // Problem after dropping zero-mass entries: rows_/cols_ map compact indices back to the input.
   std::vector<uint32_t> rows_, cols_;
-  int n_ = 0, m_ = 0;         // supply and demand node counts; demand node j is n_ + j
-  int node_num_ = 0;          // n_ + m_; the artificial root is node node_num_
-  int arc_num_ = 0;           // n_ * m_ real arcs; artificial arc of node u is arc_num_ + u
-  int block_size_ = 0;        // block-search pivot rule block length
-  int next_arc_ = 0;          // where the next block search starts
+  int n_ = 0, m_ = 0;                // supply and demand node counts; demand node j is n_ + j
+  int node_num_ = 0;                 // n_ + m_; the artificial root is node node_num_
+  int arc_num_ = 0;                  // n_ * m_ real arcs; artificial arc of node u is arc_num_ + u
+  int block_size_ = 0;               // block-search pivot rule block length
+  int next_row_ = 0, next_col_ = 0;  // where the next block search starts
   uint32_t iterations_ = 0, max_iterations_ = 0;
-  double eps_ = 0;            // reduced-cost tolerance, relative to the cost scale
+  double eps_ = 0;  // reduced-cost tolerance, relative to the cost scale
 
   std::vector<double> cost_;   // real arcs then artificial arcs
   std::vector<double> flow_;   // real arcs then artificial arcs
@@ -79,10 +79,14 @@ class EmdSolver {
 
   // Initial basis construction.
   std::vector<double> residual_;
-  std::vector<int> row_best_, live_cols_, live_pos_, greedy_arcs_, adj_start_, adj_, order_, stack_;
-  std::vector<unsigned char> alive_;
+  // greedy_arcs_ holds (row, column) pairs; row_best_cost_ is +inf on exhausted rows, col_dead_ on
+  // exhausted columns.
+  std::vector<int> row_best_, greedy_arcs_, adj_start_, adj_, order_, stack_;
+  std::vector<double> row_best_cost_, col_dead_;
 
   // Current pivot.
+  std::vector<int> path_;        // the pivot cycle's two sides, source and target to the join node
+  int in_row_ = 0, in_col_ = 0;  // endpoints of the arc find_entering_arc returned
   int in_arc_ = 0, join_ = 0, u_in_ = 0, v_in_ = 0, u_out_ = 0, v_out_ = 0;
 };
 

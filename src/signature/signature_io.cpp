@@ -21,17 +21,10 @@ uint16_t quantize_unit(double x) {
 }
 double dequantize_unit(uint16_t q) { return q / 65535.0; }
 
-// Through the float's bit pattern: GCC 12 at -O2 dropped a plain double->float->double round
-// trip for some elements of this loop (seen in the round-trip test), so make the rounding a
-// value the optimiser cannot see through.
-double to_float_precision(double x) {
-  const float f = static_cast<float>(x);
-  uint32_t bits;
-  std::memcpy(&bits, &f, sizeof bits);
-  float back;
-  std::memcpy(&back, &bits, sizeof back);
-  return static_cast<double>(back);
-}
+// GCC 12's SLP vectoriser dropped two of the three double->float->double round trips of a
+// position when this was inlined into the loop (caught by the round-trip test at -O2/-O3; fine
+// with -fno-tree-slp-vectorize and with clang), so the rounding stays out of line.
+[[gnu::noinline]] double to_float_precision(double x) { return static_cast<double>(static_cast<float>(x)); }
 
 }  // namespace
 
