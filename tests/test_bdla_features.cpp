@@ -206,7 +206,8 @@ TEST(BdlaFeatures, weights_sum_to_one_and_histograms_are_in_range) {
   expect_well_formed(bdla_signature(mesh, regions, other));
   // A centre given by the caller skips the search and gives the same features.
   BdlaFeatureOptions given;
-  given.known_centre = hierarchical_surface_centre(mesh).centre;
+  IntegralGeodesicSolver centre_solver(mesh, given.centre.integral);
+  given.known_centre = sampled_surface_centre(centre_solver, mesh, given.centre, given.centre_samples).centre;
   const Signature t = bdla_signature(mesh, regions, given);
   ASSERT_EQ(t.features.size(), s.features.size());
   for (size_t i = 0; i < s.features.size(); ++i) EXPECT_EQ(t.features[i].geodesic_sum, s.features[i].geodesic_sum);

@@ -343,6 +343,20 @@ TEST(Geodesic, hierarchical_centre_is_within_one_percent_of_the_exact_minimum) {
   }
 }
 
+TEST(Geodesic, sampled_centre_is_within_one_percent_of_the_exact_minimum) {
+  const TriangleSoup shapes[] = {capsule(0.4, 3.0, 16, 24, 4), torus(1.0, 0.35, 32, 12), bumpy_sphere()};
+  for (const TriangleSoup& s : shapes) {
+    const SurfaceMesh m = make_mesh(s);
+    const SurfaceCentre exact = exact_surface_centre(m);
+    IntegralGeodesicSolver solver(m, SurfaceCentreOptions().integral);
+    const SurfaceCentre sampled = sampled_surface_centre(solver, m);
+    EXPECT_LE(sampled.integral_geodesic, 1.01 * exact.integral_geodesic);
+    EXPECT_GE(sampled.integral_geodesic, exact.integral_geodesic);
+    EXPECT_LT(sampled.evaluations, m.n_vertices() / 4);
+    EXPECT_LT(sampled.evaluations, hierarchical_surface_centre(m).evaluations);
+  }
+}
+
 TEST(Geodesic, capsule_centre_lies_on_its_waist) {
   const SurfaceMesh m = make_mesh(capsule(0.4, 3.0, 16, 24, 4));
   const SurfaceCentre c = hierarchical_surface_centre(m);

@@ -92,7 +92,11 @@ TEST(RealData, hierarchical_centre_is_within_one_percent_of_the_exact_minimum) {
     const SurfaceMesh mesh = repair_mesh(read_mesh_file(path, MeshFormat::kAuto)).mesh;
     const SurfaceCentre h = hierarchical_surface_centre(mesh);
     const SurfaceCentre e = exact_surface_centre(mesh);
+    IntegralGeodesicSolver solver(mesh, SurfaceCentreOptions().integral);
+    const SurfaceCentre s = sampled_surface_centre(solver, mesh);
     EXPECT_LE(h.integral_geodesic, e.integral_geodesic * 1.01) << n << " vertices";
+    EXPECT_LE(s.integral_geodesic, e.integral_geodesic * 1.01) << n << " vertices, sampled";
+    EXPECT_LT(s.evaluations, h.evaluations);
     EXPECT_GE(h.integral_geodesic, e.integral_geodesic * (1 - 1e-12));
     EXPECT_LT(h.evaluations, e.evaluations);
   }

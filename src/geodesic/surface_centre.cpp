@@ -123,6 +123,71 @@ SurfaceCentre hierarchical_surface_centre(IntegralGeodesicSolver& solver, const 
   return result;
 }
 
+SurfaceCentre sampled_surface_centre(IntegralGeodesicSolver& solver, const SurfaceMesh& mesh,
+                                     const SurfaceCentreOptions& options, uint32_t samples) {
+  if (samples == 0) fail(ErrorCode::kInvalidArgument, "surface centre: samples must be positive");
+  const std::vector<double>& area = solver.vertex_area();
+  if (area.size() != mesh.n_vertices()) fail(ErrorCode::kInvalidArgument, "surface centre: solver built for another mesh");
+  double total_area = 0.0;
+  const std::vector<uint32_t> region = component_vertices(mesh, area, options.component, total_area);
+  DijkstraSolver& graph = solver.graph();
+  const uint32_t first_evaluation = solver.evaluations();
+  const uint32_t n = mesh.n_vertices();
+  samples = std::min<uint32_t>(samples, static_cast<uint32_t>(region.size()));
+  // Farthest-point sampling; each base's field is kept to build its Voronoi cell and G.
+  std::vector<std::vector<double>> fields;
+  std::vector<double> nearest(n, kInfiniteDistance);
+  std::vector<uint32_t> owner(n, 0);
+  uint32_t next = region.front();
+  for (uint32_t k = 0; k < samples; ++k) {
+    graph.run(Vertex(next));
+    fields.push_back(graph.distances());
+    const std::vector<double>& d = fields.back();
+    double far = -1;
+    uint32_t far_vertex = next;
+    for (uint32_t v : region) {
+      if (d[v] < nearest[v]) nearest[v] = d[v], owner[v] = k;
+      if (nearest[v] > far) far = nearest[v], far_vertex = v;
+    }
+    if (far <= 0) break;
+    next = far_vertex;
+  }
+  std::vector<double> cell(fields.size(), 0.0);
+  for (uint32_t v : region) cell[owner[v]] += area[v];
+  Vertex best(region.front());
+  double best_approx = kInfiniteDistance;
+  for (uint32_t v : region) {
+    double g = 0;
+    for (size_t k = 0; k < fields.size(); ++k) g += cell[k] * fields[k][v];
+    if (g < best_approx) best_approx = g, best = Vertex(v);
+  }
+  // Exact descent over 1-rings from the approximate minimum.
+  SurfaceCentre result;
+  result.centre = best;
+  result.integral_geodesic = solver.evaluate(best);
+  const auto& off = mesh.adjacency_offsets();
+  const auto& adj = mesh.adjacency_targets();
+  std::vector<uint8_t> seen(n, 0);
+  seen[best.idx] = 1;
+  for (int step = 0; step < 256; ++step) {
+    Vertex step_best = result.centre;
+    double step_g = result.integral_geodesic;
+    for (uint32_t k = off[result.centre.idx]; k < off[result.centre.idx + 1]; ++k) {
+      const uint32_t w = adj[k];
+      if (seen[w]) continue;
+      seen[w] = 1;
+      const double g = solver.evaluate(Vertex(w));
+      if (g < step_g) step_g = g, step_best = Vertex(w);
+    }
+    if (step_best == result.centre) break;
+    result.centre = step_best;
+    result.integral_geodesic = step_g;
+    ++result.levels;
+  }
+  result.evaluations = solver.evaluations() - first_evaluation + static_cast<uint32_t>(fields.size());
+  return result;
+}
+
 SurfaceCentre hierarchical_surface_centre(const SurfaceMesh& mesh, const SurfaceCentreOptions& options) {
   IntegralGeodesicSolver solver(mesh, options.integral);
   return hierarchical_surface_centre(solver, mesh, options);

@@ -36,6 +36,14 @@ SurfaceCentre hierarchical_surface_centre(IntegralGeodesicSolver& solver, const 
                                           const SurfaceCentreOptions& options = {});
 SurfaceCentre hierarchical_surface_centre(const SurfaceMesh& mesh, const SurfaceCentreOptions& options = {});
 
+// A faster search for the same minimum, for describing many models (Hilaga 2001's sampling):
+// base vertices by farthest-point sampling, G approximated everywhere as the sum of the bases'
+// distances weighted by the areas of their geodesic Voronoi cells, then from the approximate
+// argmin a descent with exact evaluations to a vertex no 1-ring neighbour of which has a
+// smaller G. Costs about samples + 10 fields; tests hold it to 1% of the exact minimum.
+SurfaceCentre sampled_surface_centre(IntegralGeodesicSolver& solver, const SurfaceMesh& mesh,
+                                     const SurfaceCentreOptions& options = {}, uint32_t samples = 24);
+
 // The exact argmin of G over the component (one field per vertex; the reference for tests).
 SurfaceCentre exact_surface_centre(const SurfaceMesh& mesh, const SurfaceCentreOptions& options = {});
 

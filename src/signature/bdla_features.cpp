@@ -302,12 +302,14 @@ Signature bdla_signature(const SurfaceMesh& mesh, const BdlaResult& bdla, const 
                                }),
                 pending.end());
 
-  // Surface centre o (Eq. 5.10) by the hierarchical search; its solver's edge graph is reused
+  // Surface centre o (Eq. 5.10) by the sampled or the hierarchical search; its solver's edge graph is reused
   // for the feature fields when they are Dijkstra fields.
   IntegralGeodesicSolver centre_solver(mesh, options.centre.integral);
   SurfaceCentre centre;
   if (options.known_centre.is_valid())
     centre.centre = options.known_centre;
+  else if (options.centre_samples > 0)
+    centre = sampled_surface_centre(centre_solver, mesh, options.centre, options.centre_samples);
   else
     centre = hierarchical_surface_centre(centre_solver, mesh, options.centre);
   std::unique_ptr<HeatMethodSolver> heat;

@@ -46,6 +46,10 @@ struct BdlaFeatureOptions {
   GeodesicSolver distances = GeodesicSolver::kDijkstra;
   HeatMethodOptions heat;
   SurfaceCentreOptions centre;  // the surface centre o of Eq. 5.10 (G_min)
+  // 0: the thesis's hierarchical search (~120 fields at 10k vertices); n > 0: the sampled search
+  // with n base vertices (sampled_surface_centre: ~n + 10 fields, within 1% of the exact minimum
+  // on the real meshes tested, 3x faster), the default because the centre dominated the time.
+  uint32_t centre_samples = 24;
   ComponentWeighting component_weighting = ComponentWeighting::kUniform;
   double min_component_fraction = 0.05;  // in [0, 1); kUniform only
   CurvatureAveraging curvature = CurvatureAveraging::kNormalizeMean;
