@@ -9,7 +9,9 @@
 #include "geodesic/integral_geodesic.h"
 #include "geodesic/surface_centre.h"
 #include "io/mesh_io.h"
+#include "match/signature_distance.h"
 #include "mesh/repair.h"
+#include "signature/describe.h"
 #include "synth/articulated.h"
 
 #include <benchmark/benchmark.h>
@@ -137,6 +139,33 @@ void BM_hierarchical_centre(benchmark::State& state) {
   state.SetLabel(state.range(1) ? "heat, setup included" : "dijkstra");
 }
 
+// Thesis chapter 5 extraction: BDLA + features (the goal: <= 0.2 s at 10k vertices).
+void BM_describe(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  size_t features = 0;
+  for (auto _ : state) {
+    const Signature s = describe_mesh(f.mesh);
+    features = s.features.size();
+    benchmark::DoNotOptimize(features);
+  }
+  set_counters(state, f);
+  state.counters["features"] = static_cast<double>(features);
+}
+
+void BM_signature_distance(benchmark::State& state) {
+  const Fixture& f = fixture(10000);
+  const Signature a = describe_mesh(f.mesh);
+  CreatureOptions o;
+  o.creature = CreatureClass::kQuadruped;
+  o.resolution = 80;
+  const Signature b = describe_mesh(repair_mesh(make_creature(o)).mesh);
+  EmdSolver solver;
+  for (auto _ : state) benchmark::DoNotOptimize(signature_distance(a, b, {}, &solver));
+  state.counters["features_a"] = static_cast<double>(a.features.size());
+  state.counters["features_b"] = static_cast<double>(b.features.size());
+}
+BENCHMARK(BM_signature_distance)->Unit(benchmark::kMicrosecond);
+
 const std::vector<int64_t> kSizes = {5000, 10000, 25000, 100000};
 
 BENCHMARK(BM_parse_off)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
@@ -146,6 +175,7 @@ BENCHMARK(BM_dijkstra_field)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecon
 BENCHMARK(BM_heat_setup)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_heat_field)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_integral_geodesic_one_vertex)->ArgsProduct({kSizes, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_describe)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_hierarchical_centre)->ArgsProduct({kSizes, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
