@@ -729,7 +729,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     }
   }
   std::ofstream(out_dir + "/pr.csv") << topomatch::precision_recall_csv(curves);
-  std::ofstream(out_dir + "/pr.svg") << topomatch::precision_recall_svg(curves, "Precision-recall: " + stem(dir));
+  std::ofstream(out_dir + "/pr.svg") << topomatch::precision_recall_svg(
+      curves, "Precision-recall: " + stem(dir) + (classes.empty() ? "" : " (" + std::to_string(classes.size()) + " classes)"));
   const double med_load = median(load_ms), med_describe = median(describe_ms), med_compare = median(compare_ms);
   if (json) {
     std::printf("{\"dataset\":\"%s\",\"method\":\"%s\",\"models\":%zu,\"nn\":%.6f,\"ft\":%.6f,\"st\":%.6f,\"e\":%.6f,"
