@@ -1,10 +1,11 @@
 // Foundation timings (Google Benchmark, single thread): load + repair of an OFF file from memory,
-// one Dijkstra field, one heat-method field and its one-time setup, one integral geodesic, the
+// one Dijkstra field, one fast-marching field, one heat-method field and its one-time setup, one integral geodesic, the
 // hierarchical surface centre. Meshes are synthetic bipeds sized to about 5k, 10k, 25k and 100k
 // vertices (the real counts are reported as the "vertices" counter).
 //
 //   build/release/bench/bench_foundation --benchmark_min_time=0.5
 #include "geodesic/dijkstra.h"
+#include "geodesic/fast_marching.h"
 #include "geodesic/heat_method.h"
 #include "geodesic/integral_geodesic.h"
 #include "geodesic/surface_centre.h"
@@ -79,6 +80,18 @@ void BM_repair(benchmark::State& state) {
 void BM_dijkstra_field(benchmark::State& state) {
   const Fixture& f = fixture(static_cast<int>(state.range(0)));
   DijkstraSolver solver(f.mesh);
+  uint32_t s = 0;
+  for (auto _ : state) {
+    solver.run(Vertex(s));
+    s = (s + 7919) % f.mesh.n_vertices();
+    benchmark::DoNotOptimize(solver.distances().data());
+  }
+  set_counters(state, f);
+}
+
+void BM_fast_marching_field(benchmark::State& state) {
+  const Fixture& f = fixture(static_cast<int>(state.range(0)));
+  FastMarchingSolver solver(f.mesh);
   uint32_t s = 0;
   for (auto _ : state) {
     solver.run(Vertex(s));
@@ -172,6 +185,7 @@ BENCHMARK(BM_parse_off)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_repair)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_load_repair_off)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_dijkstra_field)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_fast_marching_field)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_heat_setup)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_heat_field)->ArgsProduct({kSizes})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_integral_geodesic_one_vertex)->ArgsProduct({kSizes, {0, 1}})->Unit(benchmark::kMillisecond);

@@ -20,10 +20,14 @@
 namespace topomatch {
 
 struct GroundDistanceOptions {
-  double w_geodesic = 0.25;   // W1: normalised geodesic sum
-  double w_curvature = 0.25;  // W2: K histogram
-  double w_area = 0.25;       // W3: A histogram
-  double w_distance = 0.25;   // W4: H histogram
+  // Defaults chosen by bench/tune_weights over W1..W4 in steps of 0.1 on tosca5k and the 11
+  // articulated SHREC 2007 classes (best summed NN + FT + ST + DCG; the whole plateau W1 = 0,
+  // W3 = 0.1, W2 + W4 = 0.9 scores within 1%). The thesis's equal weights rank lower: the
+  // normalised geodesic sum moves with pose more than it separates classes on these sets.
+  double w_geodesic = 0.0;   // W1: normalised geodesic sum
+  double w_curvature = 0.4;  // W2: K histogram
+  double w_area = 0.1;       // W3: A histogram
+  double w_distance = 0.5;   // W4: H histogram
   // Extra coordinate 0 (point) / 1 (ring), weighted apart from W1..W4 (not in their sum of 1):
   // > 0 penalises matching a point with a ring and keeps the distance a norm. 0 = the thesis.
   double kind_penalty = 0.0;
