@@ -42,19 +42,50 @@ void DijkstraSolver::run(const std::vector<Vertex>& sources, const DijkstraOptio
   heap_.clear();
   const uint8_t* region = options.region;
   const double limit = options.max_distance;
-  const auto later = std::greater<std::pair<double, uint32_t>>();
+  // A 4-ary min-heap with lazy deletion: half the depth of a binary heap, and the four children
+  // of a node share a cache line (entries are 16 bytes).
+  auto push = [this](double key, uint32_t v) {
+    heap_.emplace_back(key, v);
+    size_t i = heap_.size() - 1;
+    const std::pair<double, uint32_t> x = heap_[i];
+    while (i > 0) {
+      const size_t parent = (i - 1) / 4;
+      if (!(x < heap_[parent])) break;
+      heap_[i] = heap_[parent];
+      i = parent;
+    }
+    heap_[i] = x;
+  };
+  auto pop = [this]() {
+    const std::pair<double, uint32_t> top = heap_.front();
+    const std::pair<double, uint32_t> x = heap_.back();
+    heap_.pop_back();
+    const size_t n = heap_.size();
+    if (n == 0) return top;
+    size_t i = 0;
+    for (;;) {
+      const size_t first = 4 * i + 1;
+      if (first >= n) break;
+      size_t best = first;
+      const size_t last = std::min(first + 4, n);
+      for (size_t c = first + 1; c < last; ++c)
+        if (heap_[c] < heap_[best]) best = c;
+      if (!(heap_[best] < x)) break;
+      heap_[i] = heap_[best];
+      i = best;
+    }
+    heap_[i] = x;
+    return top;
+  };
 
   for (Vertex s : sources) {
     if (distance_[s.idx] == 0.0) continue;  // repeated source
     distance_[s.idx] = 0.0;
     touched_.push_back(s.idx);
-    heap_.emplace_back(0.0, s.idx);
+    push(0.0, s.idx);
   }
-  std::make_heap(heap_.begin(), heap_.end(), later);
   while (!heap_.empty()) {
-    std::pop_heap(heap_.begin(), heap_.end(), later);
-    const auto [d, v] = heap_.back();
-    heap_.pop_back();
+    const auto [d, v] = pop();
     if (d > distance_[v]) continue;  // stale entry (lazy decrease-key)
     settled_.push_back(v);
     for (uint32_t k = offsets_[v], end = offsets_[v + 1]; k < end; ++k) {
@@ -65,8 +96,7 @@ void DijkstraSolver::run(const std::vector<Vertex>& sources, const DijkstraOptio
       if (distance_[a.to] == kInfiniteDistance) touched_.push_back(a.to);
       distance_[a.to] = nd;
       predecessor_[a.to] = v;
-      heap_.emplace_back(nd, a.to);
-      std::push_heap(heap_.begin(), heap_.end(), later);
+      push(nd, a.to);
     }
   }
 }
