@@ -1,7 +1,7 @@
 // topomatch: the command-line tool. Meshes and signatures go through the public C ABI, as any
 // host's would; the retrieval evaluation and its plots use the library's eval stage directly.
 //
-//   topomatch info MESH... [--method heat|dijkstra] [--exact-centre] [--json]
+//   topomatch info MESH... [--method fast-marching|heat|dijkstra] [--exact-centre] [--json]
 //   topomatch generate CLASS -o OUT [--seed N] [--resolution R] [--noise X] [--limb-scale S] [--rest]
 //   topomatch describe MESH... -o OUT
 //   topomatch distance A B        topomatch match A B [--json]
@@ -53,8 +53,9 @@ const char* kUsage =
     "topomatch COMMAND --help shows the options of a command.\n";
 
 const char* kInfoUsage =
-    "usage: topomatch info MESH... [--method heat|dijkstra] [--exact-centre] [--json]\n"
-    "  --method M       geodesic solver for the distance field and the centre (default heat)\n"
+    "usage: topomatch info MESH... [--method fast-marching|heat|dijkstra] [--exact-centre] [--json]\n"
+    "  --method M       geodesic solver for the distance field and the centre (default\n"
+    "                   fast-marching)\n"
     "  --exact-centre   also compute the exact argmin of the integral geodesic (slow: one field\n"
     "                   per vertex) and compare it with the hierarchical search\n"
     "  --json           one JSON object per mesh\n"
@@ -77,7 +78,7 @@ const char* kDemoUsage =
     "  prints the ranked results. With meshes: the same as `topomatch info`.\n";
 
 struct InfoSettings {
-  tm_geodesic_method method = TM_GEODESIC_HEAT;
+  tm_geodesic_method method = TM_GEODESIC_FAST_MARCHING;
   bool exact_centre = false;
   bool json = false;
   bool keep_largest = false;
@@ -157,7 +158,7 @@ int info_one(tm_context* ctx, const char* path, const InfoSettings& s) {
       return fail(ctx, st, path);
     }
   }
-  const char* method = s.method == TM_GEODESIC_HEAT ? "heat" : "dijkstra";
+  const char* method = s.method == TM_GEODESIC_HEAT ? "heat" : s.method == TM_GEODESIC_DIJKSTRA ? "dijkstra" : "fast-marching";
   if (s.json) {
     std::printf(
         "{\"path\":\"%s\",\"vertices\":%llu,\"faces\":%llu,\"edges\":%llu,\"components\":%u,\"boundary_loops\":%u,"
@@ -215,12 +216,14 @@ int parse_info_args(int argc, char** argv, InfoSettings& s, std::vector<const ch
     const std::string a = argv[i];
     if (a == "--method" && i + 1 < argc) {
       const std::string m = argv[++i];
-      if (m == "heat") {
+      if (m == "fast-marching") {
+        s.method = TM_GEODESIC_FAST_MARCHING;
+      } else if (m == "heat") {
         s.method = TM_GEODESIC_HEAT;
       } else if (m == "dijkstra") {
         s.method = TM_GEODESIC_DIJKSTRA;
       } else {
-        std::fprintf(stderr, "topomatch: unknown --method %s (heat or dijkstra)\n", m.c_str());
+        std::fprintf(stderr, "topomatch: unknown --method %s (fast-marching, heat or dijkstra)\n", m.c_str());
         return 1;
       }
     } else if (a == "--exact-centre") {

@@ -199,8 +199,10 @@ TM_API tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const ch
 
 typedef int32_t tm_geodesic_method;
 enum {
-  TM_GEODESIC_DIJKSTRA = 0, /* shortest paths along edges: fast, a few percent too long */
-  TM_GEODESIC_HEAT = 1      /* heat method on the triangles: about 1% mean error */
+  TM_GEODESIC_DIJKSTRA = 0,      /* shortest paths along edges: fast, a few percent too long */
+  TM_GEODESIC_HEAT = 1,          /* heat method: about 1% mean error on good triangulations, but
+                                  * can collapse on meshes with many obtuse triangles */
+  TM_GEODESIC_FAST_MARCHING = 2  /* fast marching on the triangles: under 1% mean error, robust */
 };
 
 /* Distance of every vertex from the nearest of the source vertices; +infinity on components

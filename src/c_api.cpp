@@ -7,6 +7,7 @@
 #include "core/file_io.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/farthest_pair.h"
+#include "geodesic/fast_marching.h"
 #include "geodesic/heat_method.h"
 #include "geodesic/integral_geodesic.h"
 #include "geodesic/surface_centre.h"
@@ -179,6 +180,12 @@ tm_mesh* make_mesh(const tp::TriangleSoup& soup, const MeshSettings& s) {
   m->box = tp::bounding_box(m->mesh);
   m->area = tp::total_area(m->mesh);
   return m;
+}
+
+tp::GeodesicSolver to_solver(tm_geodesic_method method) {
+  return method == TM_GEODESIC_DIJKSTRA ? tp::GeodesicSolver::kDijkstra
+         : method == TM_GEODESIC_HEAT   ? tp::GeodesicSolver::kHeatMethod
+                                        : tp::GeodesicSolver::kFastMarching;
 }
 
 void log_repair(const tm_context* ctx, const tm_mesh* m) {
@@ -478,7 +485,7 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, sources && source_count > 0, "at least one source vertex is required");
-  TM_REQUIRE(context, method == TM_GEODESIC_DIJKSTRA || method == TM_GEODESIC_HEAT, "unknown tm_geodesic_method");
+  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
   TM_REQUIRE(context, out, "out is NULL");
   const uint32_t n = mesh->mesh.n_vertices();
   if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need " + std::to_string(n) + " doubles");
@@ -491,7 +498,8 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
     src.emplace_back(sources[i]);
   }
   const std::vector<double> d = method == TM_GEODESIC_DIJKSTRA ? tp::dijkstra_distances(mesh->mesh, src)
-                                                               : tp::heat_method_distances(mesh->mesh, src);
+                                : method == TM_GEODESIC_HEAT   ? tp::heat_method_distances(mesh->mesh, src)
+                                                               : tp::fast_marching_distances(mesh->mesh, src);
   std::copy(d.begin(), d.end(), out);
   return TM_OK;
   TM_CATCH(context)
@@ -523,13 +531,13 @@ tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, co
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, (vertices && out) || count == 0, "vertices or out is NULL");
-  TM_REQUIRE(context, method == TM_GEODESIC_DIJKSTRA || method == TM_GEODESIC_HEAT, "unknown tm_geodesic_method");
+  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
   TM_TRY
   for (size_t i = 0; i < count; ++i)
     if (vertices[i] >= mesh->mesh.n_vertices())
       return report(context, TM_ERROR_OUT_OF_RANGE, "vertex " + std::to_string(i) + " is out of range");
   tp::IntegralGeodesicOptions o;
-  o.solver = method == TM_GEODESIC_DIJKSTRA ? tp::GeodesicSolver::kDijkstra : tp::GeodesicSolver::kHeatMethod;
+  o.solver = to_solver(method);
   tp::IntegralGeodesicSolver solver(mesh->mesh, o);
   for (size_t i = 0; i < count; ++i) out[i] = solver.evaluate(tp::Vertex(vertices[i]));
   return TM_OK;
@@ -543,10 +551,10 @@ tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_ge
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, result, "result is NULL");
   TM_REQUIRE(context, result->struct_size >= sizeof(tm_centre_result), "tm_centre_result.struct_size is too small");
-  TM_REQUIRE(context, method == TM_GEODESIC_DIJKSTRA || method == TM_GEODESIC_HEAT, "unknown tm_geodesic_method");
+  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
   TM_TRY
   tp::SurfaceCentreOptions o;
-  o.integral.solver = method == TM_GEODESIC_DIJKSTRA ? tp::GeodesicSolver::kDijkstra : tp::GeodesicSolver::kHeatMethod;
+  o.integral.solver = to_solver(method);
   const tp::SurfaceCentre c = exact ? tp::exact_surface_centre(mesh->mesh, o) : tp::hierarchical_surface_centre(mesh->mesh, o);
   result->vertex = c.centre.idx;
   result->integral_geodesic = c.integral_geodesic;

@@ -281,3 +281,70 @@ TEST(CApi, one_mesh_is_read_by_many_threads) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CApi, geodesic_entry_points_agree_with_their_bounds) {
+  Context c;
+  tm_creature_options o;
+  tm_creature_options_init(&o);
+  o.creature = TM_CREATURE_SNAKE;
+  o.resolution = 40;
+  tm_mesh* m = nullptr;
+  ASSERT_EQ(tm_mesh_create_creature(c.ctx, &o, nullptr, &m), TM_OK) << tm_context_last_error(c.ctx);
+  const tm_mesh_info info = info_of(c.ctx, m);
+  std::vector<double> pos(3 * info.vertex_count);
+  tm_mesh_get_positions(c.ctx, m, pos.data(), pos.size());
+  uint32_t pair[2];
+  double diameter = 0;
+  ASSERT_EQ(tm_mesh_farthest_pair(c.ctx, m, pair, &diameter), TM_OK);
+  EXPECT_GT(diameter, 0.0);
+  std::vector<double> dj(info.vertex_count), fm(info.vertex_count), heat(info.vertex_count);
+  ASSERT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, TM_GEODESIC_DIJKSTRA, dj.data(), dj.size()), TM_OK);
+  ASSERT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, TM_GEODESIC_FAST_MARCHING, fm.data(), fm.size()), TM_OK);
+  ASSERT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, TM_GEODESIC_HEAT, heat.data(), heat.size()), TM_OK);
+  EXPECT_NEAR(dj[pair[1]], diameter, 1e-9 * diameter);
+  for (size_t v = 0; v < info.vertex_count; ++v) {
+    const double e = std::sqrt(std::pow(pos[3 * v] - pos[3 * pair[0]], 2) + std::pow(pos[3 * v + 1] - pos[3 * pair[0] + 1], 2) +
+                               std::pow(pos[3 * v + 2] - pos[3 * pair[0] + 2], 2));
+    EXPECT_GE(fm[v], e * (1 - 1e-9));
+    EXPECT_LE(fm[v], dj[v] * (1 + 1e-9));
+  }
+  EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, 7, fm.data(), fm.size()), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, TM_GEODESIC_DIJKSTRA, fm.data(), 3), TM_ERROR_BUFFER_TOO_SMALL);
+  const uint32_t bad = static_cast<uint32_t>(info.vertex_count);
+  EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, &bad, 1, TM_GEODESIC_DIJKSTRA, fm.data(), fm.size()), TM_ERROR_OUT_OF_RANGE);
+  tm_centre_result h, e;
+  std::memset(&h, 0, sizeof h);
+  std::memset(&e, 0, sizeof e);
+  h.struct_size = e.struct_size = sizeof h;
+  ASSERT_EQ(tm_mesh_surface_centre(c.ctx, m, TM_GEODESIC_DIJKSTRA, 0, &h), TM_OK);
+  ASSERT_EQ(tm_mesh_surface_centre(c.ctx, m, TM_GEODESIC_DIJKSTRA, 1, &e), TM_OK);
+  EXPECT_LE(h.integral_geodesic, 1.01 * e.integral_geodesic);
+  EXPECT_LT(h.evaluations, e.evaluations);
+  double g = 0;
+  ASSERT_EQ(tm_mesh_integral_geodesic(c.ctx, m, &e.vertex, 1, TM_GEODESIC_DIJKSTRA, &g), TM_OK);
+  EXPECT_NEAR(g, e.integral_geodesic, 1e-9 * g);
+  tm_mesh_destroy(m);
+}
+
+TEST(CApi, save_writes_a_mesh_that_loads_back) {
+  Context c;
+  tm_mesh* m = nullptr;
+  ASSERT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, nullptr, &m), TM_OK);
+  for (const char* ext : {".off", ".ply", ".stl", ".obj"}) {
+    const std::string path = ::testing::TempDir() + "/capi_save" + ext;
+    ASSERT_EQ(tm_mesh_save(c.ctx, m, path.c_str(), TM_FORMAT_AUTO, 1 - (ext[1] == 'o')), TM_OK) << ext << tm_context_last_error(c.ctx);
+    tm_mesh* back = nullptr;
+    ASSERT_EQ(tm_mesh_load(c.ctx, path.c_str(), nullptr, &back), TM_OK) << ext;
+    EXPECT_EQ(info_of(c.ctx, back).face_count, 4u);
+    EXPECT_NEAR(info_of(c.ctx, back).surface_area, info_of(c.ctx, m).surface_area, 1e-6);
+    tm_mesh_destroy(back);
+    std::remove(path.c_str());
+  }
+  EXPECT_EQ(tm_mesh_save(c.ctx, m, "/nonexistent-dir/x.off", TM_FORMAT_AUTO, 0), TM_ERROR_IO);
+  EXPECT_EQ(tm_mesh_save(c.ctx, m, "x.unknown", TM_FORMAT_AUTO, 0), TM_ERROR_UNKNOWN_FORMAT);
+  tm_mesh_destroy(m);
+}
+
+}  // namespace
