@@ -321,7 +321,7 @@ const char* kDescribeUsage =
     "usage: topomatch describe MESH... -o OUT [--seeds N]\n"
     "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
     "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
-    "  --seeds N   Modified LSD seeds (default 2, the farthest pair)\n";
+    "  --seeds N   Modified LSD seeds (default 4: the farthest pair and two more)\n";
 const char* kDistanceUsage =
     "usage: topomatch distance A B [--json]\n"
     "  A and B are signature files (.tms) or meshes (described on the fly). Prints the EMD.\n";
@@ -335,14 +335,15 @@ const char* kExportUsage =
     "  protrusion tips (topological points) white, for any mesh viewer.\n";
 const char* kEvalUsage =
     "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...] [--method bdla]\n"
-    "                      [--out DIR] [--baseline FILE.json]\n"
+    "                      [--out DIR] [--baseline FILE.json] [--seeds N]\n"
     "  Reads DATASET_DIR/labels.csv (path,class), describes every model, ranks every model\n"
     "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
     "  Benchmark definitions, and the median time per stage.\n"
     "  --out DIR      write pr.csv and pr.svg (precision-recall) there (default: DATASET_DIR's name\n"
     "                 under ./eval-out)\n"
     "  --baseline F   add the curves of a baselines JSON file to the plot\n"
-    "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n";
+    "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n"
+    "  --seeds N      Modified LSD seeds (default 4)\n";
 
 struct Progress {
   bool enabled = isatty(2) != 0;
@@ -619,6 +620,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   std::string dir, matrix_path, out_dir, baseline, method = "bdla";
   std::vector<std::string> classes;
   bool json = false;
+  tm_describe_options describe;
+  tm_describe_options_init(&describe);
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     const bool value = i + 1 < argc;
@@ -634,6 +637,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
       out_dir = argv[++i];
     } else if (a == "--baseline" && value) {
       baseline = argv[++i];
+    } else if (a == "--seeds" && value) {
+      describe.seed_count = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
     } else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "topomatch: unknown option %s\n%s", a.c_str(), kEvalUsage);
       return 1;
@@ -680,7 +685,7 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     tm_status st = tm_mesh_load(ctx, paths[i].c_str(), nullptr, &mesh);
     load_ms.push_back(ms_since(t0));
     t0 = Clock::now();
-    if (st == TM_OK) st = tm_signature_compute(ctx, mesh, nullptr, &sigs[i]);
+    if (st == TM_OK) st = tm_signature_compute(ctx, mesh, &describe, &sigs[i]);
     describe_ms.push_back(ms_since(t0));
     tm_mesh_destroy(mesh);
     if (st != TM_OK) {

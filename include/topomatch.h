@@ -275,8 +275,9 @@ enum { TM_SIGNATURE_BDLA = 1 };
 typedef struct tm_describe_options {
   uint32_t struct_size;
   tm_signature_kind kind;            /* default TM_SIGNATURE_BDLA */
-  uint32_t seed_count;               /* Modified LSD seeds: 2 = the farthest pair (Sec. 5.2); more by
-                                      * farthest-point sampling against the slicing-direction problem */
+  uint32_t seed_count;               /* Modified LSD seeds: the farthest pair (Sec. 5.2), then more by
+                                      * farthest-point sampling against the slicing-direction problem;
+                                      * default 4, chosen by retrieval measurements (README) */
   double normal_angle_threshold_deg; /* Eq. 5.6 protrusion noise filter, default 50 */
 } tm_describe_options;
 

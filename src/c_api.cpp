@@ -610,11 +610,11 @@ tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options
 void tm_describe_options_init(tm_describe_options* options) {
   if (!options) return;
   std::memset(options, 0, sizeof(*options));
-  const tp::BdlaOptions d;
+  const tp::DescribeOptions d;
   options->struct_size = sizeof(*options);
   options->kind = TM_SIGNATURE_BDLA;
-  options->seed_count = d.seed_count;
-  options->normal_angle_threshold_deg = d.normal_angle_threshold_deg;
+  options->seed_count = d.topology.seed_count;
+  options->normal_angle_threshold_deg = d.topology.normal_angle_threshold_deg;
 }
 
 void tm_distance_options_init(tm_distance_options* options) {

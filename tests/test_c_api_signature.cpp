@@ -138,7 +138,7 @@ TEST(CApiSignature, describe_options_are_validated) {
   Fixture f;
   tm_describe_options o;
   tm_describe_options_init(&o);
-  EXPECT_EQ(o.seed_count, 2u);
+  EXPECT_EQ(o.seed_count, 4u);
   tm_signature* s = nullptr;
   o.seed_count = 1;
   EXPECT_EQ(tm_signature_compute(f.ctx, f.mesh[0], &o, &s), TM_ERROR_INVALID_ARGUMENT);
