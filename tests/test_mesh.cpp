@@ -115,13 +115,13 @@ TEST(MeshTopology, counts_components_and_ignores_isolated_vertices) {
   const SurfaceMesh m = SurfaceMesh::from_triangles(
       p, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {5, 7, 6}, {5, 6, 8}, {5, 8, 7}, {6, 7, 8}});
   EXPECT_TRUE(m.is_isolated(Vertex(4)));
-  uint32_t count = 0;
-  const auto comp = vertex_components(m, &count);
-  EXPECT_EQ(count, 2u);
-  EXPECT_EQ(comp[4], kInvalidIndex);
-  EXPECT_EQ(comp[0], 0u);
-  EXPECT_EQ(comp[8], 1u);
+  const VertexComponents comp = vertex_components(m);
+  EXPECT_EQ(comp.count, 3u);  // the isolated vertex is a component of its own
+  EXPECT_EQ(comp.label[0], 0u);
+  EXPECT_EQ(comp.label[4], 1u);
+  EXPECT_EQ(comp.label[8], 2u);
   const MeshTopology t = mesh_topology(m);
+  EXPECT_EQ(t.components, 2u);  // components with faces
   EXPECT_EQ(t.euler_characteristic, 4);
   EXPECT_EQ(t.genus, 0);
 }

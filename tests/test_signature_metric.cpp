@@ -30,7 +30,7 @@ const std::vector<Described>& library() {
   static const std::vector<Described> lib = [] {
     std::vector<Described> out;
     for (int c = 0; c < kCreatureClassCount; ++c)
-      for (uint64_t seed = 1; seed <= 4; ++seed) {
+      for (uint64_t seed = 1; seed <= 11; ++seed) {  // 66 signatures: 2,145 pairs, 287k triples
         CreatureOptions o;
         o.creature = static_cast<CreatureClass>(c);
         o.seed = 100 * seed + static_cast<uint64_t>(c);
@@ -62,6 +62,7 @@ TEST(SignatureMetric, distance_is_symmetric_with_identity_and_triangle_inequalit
     }
   }
   EXPECT_GE(triples, 10000u);
+  EXPECT_GE(n * (n - 1) / 2, 2000u);
 }
 
 TEST(SignatureMetric, description_is_deterministic_to_the_byte) {

@@ -118,30 +118,4 @@ std::vector<double> dijkstra_distances(const SurfaceMesh& mesh, const std::vecto
   return solver.distances();
 }
 
-VertexComponents vertex_components(const SurfaceMesh& mesh) {
-  const uint32_t n = mesh.n_vertices();
-  const auto& off = mesh.adjacency_offsets();
-  const auto& tgt = mesh.adjacency_targets();
-  VertexComponents c;
-  c.label.assign(n, kInvalidIndex);
-  std::vector<uint32_t> stack;
-  for (uint32_t seed = 0; seed < n; ++seed) {
-    if (c.label[seed] != kInvalidIndex) continue;
-    c.label[seed] = c.count;
-    stack.push_back(seed);
-    while (!stack.empty()) {
-      const uint32_t v = stack.back();
-      stack.pop_back();
-      if (off.size() <= v + 1) continue;
-      for (uint32_t k = off[v]; k < off[v + 1]; ++k)
-        if (c.label[tgt[k]] == kInvalidIndex) {
-          c.label[tgt[k]] = c.count;
-          stack.push_back(tgt[k]);
-        }
-    }
-    ++c.count;
-  }
-  return c;
-}
-
 }  // namespace topomatch

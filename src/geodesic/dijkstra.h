@@ -4,6 +4,7 @@
 #pragma once
 
 #include "mesh/surface_mesh.h"
+#include "mesh/topology.h"  // vertex_components, used with the solvers
 
 #include <cstdint>
 #include <limits>
@@ -62,12 +63,6 @@ class DijkstraSolver {
 std::vector<double> dijkstra_distances(const SurfaceMesh& mesh, const std::vector<Vertex>& sources,
                                        const DijkstraOptions& options = {});
 
-// Edge-connected components: label[v] in [0, count), numbered in order of their lowest vertex;
-// an isolated vertex is a component of its own.
-struct VertexComponents {
-  std::vector<uint32_t> label;
-  uint32_t count = 0;
-};
-VertexComponents vertex_components(const SurfaceMesh& mesh);
+
 
 }  // namespace topomatch
