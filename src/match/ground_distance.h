@@ -22,7 +22,8 @@ namespace topomatch {
 struct GroundDistanceOptions {
   // Defaults chosen by bench/tune_weights over W1..W4 in steps of 0.1 on tosca5k and the 11
   // articulated SHREC 2007 classes (best summed NN + FT + ST + DCG; the whole plateau W1 = 0,
-  // W3 = 0.1, W2 + W4 = 0.9 scores within 1%). The thesis's equal weights rank lower: the
+  // W3 = 0.1, W2 + W4 = 0.9 scores within 1%; the same optimum with 2 and with 4 LSD seeds).
+  // The thesis's equal weights rank lower: the
   // normalised geodesic sum moves with pose more than it separates classes on these sets.
   double w_geodesic = 0.0;   // W1: normalised geodesic sum
   double w_curvature = 0.4;  // W2: K histogram
