@@ -205,6 +205,30 @@ void append_uint(std::string& out, uint64_t value) {
   out.append(buf, r.ptr);
 }
 
+void append_vertex_lines(std::string& out, const TriangleSoup& soup, const char* prefix) {
+  for (const auto& p : soup.positions) {
+    out += prefix;
+    append_double(out, p[0]);
+    out += ' ';
+    append_double(out, p[1]);
+    out += ' ';
+    append_double(out, p[2]);
+    out += '\n';
+  }
+}
+
+void append_face_lines(std::string& out, const TriangleSoup& soup, const char* prefix, uint64_t index_base) {
+  for (const auto& t : soup.triangles) {
+    out += prefix;
+    append_uint(out, t[0] + index_base);
+    out += ' ';
+    append_uint(out, t[1] + index_base);
+    out += ' ';
+    append_uint(out, t[2] + index_base);
+    out += '\n';
+  }
+}
+
 }  // namespace io_detail
 
 namespace {

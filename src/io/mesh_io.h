@@ -93,6 +93,10 @@ void check_writable(const TriangleSoup& soup, const char* format_name);
 // Shortest representation that reads back to the same double.
 void append_double(std::string& out, double value);
 void append_uint(std::string& out, uint64_t value);
+// The ascii body shared by the OFF, PLY and OBJ writers: one "<prefix>x y z" line per vertex and
+// one "<prefix>a b c" line per triangle, indices offset by index_base (1 for OBJ).
+void append_vertex_lines(std::string& out, const TriangleSoup& soup, const char* prefix);
+void append_face_lines(std::string& out, const TriangleSoup& soup, const char* prefix, uint64_t index_base);
 
 }  // namespace io_detail
 }  // namespace topomatch

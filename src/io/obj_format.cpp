@@ -248,24 +248,8 @@ std::string write_obj(const TriangleSoup& soup) {
   std::string out;
   out.reserve(32 + soup.positions.size() * 42 + soup.triangles.size() * 26);
   out += "# written by topomatch\n";
-  for (const auto& p : soup.positions) {
-    out += "v ";
-    io_detail::append_double(out, p[0]);
-    out += ' ';
-    io_detail::append_double(out, p[1]);
-    out += ' ';
-    io_detail::append_double(out, p[2]);
-    out += '\n';
-  }
-  for (const auto& t : soup.triangles) {
-    out += "f ";
-    io_detail::append_uint(out, uint64_t{t[0]} + 1);
-    out += ' ';
-    io_detail::append_uint(out, uint64_t{t[1]} + 1);
-    out += ' ';
-    io_detail::append_uint(out, uint64_t{t[2]} + 1);
-    out += '\n';
-  }
+  io_detail::append_vertex_lines(out, soup, "v ");
+  io_detail::append_face_lines(out, soup, "f ", 1);
   return out;
 }
 

@@ -144,23 +144,8 @@ std::string write_off(const TriangleSoup& soup) {
   out += ' ';
   io_detail::append_uint(out, soup.triangles.size());
   out += " 0\n";
-  for (const auto& p : soup.positions) {
-    io_detail::append_double(out, p[0]);
-    out += ' ';
-    io_detail::append_double(out, p[1]);
-    out += ' ';
-    io_detail::append_double(out, p[2]);
-    out += '\n';
-  }
-  for (const auto& t : soup.triangles) {
-    out += "3 ";
-    io_detail::append_uint(out, t[0]);
-    out += ' ';
-    io_detail::append_uint(out, t[1]);
-    out += ' ';
-    io_detail::append_uint(out, t[2]);
-    out += '\n';
-  }
+  io_detail::append_vertex_lines(out, soup, "");
+  io_detail::append_face_lines(out, soup, "3 ", 0);
   return out;
 }
 
