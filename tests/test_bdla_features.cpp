@@ -1,3 +1,4 @@
+#include "support/meshes.h"
 #include "core/error.h"
 #include "geodesic/dijkstra.h"
 #include "geometry/curvature.h"
@@ -18,11 +19,7 @@
 namespace topomatch {
 namespace {
 
-SurfaceMesh make_mesh(const TriangleSoup& soup) {
-  std::vector<Vec3> p;
-  for (const auto& q : soup.positions) p.emplace_back(q[0], q[1], q[2]);
-  return SurfaceMesh::from_triangles(std::move(p), soup.triangles);
-}
+using testing::make_mesh;
 
 SurfaceMesh transformed(const SurfaceMesh& mesh, const Eigen::Matrix3d& rotation, double scale, const Vec3& shift) {
   std::vector<Vec3> p;

@@ -1,3 +1,4 @@
+#include "support/meshes.h"
 #include "core/error.h"
 #include "geodesic/dijkstra.h"
 #include "geodesic/fast_marching.h"
@@ -16,13 +17,8 @@
 namespace topomatch {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-SurfaceMesh make_mesh(const TriangleSoup& soup) {
-  std::vector<Vec3> p;
-  for (const auto& q : soup.positions) p.emplace_back(q[0], q[1], q[2]);
-  return SurfaceMesh::from_triangles(std::move(p), soup.triangles);
-}
+using testing::make_mesh;
+using testing::kPi;
 
 double great_circle(const Vec3& a, const Vec3& b) {
   return a.norm() * std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0));

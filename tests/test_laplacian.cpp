@@ -1,3 +1,4 @@
+#include "support/meshes.h"
 #include "geometry/laplacian.h"
 #include "mesh/surface_mesh.h"
 #include "synth/primitives.h"
@@ -10,11 +11,7 @@
 namespace topomatch {
 namespace {
 
-SurfaceMesh make_mesh(const TriangleSoup& soup) {
-  std::vector<Vec3> p;
-  for (const auto& q : soup.positions) p.emplace_back(q[0], q[1], q[2]);
-  return SurfaceMesh::from_triangles(std::move(p), soup.triangles);
-}
+using testing::make_mesh;
 
 void expect_symmetric_with_zero_row_sums(const Eigen::SparseMatrix<double>& L) {
   const Eigen::SparseMatrix<double> Lt = L.transpose();

@@ -1,3 +1,4 @@
+#include "support/meshes.h"
 #include "core/error.h"
 #include "mesh/surface_mesh.h"
 #include "synth/primitives.h"
@@ -11,13 +12,8 @@
 namespace topomatch {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-SurfaceMesh make_mesh(const TriangleSoup& soup) {
-  std::vector<Vec3> p;
-  for (const auto& q : soup.positions) p.emplace_back(q[0], q[1], q[2]);
-  return SurfaceMesh::from_triangles(std::move(p), soup.triangles);
-}
+using testing::make_mesh;
+using testing::kPi;
 
 double signed_volume(const TriangleSoup& s) {
   double v = 0.0;
