@@ -440,6 +440,20 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
   return rc;
 }
 
+// The two signatures named by argv[0] and argv[1]; on failure nothing is left allocated and the
+// exit code is returned.
+int obtain_pair(tm_context* ctx, char** argv, tm_signature** a, tm_signature** b) {
+  tm_status st = obtain_signature(ctx, argv[0], a);
+  if (st != TM_OK) return fail(ctx, st, argv[0]);
+  st = obtain_signature(ctx, argv[1], b);
+  if (st != TM_OK) {
+    tm_signature_destroy(*a);
+    *a = nullptr;
+    return fail(ctx, st, argv[1]);
+  }
+  return 0;
+}
+
 int cmd_distance(tm_context* ctx, int argc, char** argv) {
   if (has_help(argc, argv) || argc < 2) {
     std::printf("%s", kDistanceUsage);
@@ -447,13 +461,8 @@ int cmd_distance(tm_context* ctx, int argc, char** argv) {
   }
   const bool json = argc > 2 && !std::strcmp(argv[2], "--json");
   tm_signature *a = nullptr, *b = nullptr;
-  tm_status st = obtain_signature(ctx, argv[0], &a);
-  if (st != TM_OK) return fail(ctx, st, argv[0]);
-  st = obtain_signature(ctx, argv[1], &b);
-  if (st != TM_OK) {
-    tm_signature_destroy(a);
-    return fail(ctx, st, argv[1]);
-  }
+  if (const int rc = obtain_pair(ctx, argv, &a, &b)) return rc;
+  tm_status st = TM_OK;
   double d = 0;
   st = tm_signature_distance(ctx, a, b, nullptr, &d);
   tm_signature_destroy(a);
@@ -474,13 +483,8 @@ int cmd_match(tm_context* ctx, int argc, char** argv) {
   }
   const bool json = argc > 2 && !std::strcmp(argv[2], "--json");
   tm_signature *a = nullptr, *b = nullptr;
-  tm_status st = obtain_signature(ctx, argv[0], &a);
-  if (st != TM_OK) return fail(ctx, st, argv[0]);
-  st = obtain_signature(ctx, argv[1], &b);
-  if (st != TM_OK) {
-    tm_signature_destroy(a);
-    return fail(ctx, st, argv[1]);
-  }
+  if (const int rc = obtain_pair(ctx, argv, &a, &b)) return rc;
+  tm_status st = TM_OK;
   size_t n = 0, na = 0, nb = 0;
   double d = 0;
   tm_signature_match(ctx, a, b, nullptr, nullptr, 0, &n, &d);
