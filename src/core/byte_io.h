@@ -27,6 +27,7 @@ class ByteWriter {
     u64(b);
   }
   void bytes(const void* p, size_t n) { out_.append(static_cast<const char*>(p), n); }
+  void reserve(size_t n) { out_.reserve(n); }
   std::string& buffer() { return out_; }
   size_t size() const { return out_.size(); }
 
@@ -60,6 +61,13 @@ class ByteReader {
     if (n > size_ - pos_)
       fail(ErrorCode::kTruncated, std::string(what_) + " byte " + std::to_string(pos_) + ": needs " +
                                       std::to_string(n) + " more bytes, " + std::to_string(size_ - pos_) + " left");
+  }
+  // The next n bytes, consumed (checked first).
+  const uint8_t* take(size_t n) {
+    need(n);
+    const uint8_t* at = p_ + pos_;
+    pos_ += n;
+    return at;
   }
   size_t offset() const { return pos_; }
   size_t remaining() const { return size_ - pos_; }
