@@ -6,7 +6,8 @@
 //   topomatch describe MESH... -o OUT
 //   topomatch distance A B        topomatch match A B [--json]
 //   topomatch export-features MESH -o OUT.ply
-//   topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b] [--method bdla] [--out DIR]
+//   topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b] [--method bdla|d2|mlsd] [--out DIR]
+//   topomatch index build|add|info ...   topomatch query LIBRARY.tmi INPUT [-k K] [--json]  (cli_index.cpp)
 //   topomatch demo [MESH...]
 #include "topomatch.h"
 
@@ -47,6 +48,8 @@ const char* kUsage =
     "  match A B          the feature correspondence behind the distance (--json)\n"
     "  export-features M  a PLY coloured by bounded region, rings and points marked\n"
     "  eval DATASET_DIR   retrieval figures (NN, FT, ST, E, DCG) on a labelled set\n"
+    "  index build|add|info  a metric index of signatures (exact k-NN by EMD), saved to a file\n"
+    "  query LIB INPUT    the nearest library entries to a mesh or signature\n"
     "  demo [MESH...]     the main job: a retrieval over a generated library of creatures, or\n"
     "                     info on the given meshes\n"
     "\n"
@@ -318,10 +321,13 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
 // ---- signatures ---------------------------------------------------------------------------
 
 const char* kDescribeUsage =
-    "usage: topomatch describe MESH... -o OUT [--seeds N]\n"
+    "usage: topomatch describe MESH... -o OUT [--method bdla|d2|mlsd] [--seeds N]\n"
     "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
     "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
-    "  --seeds N   Modified LSD seeds (default 4: the farthest pair and two more)\n";
+    "  --method M  bdla: thesis ch. 5, Bi-Directional LSD Analysis + EMD (default);\n"
+    "              d2: Osada 2001 shape distribution; mlsd: thesis ch. 4, Modified LSD points +\n"
+    "              bipartite matching\n"
+    "  --seeds N   Modified LSD seeds (bdla; default 4: the farthest pair and two more)\n";
 const char* kDistanceUsage =
     "usage: topomatch distance A B [--json]\n"
     "  A and B are signature files (.tms) or meshes (described on the fly). Prints the EMD.\n";
@@ -334,16 +340,18 @@ const char* kExportUsage =
     "  Writes the mesh as an ascii PLY with a colour per bounded region, ring vertices dark,\n"
     "  protrusion tips (topological points) white, for any mesh viewer.\n";
 const char* kEvalUsage =
-    "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...] [--method bdla]\n"
-    "                      [--out DIR] [--baseline FILE.json] [--seeds N]\n"
+    "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...] [--method bdla|d2|mlsd]\n"
+    "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
     "  Reads DATASET_DIR/labels.csv (path,class), describes every model, ranks every model\n"
     "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
     "  Benchmark definitions, and the median time per stage.\n"
     "  --out DIR      write pr.csv and pr.svg (precision-recall) there (default: DATASET_DIR's name\n"
     "                 under ./eval-out)\n"
     "  --baseline F   add the curves of a baselines JSON file to the plot\n"
+    "  --curves F     add the curves of an earlier eval's pr.csv to the plot (repeatable)\n"
     "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n"
-    "  --seeds N      Modified LSD seeds (default 4)\n";
+    "  --method M     bdla (default), d2 (Osada 2001) or mlsd (thesis ch. 4); see describe --help\n"
+    "  --seeds N      Modified LSD seeds (bdla; default 4)\n";
 
 struct Progress {
   bool enabled = isatty(2) != 0;
@@ -366,6 +374,15 @@ std::string stem(const std::string& path) {
   std::string b = path.substr(path.find_last_of('/') == std::string::npos ? 0 : path.find_last_of('/') + 1);
   const size_t dot = b.find_last_of('.');
   return dot == std::string::npos ? b : b.substr(0, dot);
+}
+
+// --method NAME -> signature kind; false for an unknown name.
+bool parse_method(const std::string& name, tm_signature_kind* kind) {
+  if (name == "bdla") *kind = TM_SIGNATURE_BDLA;
+  else if (name == "d2") *kind = TM_SIGNATURE_D2;
+  else if (name == "mlsd") *kind = TM_SIGNATURE_MLSD;
+  else return false;
+  return true;
 }
 
 // A signature from a .tms file, or by describing a mesh.
@@ -398,6 +415,11 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
       out = argv[++i];
     } else if (a == "--seeds" && i + 1 < argc) {
       o.seed_count = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+    } else if (a == "--method" && i + 1 < argc) {
+      if (!parse_method(argv[++i], &o.kind)) {
+        std::fprintf(stderr, "topomatch: unknown --method %s (bdla, d2 or mlsd)\n", argv[i]);
+        return 1;
+      }
     } else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "topomatch: unknown option %s\n%s", a.c_str(), kDescribeUsage);
       return 1;
@@ -616,13 +638,59 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return out;
 }
 
+// The curves of a pr.csv written by eval ("method,recall,precision", names quoted when needed),
+// in the order they first appear; empty when the file cannot be read.
+std::vector<topomatch::NamedCurve> read_curves_csv(const std::string& path) {
+  std::vector<topomatch::NamedCurve> curves;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return curves;  // header
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::string name;
+    size_t at = 0;
+    if (!line.empty() && line[0] == '"') {
+      for (at = 1; at < line.size(); ++at) {
+        if (line[at] == '"' && at + 1 < line.size() && line[at + 1] == '"') {
+          name += '"';
+          ++at;
+        } else if (line[at] == '"') {
+          ++at;
+          break;
+        } else {
+          name += line[at];
+        }
+      }
+    } else {
+      at = line.find(',');
+      if (at == std::string::npos) continue;
+      name = line.substr(0, at);
+    }
+    if (at >= line.size() || line[at] != ',') continue;
+    const std::vector<std::string> values = split(line.substr(at + 1), ',');
+    if (values.size() != 2) continue;
+    if (curves.empty() || curves.back().name != name) {
+      auto it =
+          std::find_if(curves.begin(), curves.end(), [&](const topomatch::NamedCurve& c) { return c.name == name; });
+      if (it == curves.end()) {
+        curves.push_back({name, {}, {}});
+      } else {
+        std::rotate(it, it + 1, curves.end());  // keep appending to the last entry
+      }
+    }
+    curves.back().recall.push_back(std::strtod(values[0].c_str(), nullptr));
+    curves.back().precision.push_back(std::strtod(values[1].c_str(), nullptr));
+  }
+  return curves;
+}
+
 int cmd_eval(tm_context* ctx, int argc, char** argv) {
   if (has_help(argc, argv)) {
     std::printf("%s", kEvalUsage);
     return 0;
   }
   std::string dir, matrix_path, out_dir, baseline, method = "bdla";
-  std::vector<std::string> classes;
+  std::vector<std::string> classes, curve_files;
   bool json = false;
   tm_describe_options describe;
   tm_describe_options_init(&describe);
@@ -641,6 +709,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
       out_dir = argv[++i];
     } else if (a == "--baseline" && value) {
       baseline = argv[++i];
+    } else if (a == "--curves" && value) {
+      curve_files.push_back(argv[++i]);
     } else if (a == "--seeds" && value) {
       describe.seed_count = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
     } else if (!a.empty() && a[0] == '-') {
@@ -654,8 +724,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     std::fprintf(stderr, "%s", kEvalUsage);
     return 1;
   }
-  if (method != "bdla") {
-    std::fprintf(stderr, "topomatch: unknown --method %s (available: bdla)\n", method.c_str());
+  if (!parse_method(method, &describe.kind)) {
+    std::fprintf(stderr, "topomatch: unknown --method %s (bdla, d2 or mlsd)\n", method.c_str());
     return 1;
   }
   std::ifstream labels_file(dir + "/labels.csv");
@@ -739,6 +809,13 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     } catch (const std::exception& e) {
       std::fprintf(stderr, "topomatch: baseline %s: %s\n", baseline.c_str(), e.what());
     }
+  }
+  for (const std::string& f : curve_files) {
+    const std::vector<topomatch::NamedCurve> more = read_curves_csv(f);
+    if (more.empty()) std::fprintf(stderr, "topomatch: no curves read from %s\n", f.c_str());
+    for (const auto& c : more)  // a name already plotted is not drawn twice
+      if (std::none_of(curves.begin(), curves.end(), [&](const topomatch::NamedCurve& x) { return x.name == c.name; }))
+        curves.push_back(c);
   }
   std::ofstream(out_dir + "/pr.csv") << topomatch::precision_recall_csv(curves);
   std::ofstream(out_dir + "/pr.svg") << topomatch::precision_recall_svg(
@@ -850,6 +927,9 @@ int cmd_demo(tm_context* ctx, int argc, char** argv) {
 
 }  // namespace
 
+int cmd_index(tm_context* ctx, int argc, char** argv);  // cli_index.cpp
+int cmd_query(tm_context* ctx, int argc, char** argv);
+
 int main(int argc, char** argv) {
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::printf("%s", kUsage);
@@ -881,6 +961,10 @@ int main(int argc, char** argv) {
     rc = cmd_export_features(ctx, argc - 2, argv + 2);
   } else if (cmd == "eval") {
     rc = cmd_eval(ctx, argc - 2, argv + 2);
+  } else if (cmd == "index") {
+    rc = cmd_index(ctx, argc - 2, argv + 2);
+  } else if (cmd == "query") {
+    rc = cmd_query(ctx, argc - 2, argv + 2);
   } else if (cmd == "demo") {
     rc = cmd_demo(ctx, argc - 2, argv + 2);
   } else {

@@ -121,6 +121,11 @@ typedef struct tm_mesh_options {
   int32_t keep_largest_component;   /* default 0: keep every component */
   uint64_t max_vertices;            /* refuse inputs with more (default 2^27) */
   uint64_t max_faces;               /* refuse inputs with more (default 2^28) */
+  /* Bytes a load or create may hold (the file's bytes, then an estimate of the soup and the
+   * repaired mesh from the declared counts, 200 bytes per vertex and per face, checked before
+   * allocating); beyond it TM_ERROR_LIMIT_EXCEEDED. Default 0: no budget beyond max_vertices and
+   * max_faces. */
+  uint64_t max_memory_bytes;
 } tm_mesh_options;
 
 TM_API void tm_mesh_options_init(tm_mesh_options* options);
@@ -269,7 +274,19 @@ TM_API const char* tm_creature_class_name(tm_creature_class creature);
 typedef struct tm_signature_s tm_signature;
 
 typedef int32_t tm_signature_kind;
-enum { TM_SIGNATURE_BDLA = 1 };
+/* The methods, switched by tm_describe_options.kind; two signatures of different kinds cannot be
+ * compared (TM_ERROR_INVALID_ARGUMENT).
+ *   BDLA: thesis chapter 5 (Bi-Directional LSD Analysis features, EMD), a metric.
+ *   D2:   Osada et al. 2001 shape distribution (random surface point-pair distances over their
+ *         mean, histogram), L1 distance in [0, 2], a metric; rigid (pose-sensitive); no features.
+ *   MLSD: thesis chapter 4 (Modified LSD maxima and saddles, geodesic sum and curvature
+ *         distribution, maximum-weight bipartite matching, Eq. 4.7-4.11); distance = 1 - Eq. 4.11
+ *         in [0, 1], symmetric, 0 for identical signatures, triangle inequality not guaranteed. */
+enum { TM_SIGNATURE_BDLA = 1, TM_SIGNATURE_D2 = 2, TM_SIGNATURE_MLSD = 3 };
+
+/* Progress of a long call: fraction in [0, 1] and the stage about to run (a static string).
+ * Return 0 to go on, nonzero to cancel. */
+typedef int32_t (*tm_progress_fn)(void* user_data, double fraction, const char* stage);
 
 /* How a mesh is described. A signature is immutable and may be read by many threads at once. */
 typedef struct tm_describe_options {
@@ -279,6 +296,21 @@ typedef struct tm_describe_options {
                                       * farthest-point sampling against the slicing-direction problem;
                                       * default 4, chosen by retrieval measurements (README) */
   double normal_angle_threshold_deg; /* Eq. 5.6 protrusion noise filter, default 50 */
+  /* TM_SIGNATURE_D2 only (seed_count and normal_angle_threshold_deg are BDLA's): */
+  uint32_t d2_sample_pairs;          /* random point pairs, [1, 1e7], default 200000 */
+  uint32_t d2_bins;                  /* histogram bins over [0, 3) x mean distance, [1, 4096], default 64 */
+  uint64_t d2_seed;                  /* the sampler's seed: same mesh and seed, same signature */
+  /* Limits, checked before any work (TM_ERROR_LIMIT_EXCEEDED with a message); 0 means none, the
+   * default. max_memory_bytes bounds the estimated peak memory of the call (about 0.7 KB per
+   * vertex with four seeds). */
+  uint64_t max_vertices;
+  uint64_t max_faces;
+  uint64_t max_memory_bytes;
+  /* Called on the calling thread at each stage with the fraction done (0 to 1) and the stage
+   * about to run; a nonzero return stops the call with TM_ERROR_CANCELLED, nothing allocated is
+   * kept. Default NULL. */
+  tm_progress_fn progress;
+  void* progress_user_data;
 } tm_describe_options;
 
 /* How two signatures are compared: the weights W1..W4 of Eq. 5.18, which must sum to 1. */
@@ -288,6 +320,9 @@ typedef struct tm_distance_options {
   double w_curvature;  /* K histogram */
   double w_area;       /* A histogram */
   double w_distance;   /* H histogram */
+  /* TM_SIGNATURE_MLSD only (W1..W4 are BDLA's and are ignored for the other kinds): */
+  double mlsd_w_t;     /* Eq. 4.7 weight of the geodesic sum against the curvature, [0, 1], default 0.5 */
+  double mlsd_w_s;     /* Eq. 4.11 weight of the saddles against the maxima, [0, 1], default 0.5 */
 } tm_distance_options;
 
 TM_API void tm_describe_options_init(tm_describe_options* options);
@@ -311,7 +346,10 @@ typedef struct tm_flow {
 } tm_flow;
 
 /* The distance and the flow that realises it, largest masses first. out may be NULL with
- * capacity 0 to ask for the count; *out_count is always set to the number of entries. */
+ * capacity 0 to ask for the count; *out_count is always set to the number of entries.
+ * MLSD: one entry per matched pair of points (maxima pairs, then saddle pairs), mass = the
+ * pair's share of the similarity (W_s or 1 - W_s over the larger set's size), cost = Eq. 4.7.
+ * D2 has no correspondence: TM_ERROR_INVALID_ARGUMENT. */
 TM_API tm_status tm_signature_match(tm_context* context, const tm_signature* a, const tm_signature* b,
                                     const tm_distance_options* options, tm_flow* out, size_t capacity,
                                     size_t* out_count, double* out_distance);
@@ -328,11 +366,17 @@ typedef struct tm_feature {
   double geodesic_sum;    /* normalised geodesic sum, Eq. 5.11 */
 } tm_feature;
 
+/* BDLA: one entry per topological point and ring. MLSD: one per topological point, in the
+ * order maxima then saddles: kind TM_FEATURE_POINT, vertex and position of the point, region =
+ * 0 for a local maximum point (the LSD's source or a maximum) and 1 for a saddle, weight = 1 /
+ * count, geodesic_sum = its G_norm (Eq. 4.2). D2: no features (count 0). */
+TM_API tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature, tm_signature_kind* out_kind);
 TM_API tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count);
 TM_API tm_status tm_signature_get_features(tm_context* context, const tm_signature* signature, tm_feature* out,
                                            size_t capacity);
 /* The region of every vertex of the described mesh (capacity >= vertex count). Only for a
- * signature computed in this process: a deserialised one has no regions (TM_ERROR_INVALID_ARGUMENT). */
+ * BDLA signature computed in this process: a deserialised one, D2 and MLSD have no regions
+ * (TM_ERROR_INVALID_ARGUMENT). */
 TM_API tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,
                                                  size_t capacity);
 
@@ -345,6 +389,125 @@ TM_API tm_status tm_signature_deserialize(tm_context* context, const void* data,
 /* Written to a temporary file, flushed and renamed over path: a failure never leaves half a file. */
 TM_API tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path);
 TM_API tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Batch description on several threads                                                           */
+
+typedef struct tm_batch_options {
+  uint32_t struct_size;
+  uint32_t num_threads;     /* 0 or 1: the calling thread only (default 0); at most 256 */
+  tm_progress_fn progress;  /* called on the calling thread after each mesh; nonzero cancels */
+  void* progress_user_data;
+} tm_batch_options;
+
+TM_API void tm_batch_options_init(tm_batch_options* options);
+/* Describes count meshes into out_signatures[0..count) (each as tm_signature_compute would; the
+ * describe options' own progress callback, if any, is not called). All or nothing: on the first
+ * error, or TM_ERROR_CANCELLED, every signature made is freed, out_signatures are all NULL, and the
+ * status and message are those of the first failure (with the mesh's position). */
+TM_API tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* meshes, size_t count,
+                                            const tm_describe_options* describe, const tm_batch_options* batch,
+                                            tm_signature** out_signatures);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Metric index (thesis Sec. 7.2): exact k-nearest and range search over BDLA signatures            */
+/*
+ * EMD between signatures of total mass 1 under the Eq. 5.18 norm is a metric, so a vantage-point
+ * tree prunes by the triangle inequality and the weighted-centroid bound skips most other EMDs.
+ * Results are exactly those of a brute-force scan: same ids, same distances (bit for bit what
+ * tm_signature_distance(query, entry) returns with the index's distance options), ties by id.
+ *
+ * Thread safety: queries (knn, range, query_mesh, size, contains, get_label, save, serialize) may
+ * run from many threads at once on one index; add, add_batch, remove and rebuild take a writer
+ * lock and may run concurrently with them (they wait). The index starts threads only in
+ * tm_index_add_batch with num_threads > 1. */
+
+typedef struct tm_index_s tm_index;
+
+typedef struct tm_index_options {
+  uint32_t struct_size;
+  tm_distance_options distance; /* the ground distance, fixed for the index's life (defaults) */
+  uint32_t leaf_size;           /* entries per tree leaf, [1, 4096], default 16 */
+  uint32_t num_threads;         /* threads for tm_index_add_batch's tree build; 0 or 1: none, default 0 */
+  uint64_t seed;                /* vantage-point sampling, default 1: same input, same index */
+  tm_progress_fn progress;      /* tm_index_add_batch progress; nonzero return cancels */
+  void* progress_user_data;
+} tm_index_options;
+
+typedef struct tm_index_hit {
+  uint64_t id;
+  double distance;
+} tm_index_hit;
+
+/* What one query cost: exact EMD evaluations against the live entries searched. */
+typedef struct tm_index_query_stats {
+  uint32_t struct_size;
+  uint64_t entries;
+  uint64_t exact_evaluations;
+  uint64_t lower_bounds;      /* centroid bounds computed */
+  uint64_t nodes_visited;
+} tm_index_query_stats;
+
+TM_API void tm_index_options_init(tm_index_options* options);
+TM_API tm_status tm_index_create(tm_context* context, const tm_index_options* options, tm_index** out_index);
+TM_API void tm_index_destroy(tm_index* index);
+
+/* Adds a copy of a BDLA signature under a user id (TM_ERROR_INVALID_ARGUMENT if the id is present). */
+TM_API tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature);
+/* Adds count signatures and rebuilds the tree once, with the options' threads and progress.
+ * All or nothing: on any error, or TM_ERROR_CANCELLED, the index is as before. */
+TM_API tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_t* ids,
+                                    const tm_signature* const* signatures, size_t count);
+/* TM_ERROR_OUT_OF_RANGE if the id is not present. */
+TM_API tm_status tm_index_remove(tm_context* context, tm_index* index, uint64_t id);
+/* Drops removed entries and rebalances (also done automatically when the tree degrades). */
+TM_API tm_status tm_index_rebuild(tm_context* context, tm_index* index);
+TM_API tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_size);
+
+/* What an index holds and costs. Set struct_size before the call. */
+typedef struct tm_index_info {
+  uint32_t struct_size;
+  uint64_t entries;          /* live entries */
+  uint64_t tree_depth;
+  uint64_t signature_bytes;  /* the packed signatures */
+  uint64_t index_bytes;      /* everything else: ids, centroid codes, tree, id table, labels, prefilter */
+  uint32_t leaf_size;
+  int32_t uses_flann;        /* the centroid prefilter is FLANN's kd-tree (1) or a scan (0) */
+  tm_distance_options distance;
+} tm_index_info;
+TM_API tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info);
+TM_API tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t id, int32_t* out_contains);
+/* The live ids, ascending: out may be NULL with capacity 0 to ask for the count (*out_count). */
+TM_API tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out, size_t capacity,
+                              size_t* out_count);
+
+/* An optional label per entry (a path, an asset name), saved with the index. get_label writes a
+ * NUL-terminated string; *out_size is the bytes needed including the NUL. */
+TM_API tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, const char* label);
+TM_API tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_t id, char* out,
+                                    size_t capacity, size_t* out_size);
+
+/* The k nearest entries, nearest first, into out (capacity >= k, or fewer entries exist);
+ * *out_count = min(k, size). stats may be NULL (else set its struct_size). */
+TM_API tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_signature* query, size_t k,
+                              tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats);
+/* Every entry within radius, nearest first. With out == NULL and capacity 0 only *out_count is set;
+ * a too small buffer is TM_ERROR_BUFFER_TOO_SMALL with *out_count the number needed. */
+TM_API tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_signature* query, double radius,
+                                tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats);
+/* Describes the mesh (options may be NULL: BDLA defaults), then tm_index_knn. */
+TM_API tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const tm_mesh* mesh,
+                                     const tm_describe_options* describe, size_t k, tm_index_hit* out,
+                                     size_t capacity, size_t* out_count, tm_index_query_stats* stats);
+
+/* Saved form: magic, version, byte order, kind, distance parameters, counts, CRC-32C. save writes
+ * a temporary file, syncs it and renames it over path. load rejects corrupt, truncated or
+ * incompatible data with a status. */
+TM_API tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* out, size_t capacity,
+                                    size_t* out_size);
+TM_API tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index);
+TM_API tm_status tm_index_save(tm_context* context, const tm_index* index, const char* path);
+TM_API tm_status tm_index_load(tm_context* context, const char* path, tm_index** out_index);
 
 #ifdef __cplusplus
 }

@@ -12,6 +12,8 @@
 #include "geodesic/integral_geodesic.h"
 #include "geodesic/surface_centre.h"
 #include "geometry/measures.h"
+#include "index/index_io.h"
+#include "index/signature_index.h"
 #include "io/mesh_io.h"
 #include "match/signature_distance.h"
 #include "mesh/repair.h"
@@ -21,7 +23,9 @@
 #include "synth/articulated.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <fstream>
 #include <cstring>
@@ -138,7 +142,7 @@ bool read_options(const T* in, T& out, size_t first_release_size) {
 }
 
 constexpr size_t kContextOptionsV1 = sizeof(tm_context_options);
-constexpr size_t kMeshOptionsV1 = sizeof(tm_mesh_options);
+constexpr size_t kMeshOptionsV1 = offsetof(tm_mesh_options, max_memory_bytes);  // the first release's fields
 constexpr size_t kMeshViewV1 = sizeof(tm_mesh_view);
 constexpr size_t kMeshInfoV1 = sizeof(tm_mesh_info);
 
@@ -167,6 +171,7 @@ bool to_settings(const tm_context* ctx, const tm_mesh_options* options, MeshSett
   s.repair.keep_largest_component = o.keep_largest_component != 0;
   s.limits.max_vertices = o.max_vertices;
   s.limits.max_faces = o.max_faces;
+  s.limits.max_memory_bytes = o.max_memory_bytes;
   return true;
 }
 
@@ -285,6 +290,7 @@ void tm_mesh_options_init(tm_mesh_options* options) {
   options->keep_largest_component = r.keep_largest_component;
   options->max_vertices = l.max_vertices;
   options->max_faces = l.max_faces;
+  options->max_memory_bytes = l.max_memory_bytes;
 }
 
 void tm_mesh_view_init(tm_mesh_view* view) {
@@ -353,6 +359,12 @@ tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view, const tm
     return report(context, TM_ERROR_LIMIT_EXCEEDED, "vertex_count exceeds max_vertices");
   if (view->index_count / 3 > s.limits.max_faces)
     return report(context, TM_ERROR_LIMIT_EXCEEDED, "index_count / 3 exceeds max_faces");
+  if (s.limits.max_memory_bytes != 0 &&
+      tp::io_detail::load_memory_estimate(view->vertex_count, view->index_count / 3) > s.limits.max_memory_bytes)
+    return report(context, TM_ERROR_LIMIT_EXCEEDED, "the mesh needs about " +
+                                                        std::to_string(tp::io_detail::load_memory_estimate(
+                                                            view->vertex_count, view->index_count / 3)) +
+                                                        " bytes to repair, over max_memory_bytes");
   TM_TRY
   tp::TriangleSoup soup;
   soup.positions.resize(view->vertex_count);
@@ -615,6 +627,9 @@ void tm_describe_options_init(tm_describe_options* options) {
   options->kind = TM_SIGNATURE_BDLA;
   options->seed_count = d.topology.seed_count;
   options->normal_angle_threshold_deg = d.topology.normal_angle_threshold_deg;
+  options->d2_sample_pairs = d.d2.sample_pairs;
+  options->d2_bins = d.d2.bins;
+  options->d2_seed = d.d2.seed;
 }
 
 void tm_distance_options_init(tm_distance_options* options) {
@@ -626,14 +641,21 @@ void tm_distance_options_init(tm_distance_options* options) {
   options->w_curvature = d.w_curvature;
   options->w_area = d.w_area;
   options->w_distance = d.w_distance;
+  const tp::MlsdDistanceOptions m;
+  options->mlsd_w_t = m.w_t;
+  options->mlsd_w_s = m.w_s;
 }
 
 namespace {
 
-bool to_ground(const tm_context* ctx, const tm_distance_options* options, tp::GroundDistanceOptions& g, tm_status& st) {
+constexpr size_t kDescribeOptionsV1 = offsetof(tm_describe_options, d2_sample_pairs);  // the first release's fields
+constexpr size_t kDistanceOptionsV1 = offsetof(tm_distance_options, mlsd_w_t);
+
+bool to_ground(const tm_context* ctx, const tm_distance_options* options, tp::GroundDistanceOptions& g, tm_status& st,
+               tp::MlsdDistanceOptions* mlsd = nullptr) {
   tm_distance_options o;
   tm_distance_options_init(&o);
-  if (!read_options(options, o, sizeof(tm_distance_options))) {
+  if (!read_options(options, o, kDistanceOptionsV1)) {
     st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_distance_options.struct_size is too small");
     return false;
   }
@@ -643,6 +665,11 @@ bool to_ground(const tm_context* ctx, const tm_distance_options* options, tp::Gr
   g.w_distance = o.w_distance;
   try {
     tp::check_ground_distance_options(g);
+    if (mlsd) {
+      mlsd->w_t = o.mlsd_w_t;
+      mlsd->w_s = o.mlsd_w_s;
+      tp::check_mlsd_distance_options(*mlsd);
+    }
   } catch (const tp::Error& e) {
     st = report(ctx, TM_ERROR_INVALID_ARGUMENT, e.what());
     return false;
@@ -661,8 +688,12 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   TM_REQUIRE(context, mesh, "mesh is NULL");
   tm_describe_options o;
   tm_describe_options_init(&o);
-  TM_REQUIRE(context, read_options(options, o, sizeof(tm_describe_options)), "tm_describe_options.struct_size is too small");
-  TM_REQUIRE(context, o.kind == TM_SIGNATURE_BDLA, "unknown tm_signature_kind");
+  TM_REQUIRE(context, read_options(options, o, kDescribeOptionsV1), "tm_describe_options.struct_size is too small");
+  TM_REQUIRE(context, o.kind == TM_SIGNATURE_BDLA || o.kind == TM_SIGNATURE_D2 || o.kind == TM_SIGNATURE_MLSD,
+             "unknown tm_signature_kind (TM_SIGNATURE_BDLA, TM_SIGNATURE_D2 or TM_SIGNATURE_MLSD)");
+  TM_REQUIRE(context, o.d2_sample_pairs >= 1 && o.d2_sample_pairs <= tp::kMaxD2Pairs,
+             "d2_sample_pairs must be in [1, 1e7]");
+  TM_REQUIRE(context, o.d2_bins >= 1 && o.d2_bins <= tp::kMaxD2Bins, "d2_bins must be in [1, 4096]");
   TM_REQUIRE(context, o.seed_count >= 2 && o.seed_count <= 64, "seed_count must be in [2, 64]");
   TM_REQUIRE(context, std::isfinite(o.normal_angle_threshold_deg) && o.normal_angle_threshold_deg >= 0 &&
                           o.normal_angle_threshold_deg <= 180,
@@ -671,6 +702,18 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   tp::DescribeOptions d;
   d.topology.seed_count = o.seed_count;
   d.topology.normal_angle_threshold_deg = o.normal_angle_threshold_deg;
+  d.kind = static_cast<tp::SignatureKind>(o.kind);
+  d.d2.sample_pairs = o.d2_sample_pairs;
+  d.d2.bins = o.d2_bins;
+  d.d2.seed = o.d2_seed;
+  d.max_vertices = o.max_vertices;
+  d.max_faces = o.max_faces;
+  d.max_memory_bytes = o.max_memory_bytes;
+  if (o.progress) {
+    const tm_progress_fn fn = o.progress;
+    void* user = o.progress_user_data;
+    d.progress = [fn, user](double fraction, const char* stage) { return fn(user, fraction, stage) == 0; };
+  }
   tp::BdlaResult regions;
   auto sig = std::make_unique<tm_signature_s>();
   sig->signature = tp::describe_mesh(mesh->mesh, d, &regions);
@@ -690,9 +733,10 @@ tm_status tm_signature_distance(tm_context* context, const tm_signature* a, cons
   TM_REQUIRE(context, out_distance, "out_distance is NULL");
   tp::GroundDistanceOptions g;
   tm_status st;
-  if (!to_ground(context, options, g, st)) return st;
+  tp::MlsdDistanceOptions mlsd;
+  if (!to_ground(context, options, g, st, &mlsd)) return st;
   TM_TRY
-  *out_distance = tp::signature_distance(a->signature, b->signature, g);
+  *out_distance = tp::signature_distance(a->signature, b->signature, g, nullptr, mlsd);
   return TM_OK;
   TM_CATCH(context)
 }
@@ -707,9 +751,10 @@ tm_status tm_signature_match(tm_context* context, const tm_signature* a, const t
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   tp::GroundDistanceOptions g;
   tm_status st;
-  if (!to_ground(context, options, g, st)) return st;
+  tp::MlsdDistanceOptions mlsd;
+  if (!to_ground(context, options, g, st, &mlsd)) return st;
   TM_TRY
-  const tp::SignatureMatch m = tp::signature_match(a->signature, b->signature, g);
+  const tp::SignatureMatch m = tp::signature_match(a->signature, b->signature, g, mlsd);
   *out_count = m.flow.size();
   if (out_distance) *out_distance = m.distance;
   if (!out) return TM_OK;
@@ -724,7 +769,16 @@ tm_status tm_signature_feature_count(tm_context* context, const tm_signature* si
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature && out_count, "NULL argument");
-  *out_count = signature->signature.features.size();
+  const tp::Signature& s = signature->signature;
+  *out_count = s.kind == tp::SignatureKind::kMlsd ? s.points.size() : s.features.size();
+  return TM_OK;
+}
+
+tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature, tm_signature_kind* out_kind) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, signature && out_kind, "NULL argument");
+  *out_kind = static_cast<tm_signature_kind>(signature->signature.kind);
   return TM_OK;
 }
 
@@ -733,6 +787,23 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature, "signature is NULL");
+  const auto& points = signature->signature.points;
+  if (signature->signature.kind == tp::SignatureKind::kMlsd) {
+    TM_REQUIRE(context, out || points.empty(), "out is NULL");
+    if (capacity < points.size())
+      return report(context, TM_ERROR_BUFFER_TOO_SMALL,
+                    "the signature has " + std::to_string(points.size()) + " points");
+    for (size_t i = 0; i < points.size(); ++i) {
+      tm_feature& o = out[i];
+      o.kind = TM_FEATURE_POINT;
+      o.vertex = points[i].vertex;
+      o.region = points[i].type == tp::MlsdPointType::kSaddle ? 1u : 0u;
+      for (int k = 0; k < 3; ++k) o.position[k] = points[i].position[k];
+      o.weight = 1.0 / static_cast<double>(points.size());
+      o.geodesic_sum = points[i].geodesic_sum;
+    }
+    return TM_OK;
+  }
   const auto& f = signature->signature.features;
   TM_REQUIRE(context, out || f.empty(), "out is NULL");
   if (capacity < f.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has " + std::to_string(f.size()) + " features");
@@ -754,7 +825,8 @@ tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signatur
   context->clear_error();
   TM_REQUIRE(context, signature, "signature is NULL");
   const auto& r = signature->region_of_vertex;
-  TM_REQUIRE(context, !r.empty(), "this signature was loaded, not computed: it has no vertex regions");
+  TM_REQUIRE(context, !r.empty(),
+             "this signature has no vertex regions (it was loaded, or it is not a BDLA signature)");
   TM_REQUIRE(context, out, "out is NULL");
   if (capacity < r.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "regions need " + std::to_string(r.size()) + " values");
   std::copy(r.begin(), r.end(), out);
@@ -818,6 +890,422 @@ tm_status tm_signature_load(tm_context* context, const char* path, tm_signature*
     throw tp::Error(e.code(), std::string(path) + ": " + e.what());
   }
   *out_signature = sig.release();
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+
+// ---------------------------------------------------------------------------------------------
+// Metric index
+
+struct tm_index_s {
+  explicit tm_index_s(tp::SignatureIndex&& i) : index(std::move(i)) {}
+  tp::SignatureIndex index;
+  tm_progress_fn progress = nullptr;
+  void* progress_user_data = nullptr;
+};
+
+namespace {
+
+constexpr size_t kIndexOptionsV1 = sizeof(tm_index_options);
+constexpr size_t kQueryStatsV1 = sizeof(tm_index_query_stats);
+
+void fill_stats(const tp::IndexQueryStats& s, tm_index_query_stats* out) {
+  if (!out) return;
+  tm_index_query_stats o{};
+  o.struct_size = static_cast<uint32_t>(std::min<size_t>(out->struct_size, sizeof(o)));
+  o.entries = s.entries;
+  o.exact_evaluations = s.exact_evaluations;
+  o.lower_bounds = s.lower_bounds;
+  o.nodes_visited = s.nodes_visited;
+  std::memcpy(out, &o, o.struct_size);
+}
+
+tm_status copy_hits(tm_context* ctx, const std::vector<tp::IndexHit>& hits, tm_index_hit* out, size_t capacity,
+                    size_t* out_count) {
+  *out_count = hits.size();
+  if (!out && capacity == 0) return TM_OK;
+  if (capacity < hits.size())
+    return report(ctx, TM_ERROR_BUFFER_TOO_SMALL, std::to_string(hits.size()) + " hits do not fit a buffer of " +
+                                                      std::to_string(capacity));
+  for (size_t i = 0; i < hits.size(); ++i) out[i] = {hits[i].id, hits[i].distance};
+  return TM_OK;
+}
+
+bool check_stats(tm_context* ctx, tm_index_query_stats* stats, tm_status& st) {
+  if (stats && stats->struct_size < kQueryStatsV1) {
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_index_query_stats.struct_size is too small");
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void tm_batch_options_init(tm_batch_options* options) {
+  if (!options) return;
+  std::memset(options, 0, sizeof(*options));
+  options->struct_size = sizeof(*options);
+}
+
+tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* meshes, size_t count,
+                                     const tm_describe_options* describe, const tm_batch_options* batch,
+                                     tm_signature** out_signatures) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, count == 0 || (meshes && out_signatures), "meshes or out_signatures is NULL");
+  tm_batch_options b;
+  tm_batch_options_init(&b);
+  TM_REQUIRE(context, read_options(batch, b, sizeof(tm_batch_options)), "tm_batch_options.struct_size is too small");
+  TM_REQUIRE(context, b.num_threads <= 256, "num_threads must be at most 256");
+  for (size_t i = 0; i < count; ++i) out_signatures[i] = nullptr;
+  for (size_t i = 0; i < count; ++i)
+    TM_REQUIRE(context, meshes[i], "mesh " + std::to_string(i) + " is NULL");
+  // The describe options without their own progress callback (workers must not call into the host).
+  tm_describe_options d;
+  tm_describe_options_init(&d);
+  TM_REQUIRE(context, read_options(describe, d, kDescribeOptionsV1), "tm_describe_options.struct_size is too small");
+  d.progress = nullptr;
+  d.progress_user_data = nullptr;
+  TM_TRY
+  std::atomic<size_t> next{0}, done{0};
+  std::atomic<bool> stop{false};
+  std::mutex first_mutex;
+  tm_status first_status = TM_OK;
+  size_t first_at = 0;
+  std::string first_message;
+  auto work_one = [&](size_t i) {
+    tm_signature* sig = nullptr;
+    const tm_status st = tm_signature_compute(context, meshes[i], &d, &sig);
+    if (st != TM_OK) {
+      std::lock_guard<std::mutex> lock(first_mutex);
+      if (first_status == TM_OK || i < first_at) {
+        first_status = st;
+        first_at = i;
+        first_message = tm_context_last_error(context);
+      }
+      stop = true;
+    }
+    out_signatures[i] = sig;
+    ++done;
+  };
+  auto worker = [&] {
+    for (size_t i; !stop && (i = next++) < count;) work_one(i);
+  };
+  const uint32_t threads = std::max<uint32_t>(1, b.num_threads);
+  std::vector<std::thread> pool;
+  try {
+    for (uint32_t t = 1; t < threads && t < count; ++t) pool.emplace_back(worker);
+  } catch (...) {
+    stop = true;
+    for (auto& th : pool) th.join();
+    throw;
+  }
+  bool cancelled = false;
+  for (size_t i; !stop && (i = next++) < count;) {
+    work_one(i);
+    if (b.progress && b.progress(b.progress_user_data, static_cast<double>(done.load()) / count, "describe") != 0) {
+      cancelled = true;
+      stop = true;
+    }
+  }
+  for (auto& th : pool) th.join();
+  if (!cancelled && first_status == TM_OK && b.progress && count &&
+      b.progress(b.progress_user_data, 1.0, "describe") != 0)
+    cancelled = true;
+  if (cancelled || first_status != TM_OK) {
+    for (size_t i = 0; i < count; ++i) {
+      tm_signature_destroy(out_signatures[i]);
+      out_signatures[i] = nullptr;
+    }
+    if (cancelled && first_status == TM_OK) return report(context, TM_ERROR_CANCELLED, "batch description cancelled");
+    return report(context, first_status, "mesh " + std::to_string(first_at) + ": " + first_message);
+  }
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+void tm_index_options_init(tm_index_options* options) {
+  if (!options) return;
+  std::memset(options, 0, sizeof(*options));
+  options->struct_size = sizeof(*options);
+  tm_distance_options_init(&options->distance);
+  const tp::IndexOptions d;
+  options->leaf_size = d.leaf_size;
+  options->num_threads = 0;
+  options->seed = d.seed;
+}
+
+tm_status tm_index_create(tm_context* context, const tm_index_options* options, tm_index** out_index) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_index, "out_index is NULL");
+  *out_index = nullptr;
+  tm_index_options o;
+  tm_index_options_init(&o);
+  TM_REQUIRE(context, read_options(options, o, kIndexOptionsV1),
+             "tm_index_options.struct_size is too small (use tm_index_options_init)");
+  tp::IndexOptions io;
+  tm_status st;
+  if (!to_ground(context, &o.distance, io.distance, st)) return st;
+  TM_REQUIRE(context, o.leaf_size >= 1 && o.leaf_size <= 4096, "leaf_size must be in [1, 4096]");
+  TM_REQUIRE(context, o.num_threads <= 256, "num_threads must be at most 256");
+  io.leaf_size = o.leaf_size;
+  io.num_threads = o.num_threads;
+  io.seed = o.seed;
+  TM_TRY
+  auto index = std::make_unique<tm_index_s>(tp::SignatureIndex(io));
+  index->progress = o.progress;
+  index->progress_user_data = o.progress_user_data;
+  *out_index = index.release();
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+void tm_index_destroy(tm_index* index) { delete index; }
+
+tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && signature, "index or signature is NULL");
+  TM_TRY
+  index->index.add(id, signature->signature);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_t* ids,
+                             const tm_signature* const* signatures, size_t count) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index, "index is NULL");
+  TM_REQUIRE(context, count == 0 || (ids && signatures), "ids or signatures is NULL");
+  TM_TRY
+  std::vector<uint64_t> id_list(ids, ids + count);
+  std::vector<const tp::Signature*> list(count);
+  for (size_t i = 0; i < count; ++i) {
+    if (!signatures[i]) return report(context, TM_ERROR_INVALID_ARGUMENT, "signature " + std::to_string(i) + " is NULL");
+    list[i] = &signatures[i]->signature;
+  }
+  tp::SignatureIndex::Progress progress;
+  if (index->progress) {
+    progress = [index](size_t done, size_t total) {
+      const double f = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+      return index->progress(index->progress_user_data, f, "index build") == 0;
+    };
+  }
+  if (!index->index.add_batch(id_list, list, progress))
+    return report(context, TM_ERROR_CANCELLED, "index build cancelled by the progress callback");
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_remove(tm_context* context, tm_index* index, uint64_t id) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index, "index is NULL");
+  TM_TRY
+  if (!index->index.remove(id)) return report(context, TM_ERROR_OUT_OF_RANGE, "id " + std::to_string(id) + " is not in the index");
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_rebuild(tm_context* context, tm_index* index) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index, "index is NULL");
+  TM_TRY
+  index->index.rebuild();
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_size) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
+  TM_TRY
+  *out_size = index->index.size();
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && info, "index or info is NULL");
+  TM_REQUIRE(context, info->struct_size >= sizeof(tm_index_info), "tm_index_info.struct_size is too small");
+  TM_TRY
+  const tp::IndexMemory m = index->index.memory();
+  const tp::IndexOptions& o = index->index.options();
+  tm_index_info out;
+  std::memset(&out, 0, sizeof out);
+  out.struct_size = sizeof out;
+  out.entries = m.entries;
+  out.tree_depth = index->index.tree_depth();
+  out.signature_bytes = m.signature_bytes;
+  out.index_bytes = m.index_bytes;
+  out.leaf_size = o.leaf_size;
+  out.uses_flann = index->index.uses_flann() ? 1 : 0;
+  tm_distance_options_init(&out.distance);
+  out.distance.w_geodesic = o.distance.w_geodesic;
+  out.distance.w_curvature = o.distance.w_curvature;
+  out.distance.w_area = o.distance.w_area;
+  out.distance.w_distance = o.distance.w_distance;
+  std::memcpy(info, &out, sizeof out);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t id, int32_t* out_contains) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && out_contains, "index or out_contains is NULL");
+  TM_TRY
+  *out_contains = index->index.contains(id) ? 1 : 0;
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out, size_t capacity, size_t* out_count) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && out_count, "index or out_count is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  TM_TRY
+  const std::vector<uint64_t> ids = index->index.ids();
+  *out_count = ids.size();
+  if (!out) return TM_OK;
+  if (capacity < ids.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the id buffer is too small");
+  std::copy(ids.begin(), ids.end(), out);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, const char* label) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && label, "index or label is NULL");
+  TM_TRY
+  index->index.set_label(id, label);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_t id, char* out, size_t capacity,
+                             size_t* out_size) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  TM_TRY
+  const std::string label = index->index.label(id);
+  *out_size = label.size() + 1;
+  if (!out) return TM_OK;
+  if (capacity < label.size() + 1) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the label buffer is too small");
+  std::memcpy(out, label.c_str(), label.size() + 1);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_signature* query, size_t k,
+                       tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && query && out_count, "index, query or out_count is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  tm_status st;
+  if (!check_stats(context, stats, st)) return st;
+  TM_TRY
+  tp::IndexQueryStats s;
+  const auto hits = index->index.knn(query->signature, k, &s);
+  fill_stats(s, stats);
+  if (!out) {
+    *out_count = hits.size();
+    return hits.empty() ? TM_OK : report(context, TM_ERROR_BUFFER_TOO_SMALL, "out is NULL");
+  }
+  return copy_hits(context, hits, out, capacity, out_count);
+  TM_CATCH(context)
+}
+
+tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_signature* query, double radius,
+                         tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && query && out_count, "index, query or out_count is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  TM_REQUIRE(context, radius >= 0 && std::isfinite(radius), "radius must be finite and non-negative");
+  tm_status st;
+  if (!check_stats(context, stats, st)) return st;
+  TM_TRY
+  tp::IndexQueryStats s;
+  const auto hits = index->index.range(query->signature, radius, &s);
+  fill_stats(s, stats);
+  return copy_hits(context, hits, out, capacity, out_count);
+  TM_CATCH(context)
+}
+
+tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const tm_mesh* mesh,
+                              const tm_describe_options* describe, size_t k, tm_index_hit* out, size_t capacity,
+                              size_t* out_count, tm_index_query_stats* stats) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && mesh && out_count, "index, mesh or out_count is NULL");
+  tm_signature* sig = nullptr;
+  const tm_status st = tm_signature_compute(context, mesh, describe, &sig);
+  if (st != TM_OK) return st;
+  const tm_status r = tm_index_knn(context, index, sig, k, out, capacity, out_count, stats);
+  tm_signature_destroy(sig);
+  return r;
+}
+
+tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* out, size_t capacity, size_t* out_size) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
+  TM_TRY
+  const std::string bytes = tp::serialize_index(index->index);
+  *out_size = bytes.size();
+  if (!out) return TM_OK;
+  if (capacity < bytes.size())
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs " + std::to_string(bytes.size()) + " bytes");
+  std::memcpy(out, bytes.data(), bytes.size());
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_index, "out_index is NULL");
+  *out_index = nullptr;
+  TM_REQUIRE(context, data || size == 0, "data is NULL");
+  TM_TRY
+  auto index = std::make_unique<tm_index_s>(tp::deserialize_index(static_cast<const uint8_t*>(data), size));
+  *out_index = index.release();
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_save(tm_context* context, const tm_index* index, const char* path) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, index, "index is NULL");
+  TM_REQUIRE(context, path && *path, "path is NULL or empty");
+  TM_TRY
+  tp::save_index_file(index->index, path);
+  return TM_OK;
+  TM_CATCH(context)
+}
+
+tm_status tm_index_load(tm_context* context, const char* path, tm_index** out_index) {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, out_index, "out_index is NULL");
+  *out_index = nullptr;
+  TM_REQUIRE(context, path && *path, "path is NULL or empty");
+  TM_TRY
+  *out_index = std::make_unique<tm_index_s>(tp::load_index_file(path)).release();
   return TM_OK;
   TM_CATCH(context)
 }

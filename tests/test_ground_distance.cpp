@@ -166,6 +166,21 @@ TEST(GroundDistance, cost_matrix_is_row_major_pairwise_distances) {
   EXPECT_THROW(ground_distance_matrix(a, broken), Error);
 }
 
+// The matrix is computed four columns at a time; every entry must still be the pairwise value to
+// the bit, for every column count (tails of 1 to 3 included).
+TEST(GroundDistance, blocked_cost_matrix_is_bit_identical_to_pairwise_distances) {
+  std::mt19937_64 rng(6);
+  const GroundDistanceOptions o{0.1, 0.4, 0.2, 0.3, 0.05};
+  for (int n = 1; n <= 3; ++n)
+    for (int m = 1; m <= 11; ++m) {
+      const Signature a = random_signature(rng, n), b = random_signature(rng, m);
+      const std::vector<double> cost = ground_distance_matrix(a, b, o);
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < m; ++j)
+          ASSERT_EQ(cost[i * m + j], ground_distance(a.features[i], b.features[j], o)) << n << "x" << m;
+    }
+}
+
 TEST(GroundDistance, centroid_distance_bounds_every_feasible_transport) {
   std::mt19937_64 rng(5);
   const GroundDistanceOptions o{0.3, 0.2, 0.3, 0.2, 0.15};

@@ -7,6 +7,7 @@
 #include "mesh/repair.h"
 #include "signature/describe.h"
 #include "signature/signature_io.h"
+#include "support/real_signatures.h"
 #include "support/shared_data.h"
 #include "synth/articulated.h"
 
@@ -42,8 +43,19 @@ const std::vector<Described>& library() {
   return lib;
 }
 
-TEST(SignatureMetric, distance_is_symmetric_with_identity_and_triangle_inequality) {
-  const auto& lib = library();
+// Real signatures: every third TOSCA mesh and every tenth SHREC 2007 mesh (67 models, 2,211 pairs,
+// 287k ordered triples); empty without ../shared/data.
+const std::vector<Described>& real_library() {
+  static const std::vector<Described> lib = [] {
+    std::vector<Described> out;
+    for (const auto& [set, stride] : {std::pair<const char*, size_t>{"tosca5k", 3}, {"shrec07-watertight", 10}})
+      for (auto& s : testing::real_signatures(set, stride)) out.push_back({s.label, std::move(s.signature)});
+    return out;
+  }();
+  return lib;
+}
+
+void expect_metric(const std::vector<Described>& lib) {
   const size_t n = lib.size();
   std::vector<double> d(n * n);
   EmdSolver solver;
@@ -63,6 +75,13 @@ TEST(SignatureMetric, distance_is_symmetric_with_identity_and_triangle_inequalit
   }
   EXPECT_GE(triples, 10000u);
   EXPECT_GE(n * (n - 1) / 2, 2000u);
+}
+
+TEST(SignatureMetric, distance_is_symmetric_with_identity_and_triangle_inequality) { expect_metric(library()); }
+
+TEST(SignatureMetric, real_signatures_satisfy_the_triangle_inequality) {
+  if (real_library().empty()) GTEST_SKIP() << "real data not found under $TOPOMATCH_DATA_DIR";
+  expect_metric(real_library());
 }
 
 TEST(SignatureMetric, description_is_deterministic_to_the_byte) {
@@ -97,9 +116,8 @@ std::string pot_script() {
   return here.substr(0, here.find_last_of('/') + 1) + "oracle/pot_emd.py";
 }
 
-TEST(SignatureMetric, agrees_with_pot_on_real_signature_pairs) {
-  const auto& lib = library();
-  const std::string in = ::testing::TempDir() + "/sig_pairs.bin", out = ::testing::TempDir() + "/sig_pairs.out";
+void expect_pot_agreement(const std::vector<Described>& lib, const std::string& name) {
+  const std::string in = ::testing::TempDir() + "/" + name + ".bin", out = ::testing::TempDir() + "/" + name + ".out";
   std::vector<double> ours;
   {
     std::ofstream f(in, std::ios::binary);
@@ -127,6 +145,13 @@ TEST(SignatureMetric, agrees_with_pot_on_real_signature_pairs) {
     ASSERT_TRUE(r) << "oracle output too short";
     EXPECT_NEAR(ours[i], pot, 1e-9 * std::max(1e-12, std::abs(pot))) << i;
   }
+}
+
+TEST(SignatureMetric, agrees_with_pot_on_creature_signature_pairs) { expect_pot_agreement(library(), "creature_pairs"); }
+
+TEST(SignatureMetric, agrees_with_pot_on_real_signature_pairs) {
+  if (real_library().empty()) GTEST_SKIP() << "real data not found under $TOPOMATCH_DATA_DIR";
+  expect_pot_agreement(real_library(), "real_pairs");
 }
 
 // Copies under rotation, translation, uniform scale, noise and a different tessellation.

@@ -6,6 +6,7 @@
 #include "io/ply_format.h"
 #include "io/stl_format.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -152,28 +153,60 @@ bool parse_uint64(std::string_view token, uint64_t& value) {
   return r.ec == std::errc() && r.ptr == e;
 }
 
+static uint64_t budget_count(const LoadLimits& limits, uint64_t bytes_each) {
+  return limits.max_memory_bytes == 0 ? std::numeric_limits<uint64_t>::max() : limits.max_memory_bytes / bytes_each;
+}
+
 uint64_t vertex_limit(const LoadLimits& limits) {
   const uint64_t index_max = std::numeric_limits<uint32_t>::max();
-  return limits.max_vertices < index_max ? limits.max_vertices : index_max;
+  return std::min({limits.max_vertices, index_max, budget_count(limits, kLoadBytesPerVertex)});
+}
+
+uint64_t face_limit(const LoadLimits& limits) {
+  return std::min(limits.max_faces, budget_count(limits, kLoadBytesPerFace));
+}
+
+uint64_t load_memory_estimate(uint64_t vertices, uint64_t faces) {
+  const uint64_t cap = std::numeric_limits<uint64_t>::max() / 2 / kLoadBytesPerFace;  // no overflow
+  return std::min(vertices, cap) * kLoadBytesPerVertex + std::min(faces, cap) * kLoadBytesPerFace;
+}
+
+// "the limit of N", or, when the memory budget is what binds, says so.
+static std::string limit_text(uint64_t limit, uint64_t count_limit, const LoadLimits& limits) {
+  if (limit >= count_limit) return "the limit of " + std::to_string(limit);
+  return "the " + std::to_string(limit) + " that max_memory_bytes = " + std::to_string(limits.max_memory_bytes) +
+         " allows";
 }
 
 void check_limits(uint64_t vertices, uint64_t faces, const LoadLimits& limits, const std::string& where) {
+  const uint64_t index_max = std::numeric_limits<uint32_t>::max();
   if (vertices > vertex_limit(limits))
-    fail(ErrorCode::kLimitExceeded, where + ": " + std::to_string(vertices) + " vertices exceed the limit of " +
-                                        std::to_string(vertex_limit(limits)));
-  if (faces > limits.max_faces)
     fail(ErrorCode::kLimitExceeded,
-         where + ": " + std::to_string(faces) + " faces exceed the limit of " + std::to_string(limits.max_faces));
+         where + ": " + std::to_string(vertices) + " vertices exceed " +
+             limit_text(vertex_limit(limits), std::min(limits.max_vertices, index_max), limits));
+  if (faces > face_limit(limits))
+    fail(ErrorCode::kLimitExceeded, where + ": " + std::to_string(faces) + " faces exceed " +
+                                        limit_text(face_limit(limits), limits.max_faces, limits));
+  const uint64_t need = load_memory_estimate(vertices, faces);
+  if (limits.max_memory_bytes != 0 && need > limits.max_memory_bytes)
+    fail(ErrorCode::kLimitExceeded,
+         where + ": " + std::to_string(vertices) + " vertices and " + std::to_string(faces) + " faces need about " +
+             std::to_string(need) +
+             " bytes to load and repair, over max_memory_bytes = " + std::to_string(limits.max_memory_bytes));
 }
 
 bool add_polygon(TriangleSoup& soup, const uint32_t* corners, size_t n, const LoadLimits& limits) {
-  if (static_cast<uint64_t>(soup.triangles.size()) + (n - 2) > limits.max_faces) return false;
+  if (static_cast<uint64_t>(soup.triangles.size()) + (n - 2) > face_limit(limits)) return false;
   for (size_t i = 1; i + 1 < n; ++i) soup.triangles.push_back({corners[0], corners[i], corners[i + 1]});
   if (n > 3 && soup.polygons_triangulated < std::numeric_limits<uint32_t>::max()) ++soup.polygons_triangulated;
   return true;
 }
 
 void fail_triangle_limit(const LoadLimits& limits, const std::string& where) {
+  if (face_limit(limits) < limits.max_faces)
+    fail(ErrorCode::kLimitExceeded,
+         where + ": more than " + std::to_string(face_limit(limits)) +
+             " triangles, what max_memory_bytes = " + std::to_string(limits.max_memory_bytes) + " allows");
   fail(ErrorCode::kLimitExceeded, where + ": more than " + std::to_string(limits.max_faces) + " triangles");
 }
 
@@ -323,6 +356,15 @@ TriangleSoup read_mesh_file(const std::string& path, MeshFormat format, const Lo
   if (fstat(fileno(file.get()), &info) != 0)
     fail(ErrorCode::kIo, "cannot read '" + path + "': " + std::strerror(errno));
   if (S_ISDIR(info.st_mode)) fail(ErrorCode::kIo, "cannot read '" + path + "': " + std::strerror(EISDIR));
+  // The file is held whole while it is parsed, so its size comes out of the budget first.
+  const uint64_t budget = limits.max_memory_bytes;
+  const auto over_budget = [&](uint64_t bytes) {
+    fail(ErrorCode::kLimitExceeded, path + ": the file has " + (S_ISREG(info.st_mode) ? "" : "more than ") +
+                                        std::to_string(bytes) +
+                                        " bytes, over max_memory_bytes = " + std::to_string(budget));
+  };
+  if (budget != 0 && S_ISREG(info.st_mode) && static_cast<uint64_t>(info.st_size) > budget)
+    over_budget(static_cast<uint64_t>(info.st_size));
   std::string bytes;
   try {
     if (S_ISREG(info.st_mode) && info.st_size > 0) bytes.reserve(static_cast<size_t>(info.st_size));
@@ -330,6 +372,7 @@ TriangleSoup read_mesh_file(const std::string& path, MeshFormat format, const Lo
     for (;;) {
       const size_t got = std::fread(chunk, 1, sizeof chunk, file.get());
       bytes.append(chunk, got);
+      if (budget != 0 && bytes.size() > budget) over_budget(budget);  // a pipe or a growing file
       if (got < sizeof chunk) break;
     }
   } catch (const std::bad_alloc&) {
@@ -337,8 +380,10 @@ TriangleSoup read_mesh_file(const std::string& path, MeshFormat format, const Lo
   }
   if (std::ferror(file.get())) fail(ErrorCode::kIo, "cannot read '" + path + "': " + std::strerror(errno));
   if (format == MeshFormat::kAuto) format = format_from_path(path);
+  LoadLimits rest = limits;
+  if (budget != 0) rest.max_memory_bytes = std::max<uint64_t>(1, budget - bytes.size());
   try {
-    return read_mesh(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), format, limits);
+    return read_mesh(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size(), format, rest);
   } catch (const Error& e) {
     fail(e.code(), path + ": " + e.what());
   }

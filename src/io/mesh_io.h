@@ -20,7 +20,18 @@ enum class MeshFormat : int32_t { kAuto = 0, kObj = 1, kOff = 2, kPly = 3, kStl 
 struct LoadLimits {
   uint64_t max_vertices = 1ull << 27;
   uint64_t max_faces = 1ull << 28;  // triangles after fan triangulation; also bounds declared face counts
+  // Bytes a load may hold: a file's bytes, then the soup and the repaired mesh made from it,
+  // estimated from the vertex and face counts (kLoadBytesPerVertex / kLoadBytesPerFace) before
+  // anything is allocated. 0: no budget beyond the counts.
+  uint64_t max_memory_bytes = 0;
 };
+
+// Peak bytes per vertex and per triangle of reading and repairing a mesh (soup, reader's own
+// buffers, half-edge mesh and repair's temporaries): measured 160 per vertex-and-face on the
+// costliest path, OBJ through tinyobjloader, 151 for OFF and PLY, with a 25% margin
+// (tests/test_limits.cpp, load_memory_estimate_covers_the_measured_peak).
+constexpr uint64_t kLoadBytesPerVertex = 200;
+constexpr uint64_t kLoadBytesPerFace = 200;
 
 // By extension, case-insensitive; kAuto if unknown.
 MeshFormat format_from_path(const std::string& path);
@@ -78,13 +89,18 @@ NumberStatus parse_double(std::string_view token, double& value);
 bool parse_int64(std::string_view token, int64_t& value);
 bool parse_uint64(std::string_view token, uint64_t& value);
 
-// Vertex limit including what fits in a uint32 index.
+// Vertex limit including what fits in a uint32 index and in the memory budget.
 uint64_t vertex_limit(const LoadLimits& limits);
-// Throws kLimitExceeded with `where` in front of the message.
+// Triangle limit including what fits in the memory budget.
+uint64_t face_limit(const LoadLimits& limits);
+// Estimated bytes of loading and repairing a mesh of that size.
+uint64_t load_memory_estimate(uint64_t vertices, uint64_t faces);
+// Throws kLimitExceeded with `where` in front of the message: a count above its limit, or the
+// estimate of both above max_memory_bytes.
 void check_limits(uint64_t vertices, uint64_t faces, const LoadLimits& limits, const std::string& where);
 
 // Appends polygon corners [0, n), n >= 3, as the fan (0, i, i+1); corners are already
-// range-checked. Returns false, adding nothing, when the triangles would pass limits.max_faces.
+// range-checked. Returns false, adding nothing, when the triangles would pass face_limit(limits).
 bool add_polygon(TriangleSoup& soup, const uint32_t* corners, size_t n, const LoadLimits& limits);
 [[noreturn]] void fail_triangle_limit(const LoadLimits& limits, const std::string& where);
 

@@ -138,8 +138,10 @@ Counts validate(const char* text, size_t size, const LoadLimits& limits) {
       if (corners > kMaxCorners)
         fail(ErrorCode::kMalformed, at(ln) + ": face with " + std::to_string(corners) + " corners (at most " +
                                         std::to_string(kMaxCorners) + ")");
-      if (face && ++counts.faces > limits.max_faces)
-        fail(ErrorCode::kLimitExceeded, at(ln) + ": more than " + std::to_string(limits.max_faces) + " faces");
+      if (face && ++counts.faces > io_detail::face_limit(limits))
+        fail(ErrorCode::kLimitExceeded,
+             at(ln) + ": more than " + std::to_string(io_detail::face_limit(limits)) + " faces" +
+                 (io_detail::face_limit(limits) < limits.max_faces ? " (what max_memory_bytes allows)" : ""));
     } else if (std::find(std::begin(kIgnoredKeywords), std::end(kIgnoredKeywords), token) !=
                std::end(kIgnoredKeywords)) {
       continue;
@@ -184,6 +186,7 @@ TriangleSoup read_obj(const uint8_t* data, size_t size, const LoadLimits& limits
   }
   const Counts counts = validate(text, size, limits);
   if (counts.faces == 0) fail(ErrorCode::kEmptyMesh, "OBJ: no faces");
+  io_detail::check_limits(counts.vertices, counts.faces, limits, "OBJ");  // the memory budget, before tinyobjloader
 
   MemoryBuffer buffer(text, text + size);
   std::istream stream(&buffer);

@@ -123,6 +123,8 @@ TriangleSoup read_ascii(const uint8_t* data, size_t size, const LoadLimits& limi
             fail(ErrorCode::kMalformed, at() + ": facet with " + std::to_string(corners.size()) + " corners (needs 3)");
           if (!io_detail::add_polygon(soup, corners.data(), corners.size(), limits))
             io_detail::fail_triangle_limit(limits, at());
+          // Nothing declares the counts, so the memory budget is weighed as the facets come.
+          io_detail::check_limits(soup.positions.size(), soup.triangles.size(), limits, at());
           state = State::kEndFacet;
         } else if (io_detail::iequals(token, "vertex")) {
           std::array<double, 3> p{};

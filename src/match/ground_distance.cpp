@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace topomatch {
@@ -81,11 +82,37 @@ std::vector<double> ground_distance_matrix(const Signature& a, const Signature& 
   xb.reserve(b.features.size());
   for (const BdlaFeature& f : a.features) xa.push_back(feature_vector(f));
   for (const BdlaFeature& f : b.features) xb.push_back(feature_vector(f));
-  const Scales s = scales(options);
   std::vector<double> cost(xa.size() * xb.size());
-  for (size_t i = 0; i < xa.size(); ++i)
-    for (size_t j = 0; j < xb.size(); ++j) cost[i * xb.size() + j] = weighted_l1(xa[i], xb[j], s);
+  ground_distance_matrix(xa.data(), xa.size(), xb.data(), xb.size(), options, cost.data());
   return cost;
+}
+
+void ground_distance_matrix(const FeatureVector* a, size_t n, const FeatureVector* b, size_t m,
+                            const GroundDistanceOptions& options, double* cost) {
+  const Scales s = scales(options);
+  // Four columns at a time: four independent accumulator chains (and SIMD lanes) that each add
+  // in exactly weighted_l1's order, so every entry is bit for bit weighted_l1(a[i], b[j]).
+  constexpr size_t kLanes = 4;
+  const size_t m4 = m - m % kLanes;
+  for (size_t i = 0; i < n; ++i) {
+    const FeatureVector& x = a[i];
+    for (size_t j = 0; j < m4; j += kLanes) {
+      double k[kLanes] = {0, 0, 0, 0}, ar[kLanes] = {0, 0, 0, 0}, h[kLanes] = {0, 0, 0, 0};
+      for (size_t band = 0; band < kBands; ++band)
+        for (size_t l = 0; l < kLanes; ++l) {
+          const FeatureVector& y = b[j + l];
+          k[l] += std::abs(x[kOffsetK + band] - y[kOffsetK + band]);
+          ar[l] += std::abs(x[kOffsetA + band] - y[kOffsetA + band]);
+          h[l] += std::abs(x[kOffsetH + band] - y[kOffsetH + band]);
+        }
+      for (size_t l = 0; l < kLanes; ++l) {
+        const FeatureVector& y = b[j + l];
+        cost[i * m + j + l] = s.g * std::abs(x[0] - y[0]) + s.k * k[l] + s.a * ar[l] + s.h * h[l] +
+                              s.kind * std::abs(x[kOffsetKind] - y[kOffsetKind]);
+      }
+    }
+    for (size_t j = m4; j < m; ++j) cost[i * m + j] = weighted_l1(x, b[j], s);
+  }
 }
 
 FeatureVector weighted_centroid(const Signature& signature) {

@@ -15,6 +15,7 @@
 #include "signature/signature.h"
 
 #include <array>
+#include <cstddef>
 #include <vector>
 
 namespace topomatch {
@@ -54,6 +55,13 @@ double ground_distance(const BdlaFeature& a, const BdlaFeature& b, const GroundD
 // options, a signature that is not of kind kBdla, or a non-finite feature value.
 std::vector<double> ground_distance_matrix(const Signature& a, const Signature& b,
                                            const GroundDistanceOptions& options = {});
+
+// The same matrix from feature vectors (the index keeps its signatures packed and unpacks them into
+// vectors): cost[i * m + j] = d(a[i], b[j]), bit for bit what the Signature overload gives. Options are
+// not checked here (callers check them once).
+void ground_distance_matrix(const FeatureVector* a, size_t n, const FeatureVector* b, size_t m,
+                            const GroundDistanceOptions& options, double* cost);
+
 
 // sum_i weight_i x_i / sum_i weight_i over the features' vectors (Rubner 2000's centroid);
 // all zeros for a signature without weight. Throws Error(kInvalidArgument) on a non-finite or

@@ -1,8 +1,10 @@
 #include "match/signature_distance.h"
 
 #include "core/error.h"
+#include "signature/d2_distribution.h"
 
 #include <algorithm>
+#include <string>
 
 namespace topomatch {
 namespace {
@@ -12,10 +14,35 @@ void masses(const Signature& s, std::vector<double>& out) {
   for (size_t i = 0; i < s.features.size(); ++i) out[i] = s.features[i].weight;
 }
 
+std::string with_article(SignatureKind kind) {
+  return std::string(kind == SignatureKind::kMlsd ? "an " : "a ") + signature_kind_name(kind);
+}
+
+void check_same_kind(const Signature& a, const Signature& b) {
+  if (a.kind != b.kind)
+    fail(ErrorCode::kInvalidArgument, std::string("cannot compare ") + with_article(a.kind) + " signature with " +
+                                          with_article(b.kind) + " signature");
+}
+
 }  // namespace
 
+const char* signature_kind_name(SignatureKind kind) {
+  switch (kind) {
+    case SignatureKind::kBdla:
+      return "BDLA";
+    case SignatureKind::kD2:
+      return "D2";
+    case SignatureKind::kMlsd:
+      return "MLSD";
+  }
+  return "unknown";
+}
+
 double signature_distance(const Signature& a, const Signature& b, const GroundDistanceOptions& options,
-                          EmdSolver* solver) {
+                          EmdSolver* solver, const MlsdDistanceOptions& mlsd) {
+  check_same_kind(a, b);
+  if (a.kind == SignatureKind::kD2) return d2_distance(a.histogram, b.histogram);
+  if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, mlsd);
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
   const std::vector<double> cost = ground_distance_matrix(a, b, options);
   std::vector<double> wa, wb;
@@ -26,7 +53,21 @@ double signature_distance(const Signature& a, const Signature& b, const GroundDi
   return earth_movers_distance(wa.data(), n, wb.data(), m, cost.data()).distance;
 }
 
-SignatureMatch signature_match(const Signature& a, const Signature& b, const GroundDistanceOptions& options) {
+SignatureMatch signature_match(const Signature& a, const Signature& b, const GroundDistanceOptions& options,
+                               const MlsdDistanceOptions& mlsd) {
+  check_same_kind(a, b);
+  if (a.kind == SignatureKind::kD2)
+    fail(ErrorCode::kInvalidArgument, "a D2 signature has no correspondence to match (only a distance)");
+  if (a.kind == SignatureKind::kMlsd) {
+    const MlsdMatch m = mlsd_match(a, b, mlsd);
+    SignatureMatch match;
+    match.distance = m.distance;
+    for (const MlsdPointPair& p : m.pairs) {
+      match.flow.push_back({p.a, p.b, p.share});
+      match.cost.push_back(p.distance);
+    }
+    return match;
+  }
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
   const std::vector<double> cost = ground_distance_matrix(a, b, options);
   std::vector<double> wa, wb;

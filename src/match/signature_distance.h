@@ -5,6 +5,7 @@
 
 #include "match/emd.h"
 #include "match/ground_distance.h"
+#include "match/mlsd_distance.h"
 #include "signature/signature.h"
 
 #include <vector>
@@ -17,11 +18,21 @@ struct SignatureMatch {
   std::vector<double> cost;   // ground distance of each flow entry
 };
 
-// Reuses solver's buffers when given (one solver per thread).
+// Dispatches on the kind: kBdla the EMD above (options; reuses solver's buffers when given, one
+// solver per thread), kD2 the L1 distance of the histograms (d2_distribution.h, a metric), kMlsd
+// 1 - Eq. 4.11 (mlsd_distance.h, with mlsd). Throws Error(kInvalidArgument) when the two kinds
+// differ ("cannot compare a D2 signature with a BDLA signature") or a signature is empty.
 double signature_distance(const Signature& a, const Signature& b, const GroundDistanceOptions& options = {},
-                          EmdSolver* solver = nullptr);
+                          EmdSolver* solver = nullptr, const MlsdDistanceOptions& mlsd = {});
 
-// The distance and the correspondence that realises it, largest masses first.
-SignatureMatch signature_match(const Signature& a, const Signature& b, const GroundDistanceOptions& options = {});
+// The distance and the correspondence that realises it, largest masses first. kMlsd: one flow
+// entry per matched pair of points (from/to index a.points/b.points, mass = the pair's share of
+// the distance's weight (W_s or 1 - W_s over the larger set's size), cost = Eq. 4.7's Dist_tp).
+// Entries: maxima pairs, then saddle pairs. kD2 has no correspondence: Error(kInvalidArgument).
+SignatureMatch signature_match(const Signature& a, const Signature& b, const GroundDistanceOptions& options = {},
+                               const MlsdDistanceOptions& mlsd = {});
+
+// "BDLA", "D2", "MLSD" (or "unknown") for messages.
+const char* signature_kind_name(SignatureKind kind);
 
 }  // namespace topomatch

@@ -1,13 +1,77 @@
 #include "signature/describe.h"
 
+#include "core/error.h"
+#include "geodesic/integral_geodesic.h"
+#include "geodesic/surface_centre.h"
 #include "signature/signature_io.h"
+
+#include <string>
 
 namespace topomatch {
 
+namespace {
+
+// Limits before any work, so a mesh beyond them costs nothing.
+void check_describe_limits(const SurfaceMesh& mesh, const DescribeOptions& o) {
+  const uint64_t nv = mesh.n_vertices(), nf = mesh.n_faces();
+  if (o.max_vertices != 0 && nv > o.max_vertices)
+    fail(ErrorCode::kLimitExceeded, "describe: the mesh has " + std::to_string(nv) + " vertices, over max_vertices = " +
+                                        std::to_string(o.max_vertices));
+  if (o.max_faces != 0 && nf > o.max_faces)
+    fail(ErrorCode::kLimitExceeded,
+         "describe: the mesh has " + std::to_string(nf) + " faces, over max_faces = " + std::to_string(o.max_faces));
+  const uint64_t need = describe_memory_estimate(mesh, o);
+  if (o.max_memory_bytes != 0 && need > o.max_memory_bytes)
+    fail(ErrorCode::kLimitExceeded, "describe: a mesh of " + std::to_string(nv) + " vertices needs about " +
+                                        std::to_string(need) + " bytes, over max_memory_bytes = " +
+                                        std::to_string(o.max_memory_bytes));
+}
+
+// One stage boundary: tells the callback, and stops if it says so.
+void stage(const DescribeOptions& o, double fraction, const char* name) {
+  if (o.progress && !o.progress(fraction, name))
+    fail(ErrorCode::kCancelled, std::string("describe: cancelled by the progress callback before '") + name + "'");
+}
+
+}  // namespace
+
+uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions& options) {
+  const uint64_t seeds = options.kind == SignatureKind::kBdla ? options.topology.seed_count : 2;
+  return static_cast<uint64_t>(mesh.n_vertices()) * (kDescribeBytesPerVertex + seeds * kDescribeBytesPerVertexPerSeed);
+}
+
 Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options, BdlaResult* regions_out) {
+  check_describe_limits(mesh, options);
+  if (options.kind == SignatureKind::kD2 || options.kind == SignatureKind::kMlsd) {
+    stage(options, 0.0, options.kind == SignatureKind::kD2 ? "d2" : "mlsd");
+    Signature s = options.kind == SignatureKind::kD2 ? d2_signature(mesh, options.d2) : mlsd_signature(mesh, options.mlsd);
+    stage(options, 0.95, "quantize");
+    quantize_signature(s);
+    stage(options, 1.0, "done");
+    if (regions_out) *regions_out = BdlaResult{};
+    return s;
+  }
+  if (options.kind != SignatureKind::kBdla)
+    fail(ErrorCode::kInvalidArgument, "describe: unknown signature kind " + std::to_string(static_cast<uint32_t>(options.kind)));
+  // Fractions from the measured split of the time at 28k vertices, 18% topology, 52% centre,
+  // 29% features (tests/test_limits.cpp, stage_times_of_a_describe, prints it).
+  stage(options, 0.0, "topology");
   BdlaResult regions = bidirectional_lsd_analysis(mesh, options.topology);
-  Signature s = bdla_signature(mesh, regions, options.features);
+  // The surface centre search is most of the feature stage, so it runs here as a stage of its
+  // own, the same search bdla_signature would make, and is handed over as known_centre.
+  BdlaFeatureOptions features = options.features;
+  if (!features.known_centre.is_valid()) {
+    stage(options, 0.18, "centre");
+    IntegralGeodesicSolver solver(mesh, features.centre.integral);
+    features.known_centre = features.centre_samples > 0
+                                ? sampled_surface_centre(solver, mesh, features.centre, features.centre_samples).centre
+                                : hierarchical_surface_centre(solver, mesh, features.centre).centre;
+  }
+  stage(options, 0.7, "features");
+  Signature s = bdla_signature(mesh, regions, features);
+  stage(options, 0.99, "quantize");
   quantize_signature(s);
+  stage(options, 1.0, "done");
   if (regions_out) *regions_out = std::move(regions);
   return s;
 }

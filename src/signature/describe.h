@@ -3,8 +3,13 @@
 // saved form uses applied last, so the result is byte-identical however it is stored.
 #pragma once
 
+#include <cstdint>
+#include <functional>
+
 #include "mesh/surface_mesh.h"
 #include "signature/bdla_features.h"
+#include "signature/d2_distribution.h"
+#include "signature/mlsd_features.h"
 #include "signature/signature.h"
 #include "topology/bidirectional_analysis.h"
 
@@ -24,10 +29,30 @@ inline BdlaOptions default_describe_topology() {
 struct DescribeOptions {
   BdlaOptions topology = default_describe_topology();  // Sec. 5.2: seeds, noise filter
   BdlaFeatureOptions features;  // Sec. 5.3: distances, histograms
+  SignatureKind kind = SignatureKind::kBdla;  // which method; the other kinds' options below
+  D2Options d2;                 // kD2: Osada 2001
+  MlsdFeatureOptions mlsd;      // kMlsd: thesis chapter 4
+  // Resource limits, checked before anything is computed (kLimitExceeded); 0 means none.
+  // max_memory_bytes bounds the estimated peak, describe_memory_estimate().
+  uint64_t max_vertices = 0;
+  uint64_t max_faces = 0;
+  uint64_t max_memory_bytes = 0;
+  // Called with the fraction done and the stage about to run ("topology", "features", ...) at
+  // every stage of describe_mesh; returning false stops it with Error(kCancelled). Unset: never.
+  std::function<bool(double fraction, const char* stage)> progress;
 };
 
-// Thesis chapter 5: Bi-Directional LSD Analysis, then per-point and per-ring features. When
-// regions_out is given it receives the partition the features came from (for visualisation).
+// Peak bytes describe_mesh adds per mesh vertex: measured 447 with the default four seeds and
+// 542 with 16 on a 43k-vertex creature; the estimate keeps a third in hand (tests/test_limits.cpp,
+// describe_memory_estimate_covers_the_measured_peak).
+constexpr uint64_t kDescribeBytesPerVertex = 640;
+constexpr uint64_t kDescribeBytesPerVertexPerSeed = 16;
+uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions& options);
+
+// kBdla (thesis chapter 5): Bi-Directional LSD Analysis, then per-point and per-ring features.
+// When regions_out is given it receives the partition the features came from (for
+// visualisation); for the other kinds it is reset to an empty BdlaResult. kD2: d2_signature;
+// kMlsd: mlsd_signature. Throws Error(kInvalidArgument) for an unknown kind.
 Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options = {}, BdlaResult* regions_out = nullptr);
 
 }  // namespace topomatch

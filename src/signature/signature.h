@@ -2,7 +2,8 @@
 // 2000), total weight 1. For the thesis's BDLA kind each feature is a topological point (a
 // protrusion tip) or a topological ring (a region boundary) with its effective area as weight
 // and a feature vector: the normalised geodesic sum and the K, A, H 20-band histograms
-// (Sec. 5.3). Other kinds (later) use the same container with their own vector layout.
+// (Sec. 5.3). The other kinds keep their own payload beside it: D2 a histogram (Osada 2001),
+// MLSD a list of topological points (thesis chapter 4); `features` stays empty for them.
 #pragma once
 
 #include <array>
@@ -13,6 +14,8 @@ namespace topomatch {
 
 enum class SignatureKind : uint32_t {
   kBdla = 1,  // thesis chapter 5: Bi-Directional LSD Analysis + EMD
+  kD2 = 2,    // Osada et al. 2001: D2 shape distribution, L1 between histograms
+  kMlsd = 3,  // thesis chapter 4: Modified LSD points + maximum-weight bipartite matching
 };
 
 enum class FeatureKind : uint8_t {
@@ -34,9 +37,25 @@ struct BdlaFeature {
   std::array<double, kHistogramBands> h{};  // normalised average distance to component centre per band, in [0, 1]
 };
 
+// Thesis Sec. 4.2.1.2: maxima and the minimum are grouped as local maximum points.
+enum class MlsdPointType : uint8_t {
+  kMaximum = 0,  // local maximum point: the LSD's source (minimum) or a maximum
+  kSaddle = 1,   // split or merge saddle
+};
+
+struct MlsdPoint {
+  MlsdPointType type = MlsdPointType::kMaximum;
+  uint32_t vertex = 0;
+  std::array<double, 3> position{};  // mesh coordinates, for visualisation
+  double geodesic_sum = 0;           // G_norm (Eq. 4.1-4.2), in [0, 1]
+  std::array<double, kHistogramBands> curvature{};  // V(t), Eq. 4.3-4.6 (see mlsd_features.h), sums to 1
+};
+
 struct Signature {
   SignatureKind kind = SignatureKind::kBdla;
-  std::vector<BdlaFeature> features;
+  std::vector<BdlaFeature> features;  // kBdla only
+  std::vector<double> histogram;      // kD2 only: probability per distance bin, sums to 1
+  std::vector<MlsdPoint> points;      // kMlsd only: maxima first, then saddles, each in LSD order
 };
 
 }  // namespace topomatch

@@ -3,7 +3,9 @@
 #include "core/byte_io.h"
 #include "core/checksum.h"
 #include "core/error.h"
+#include "signature/d2_distribution.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -29,6 +31,11 @@ double dequantize_unit(uint16_t q) { return q / 65535.0; }
 }  // namespace
 
 void quantize_signature(Signature& s) {
+  for (MlsdPoint& p : s.points) {
+    for (double& x : p.position) x = to_float_precision(x);
+    for (double& x : p.curvature) x = dequantize_unit(quantize_unit(x));
+    p.geodesic_sum = std::min(1.0, std::max(0.0, p.geodesic_sum));
+  }
   double total = 0;
   for (BdlaFeature& f : s.features) {
     for (double& p : f.position) p = to_float_precision(p);
@@ -42,7 +49,124 @@ void quantize_signature(Signature& s) {
     for (BdlaFeature& f : s.features) f.weight /= total;
 }
 
+namespace {
+
+void write_header(ByteWriter& w, SignatureKind kind, uint32_t bands, uint32_t count) {
+  w.bytes(kMagic, 4);
+  w.u16(kSignatureFormatVersion);
+  w.u16(kByteOrderMark);
+  w.u32(static_cast<uint32_t>(kind));
+  w.u32(bands);
+  w.u32(count);
+  w.u32(0);
+}
+
+std::string finish(ByteWriter& w) {
+  const uint32_t crc = crc32c(reinterpret_cast<const uint8_t*>(w.buffer().data()), w.size());
+  w.u32(crc);
+  return std::move(w.buffer());
+}
+
+std::string serialize_d2(const Signature& s) {
+  if (s.histogram.empty() || s.histogram.size() > kMaxD2Bins)
+    fail(ErrorCode::kInvalidArgument, "D2 signature has " + std::to_string(s.histogram.size()) + " bins");
+  ByteWriter w;
+  write_header(w, s.kind, static_cast<uint32_t>(s.histogram.size()), 1);
+  for (double x : s.histogram) w.f64(x);
+  return finish(w);
+}
+
+std::string serialize_mlsd(const Signature& s) {
+  if (s.points.empty()) fail(ErrorCode::kInvalidArgument, "MLSD signature has no points");
+  if (s.points.size() > kMaxSignatureFeatures)
+    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " points");
+  ByteWriter w;
+  write_header(w, s.kind, kHistogramBands, static_cast<uint32_t>(s.points.size()));
+  for (const MlsdPoint& p : s.points) {
+    w.u8(static_cast<uint8_t>(p.type));
+    w.u8(0);
+    w.u8(0);
+    w.u8(0);
+    w.u32(p.vertex);
+    for (double x : p.position) w.f32(static_cast<float>(x));
+    w.f64(p.geodesic_sum);
+    for (double x : p.curvature) w.u16(quantize_unit(x));
+  }
+  return finish(w);
+}
+
+// Checks the body size and the checksum; r is at byte 24.
+void check_body(const ByteReader& r, const uint8_t* data, uint64_t payload) {
+  const uint64_t body = payload + 4;
+  r.need(body);
+  if (r.remaining() != body)
+    fail(ErrorCode::kMalformed, "signature has " + std::to_string(r.remaining() - body) + " trailing bytes");
+  const size_t crc_offset = kSignatureHeaderBytes + static_cast<size_t>(payload);
+  uint32_t stored = 0;
+  for (int i = 0; i < 4; ++i) stored |= static_cast<uint32_t>(data[crc_offset + i]) << (8 * i);
+  if (crc32c(data, crc_offset) != stored) fail(ErrorCode::kCorruptData, "signature checksum mismatch");
+}
+
+Signature deserialize_d2(ByteReader& r, const uint8_t* data, uint32_t bins, uint32_t count) {
+  if (bins == 0 || bins > kMaxD2Bins)
+    fail(ErrorCode::kMalformed, "signature byte 12: D2 bin count " + std::to_string(bins) + " outside [1, 4096]");
+  if (count != 1) fail(ErrorCode::kMalformed, "signature byte 16: a D2 signature holds one histogram");
+  check_body(r, data, static_cast<uint64_t>(bins) * 8);
+  Signature s;
+  s.kind = SignatureKind::kD2;
+  s.histogram.resize(bins);
+  double total = 0;
+  for (double& x : s.histogram) {
+    const size_t at = r.offset();
+    x = r.f64();
+    if (!(x >= 0) || !(x <= 1))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": D2 bin outside [0, 1]");
+    total += x;
+  }
+  if (std::abs(total - 1.0) > 1e-9)
+    fail(ErrorCode::kMalformed, "D2 histogram sums to " + std::to_string(total) + ", not 1");
+  return s;
+}
+
+Signature deserialize_mlsd(ByteReader& r, const uint8_t* data, uint32_t bands, uint32_t n) {
+  if (bands != kHistogramBands)
+    fail(ErrorCode::kVersionMismatch, "signature has " + std::to_string(bands) + " histogram bands, not 20");
+  if (n == 0) fail(ErrorCode::kMalformed, "signature byte 16: no points");
+  if (n > kMaxSignatureFeatures)
+    fail(ErrorCode::kLimitExceeded, "signature byte 16: declares " + std::to_string(n) + " points");
+  check_body(r, data, static_cast<uint64_t>(n) * kSignatureMlsdPointBytes);
+  Signature s;
+  s.kind = SignatureKind::kMlsd;
+  s.points.resize(n);
+  for (MlsdPoint& p : s.points) {
+    const size_t at = r.offset();
+    const uint8_t type = r.u8();
+    if (type > static_cast<uint8_t>(MlsdPointType::kSaddle))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": unknown point type");
+    p.type = static_cast<MlsdPointType>(type);
+    if (r.u8() != 0 || r.u8() != 0 || r.u8() != 0)
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at + 1) + ": reserved bytes are not 0");
+    p.vertex = r.u32();
+    for (double& x : p.position) {
+      x = r.f32();
+      if (!std::isfinite(x))
+        fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite position");
+    }
+    p.geodesic_sum = r.f64();
+    if (!(p.geodesic_sum >= 0) || !(p.geodesic_sum <= 1))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": geodesic sum outside [0, 1]");
+    for (double& x : p.curvature) x = dequantize_unit(r.u16());
+  }
+  return s;
+}
+
+}  // namespace
+
 std::string serialize_signature(const Signature& s) {
+  if (s.kind == SignatureKind::kD2) return serialize_d2(s);
+  if (s.kind == SignatureKind::kMlsd) return serialize_mlsd(s);
+  if (s.kind != SignatureKind::kBdla)
+    fail(ErrorCode::kInvalidArgument, "unknown signature kind " + std::to_string(static_cast<uint32_t>(s.kind)));
   if (s.features.size() > kMaxSignatureFeatures)
     fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " features");
   ByteWriter w;
@@ -84,9 +208,16 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
   const uint16_t bom = r.u16();
   if (bom != kByteOrderMark) fail(ErrorCode::kVersionMismatch, "signature byte order is not little-endian");
   const uint32_t kind = r.u32();
-  if (kind != static_cast<uint32_t>(SignatureKind::kBdla))
+  if (kind != static_cast<uint32_t>(SignatureKind::kBdla) && kind != static_cast<uint32_t>(SignatureKind::kD2) &&
+      kind != static_cast<uint32_t>(SignatureKind::kMlsd))
     fail(ErrorCode::kVersionMismatch, "unknown signature kind " + std::to_string(kind));
   const uint32_t bands = r.u32();
+  if (kind != static_cast<uint32_t>(SignatureKind::kBdla)) {
+    const uint32_t count = r.u32();
+    if (r.u32() != 0) fail(ErrorCode::kMalformed, "signature byte 20: unknown flags");
+    if (kind == static_cast<uint32_t>(SignatureKind::kD2)) return deserialize_d2(r, data, bands, count);
+    return deserialize_mlsd(r, data, bands, count);
+  }
   if (bands != kHistogramBands) fail(ErrorCode::kVersionMismatch, "signature has " + std::to_string(bands) + " histogram bands, not 20");
   const uint32_t n = r.u32();
   const uint32_t flags = r.u32();
@@ -113,9 +244,9 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
     if (kind_byte > static_cast<uint8_t>(FeatureKind::kRing))
       fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": unknown feature kind");
     f.kind = static_cast<FeatureKind>(kind_byte);
-    r.u8();
-    r.u8();
-    r.u8();
+    // Reserved bytes must be 0, so a later version can use them (found by fuzz/fuzz_signature).
+    if (r.u8() != 0 || r.u8() != 0 || r.u8() != 0)
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at + 1) + ": reserved bytes are not 0");
     f.vertex = r.u32();
     f.region = r.u32();
     for (double& p : f.position) {

@@ -15,6 +15,14 @@
 // F = 160 bytes, so a typical 20-feature signature takes 3.2 KB. Values are quantised when a
 // signature is made (quantize_signature), so a loaded signature equals the computed one exactly
 // and distances do not depend on whether a signature went through a file.
+//
+// The same header (format version 1: readers before the other kinds already refused an unknown
+// kind with kVersionMismatch) carries a payload per kind after byte 24:
+//   kind 2 (D2):   bands = bin count b (1..4096), count = 1; b x f64 probabilities (sum 1)
+//   kind 3 (MLSD): bands = 20, count = points n (>= 1); n x 68 bytes: type u8 (0 local maximum,
+//                  1 saddle), 3 zero u8, vertex u32, position 3 x f32, geodesic sum f64,
+//                  curvature distribution 20 x u16 (value * 65535, rounded)
+// then the CRC-32C as for BDLA.
 #pragma once
 
 #include "signature/signature.h"
@@ -28,10 +36,11 @@ namespace topomatch {
 constexpr uint16_t kSignatureFormatVersion = 1;
 constexpr size_t kSignatureHeaderBytes = 24;
 constexpr size_t kSignatureFeatureBytes = 160;
+constexpr size_t kSignatureMlsdPointBytes = 68;
 constexpr uint32_t kMaxSignatureFeatures = 1u << 16;
 
 // Rounds positions to float, histograms to multiples of 1/65535 and renormalises the weights to
-// sum to 1, the values the saved form holds. Idempotent.
+// sum to 1, the values the saved form holds (BDLA and MLSD; D2 is saved exactly). Idempotent.
 void quantize_signature(Signature& signature);
 
 std::string serialize_signature(const Signature& signature);

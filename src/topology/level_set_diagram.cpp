@@ -44,7 +44,9 @@ class Sweep {
     heap_.emplace(dist_[source], source);
     const auto& pos = mesh_.positions();
     while (!heap_.empty()) {
-      const auto [d, v] = heap_.top();
+      // Named copies, not a structured binding: lambdas may capture those only from C++20 (clang).
+      const double d = heap_.top().first;
+      const uint32_t v = heap_.top().second;
       heap_.pop();
       if (state_[v] == kSettled || d > dist_[v]) continue;  // stale entry (lazy decrease-key)
       state_[v] = kSettled;

@@ -1,0 +1,411 @@
+// topomatch index build | add | info, and topomatch query: the metric index from the command line,
+// through the public C ABI.
+#include "topomatch.h"
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const char* kIndexUsage =
+    "usage: topomatch index build INPUT... -o LIBRARY.tmi [--threads N] [--leaf N]\n"
+    "       topomatch index add LIBRARY.tmi INPUT... [--first-id N]\n"
+    "       topomatch index info LIBRARY.tmi [--json]\n"
+    "  INPUT is a mesh (.obj .off .ply .stl), a signature (.tms), or a folder: a dataset folder\n"
+    "  with labels.csv (path,class) gives its rows in order, any other folder its mesh and .tms\n"
+    "  files in name order. Entries get ids 0, 1, 2, ... in input order (add: after the largest\n"
+    "  id, or from --first-id) and their path as label. build describes every mesh with the\n"
+    "  default BDLA options, then builds the tree once (--threads for the build, default 1).\n"
+    "  The library file is replaced atomically.\n";
+
+const char* kQueryUsage =
+    "usage: topomatch query LIBRARY.tmi INPUT [-k K] [--radius R] [--json]\n"
+    "  The K (default 10) nearest entries of the library to a mesh or .tms signature, nearest\n"
+    "  first, with id, label and EMD; or, with --radius, every entry within R. Also prints how\n"
+    "  many exact EMD evaluations the search needed out of the library's size.\n";
+
+int fail(tm_context* ctx, tm_status st, const std::string& what) {
+  std::fprintf(stderr, "topomatch: %s: %s (%s)\n", what.c_str(), tm_context_last_error(ctx), tm_status_string(st));
+  return 2;
+}
+
+bool wants_help(int argc, char** argv) {
+  for (int i = 0; i < argc; ++i)
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return true;
+  return false;
+}
+
+bool has_suffix(const std::string& s, const char* suffix) {
+  const size_t n = std::strlen(suffix);
+  if (s.size() < n) return false;
+  for (size_t i = 0; i < n; ++i)
+    if (std::tolower(static_cast<unsigned char>(s[s.size() - n + i])) != suffix[i]) return false;
+  return true;
+}
+
+bool is_input_file(const std::string& p) {
+  for (const char* ext : {".obj", ".off", ".ply", ".stl", ".tms"})
+    if (has_suffix(p, ext)) return true;
+  return false;
+}
+
+bool is_directory(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+// Inputs expanded: dataset rows, folder contents, or the file itself.
+bool expand(const std::string& input, std::vector<std::string>& out) {
+  if (!is_directory(input)) {
+    out.push_back(input);
+    return true;
+  }
+  std::ifstream labels(input + "/labels.csv");
+  if (labels) {
+    std::string line;
+    std::getline(labels, line);  // header
+    while (std::getline(labels, line)) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      const size_t comma = line.find(',');
+      if (comma != std::string::npos && comma > 0) out.push_back(input + "/" + line.substr(0, comma));
+    }
+    return true;
+  }
+  DIR* d = opendir(input.c_str());
+  if (!d) return false;
+  std::vector<std::string> files;
+  while (dirent* e = readdir(d)) {
+    const std::string name = e->d_name;
+    if (is_input_file(name)) files.push_back(input + "/" + name);
+  }
+  closedir(d);
+  std::sort(files.begin(), files.end());
+  out.insert(out.end(), files.begin(), files.end());
+  return true;
+}
+
+struct Bar {
+  bool enabled = isatty(2) != 0;
+  void show(size_t done, size_t total, const char* what) const {
+    if (!enabled) return;
+    const int width = 30;
+    const int filled = total ? static_cast<int>(width * done / total) : width;
+    std::fprintf(stderr, "\r%-14s [%.*s%*s] %zu/%zu", what, filled, "##############################", width - filled,
+                 "", done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+};
+
+int32_t build_progress(void* user, double fraction, const char*) {
+  static_cast<const Bar*>(user)->show(static_cast<size_t>(fraction * 1000), 1000, "building tree");
+  return 0;
+}
+
+tm_status signature_of(tm_context* ctx, const std::string& path, tm_signature** out) {
+  if (has_suffix(path, ".tms")) return tm_signature_load(ctx, path.c_str(), out);
+  tm_mesh* mesh = nullptr;
+  tm_status st = tm_mesh_load(ctx, path.c_str(), nullptr, &mesh);
+  if (st == TM_OK) st = tm_signature_compute(ctx, mesh, nullptr, out);
+  tm_mesh_destroy(mesh);
+  return st;
+}
+
+// Describes (or loads) every input and adds them with ids from first_id, labelled by path.
+int add_inputs(tm_context* ctx, tm_index* index, const std::vector<std::string>& inputs, uint64_t first_id) {
+  Bar bar;
+  std::vector<tm_signature*> sigs;
+  std::vector<uint64_t> ids;
+  int rc = 0;
+  for (size_t i = 0; i < inputs.size() && rc == 0; ++i) {
+    bar.show(i, inputs.size(), "describing");
+    tm_signature* s = nullptr;
+    const tm_status st = signature_of(ctx, inputs[i], &s);
+    if (st != TM_OK) {
+      if (bar.enabled) std::fprintf(stderr, "\n");
+      rc = fail(ctx, st, inputs[i]);
+      break;
+    }
+    sigs.push_back(s);
+    ids.push_back(first_id + i);
+  }
+  if (rc == 0) {
+    bar.show(inputs.size(), inputs.size(), "describing");
+    const tm_status st = tm_index_add_batch(ctx, index, ids.data(), sigs.data(), sigs.size());
+    if (st != TM_OK) rc = fail(ctx, st, "index build");
+    for (size_t i = 0; rc == 0 && i < ids.size(); ++i) {
+      const tm_status ls = tm_index_set_label(ctx, index, ids[i], inputs[i].c_str());
+      if (ls != TM_OK) rc = fail(ctx, ls, inputs[i]);
+    }
+  }
+  for (tm_signature* s : sigs) tm_signature_destroy(s);
+  return rc;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string label_of(tm_context* ctx, const tm_index* index, uint64_t id) {
+  size_t need = 0;
+  if (tm_index_get_label(ctx, index, id, nullptr, 0, &need) != TM_OK) return "";
+  std::string s(need, '\0');
+  if (tm_index_get_label(ctx, index, id, &s[0], s.size(), &need) != TM_OK) return "";
+  s.resize(need ? need - 1 : 0);
+  return s;
+}
+
+int index_build(tm_context* ctx, int argc, char** argv) {
+  std::vector<std::string> inputs;
+  std::string out;
+  tm_index_options o;
+  tm_index_options_init(&o);
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-o" && i + 1 < argc) {
+      out = argv[++i];
+    } else if (a == "--threads" && i + 1 < argc) {
+      o.num_threads = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+    } else if (a == "--leaf" && i + 1 < argc) {
+      o.leaf_size = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "topomatch: unknown option %s\n%s", a.c_str(), kIndexUsage);
+      return 1;
+    } else if (!expand(a, inputs)) {
+      std::fprintf(stderr, "topomatch: cannot read folder %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (inputs.empty() || out.empty()) {
+    std::fprintf(stderr, "%s", kIndexUsage);
+    return 1;
+  }
+  Bar bar;
+  if (bar.enabled) {
+    o.progress = build_progress;
+    o.progress_user_data = &bar;
+  }
+  tm_index* index = nullptr;
+  tm_status st = tm_index_create(ctx, &o, &index);
+  if (st != TM_OK) return fail(ctx, st, "index");
+  int rc = add_inputs(ctx, index, inputs, 0);
+  if (rc == 0) {
+    st = tm_index_save(ctx, index, out.c_str());
+    if (st != TM_OK)
+      rc = fail(ctx, st, out);
+    else
+      std::printf("%s: %zu entries\n", out.c_str(), inputs.size());
+  }
+  tm_index_destroy(index);
+  return rc;
+}
+
+int index_add(tm_context* ctx, int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "%s", kIndexUsage);
+    return 1;
+  }
+  const std::string library = argv[0];
+  std::vector<std::string> inputs;
+  bool have_first = false;
+  uint64_t first = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--first-id" && i + 1 < argc) {
+      first = std::strtoull(argv[++i], nullptr, 10);
+      have_first = true;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "topomatch: unknown option %s\n%s", a.c_str(), kIndexUsage);
+      return 1;
+    } else if (!expand(a, inputs)) {
+      std::fprintf(stderr, "topomatch: cannot read folder %s\n", a.c_str());
+      return 2;
+    }
+  }
+  tm_index* index = nullptr;
+  tm_status st = tm_index_load(ctx, library.c_str(), &index);
+  if (st != TM_OK) return fail(ctx, st, library);
+  if (!have_first) {
+    size_t n = 0;
+    tm_index_ids(ctx, index, nullptr, 0, &n);
+    std::vector<uint64_t> ids(n);
+    if (n) tm_index_ids(ctx, index, ids.data(), ids.size(), &n);
+    first = n ? ids.back() + 1 : 0;
+  }
+  int rc = add_inputs(ctx, index, inputs, first);
+  if (rc == 0) {
+    st = tm_index_save(ctx, index, library.c_str());
+    if (st != TM_OK)
+      rc = fail(ctx, st, library);
+    else {
+      size_t n = 0;
+      tm_index_size(ctx, index, &n);
+      std::printf("%s: added %zu entries (ids %llu..%llu), %zu in all\n", library.c_str(), inputs.size(),
+                  (unsigned long long)first, (unsigned long long)(first + inputs.size() - 1), n);
+    }
+  }
+  tm_index_destroy(index);
+  return rc;
+}
+
+int index_info(tm_context* ctx, int argc, char** argv) {
+  if (argc < 1) {
+    std::fprintf(stderr, "%s", kIndexUsage);
+    return 1;
+  }
+  bool json = false;
+  for (int i = 1; i < argc; ++i) json = json || !std::strcmp(argv[i], "--json");
+  tm_index* index = nullptr;
+  tm_status st = tm_index_load(ctx, argv[0], &index);
+  if (st != TM_OK) return fail(ctx, st, argv[0]);
+  tm_index_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  st = tm_index_get_info(ctx, index, &info);
+  if (st != TM_OK) {
+    tm_index_destroy(index);
+    return fail(ctx, st, argv[0]);
+  }
+  struct stat fst;
+  const long long file_bytes = ::stat(argv[0], &fst) == 0 ? static_cast<long long>(fst.st_size) : -1;
+  const double per = info.entries ? 1.0 / static_cast<double>(info.entries) : 0.0;
+  if (json) {
+    std::printf(
+        "{\"path\":%s,\"entries\":%llu,\"file_bytes\":%lld,\"tree_depth\":%llu,\"leaf_size\":%u,"
+        "\"signature_bytes\":%llu,\"index_bytes\":%llu,\"prefilter\":\"%s\","
+        "\"weights\":[%.9g,%.9g,%.9g,%.9g]}\n",
+        json_string(argv[0]).c_str(), (unsigned long long)info.entries, file_bytes, (unsigned long long)info.tree_depth,
+        info.leaf_size, (unsigned long long)info.signature_bytes, (unsigned long long)info.index_bytes,
+        info.uses_flann ? "flann" : "scan", info.distance.w_geodesic, info.distance.w_curvature, info.distance.w_area,
+        info.distance.w_distance);
+  } else {
+    std::printf(
+        "%s\n  entries      %llu (file %lld bytes)\n  tree         depth %llu, leaves of up to %u\n"
+        "  memory       signatures %.0f B/entry, index %.1f B/entry beyond them\n"
+        "  prefilter    %s\n  distance     Eq. 5.18 weights W1..W4 = %.3g %.3g %.3g %.3g\n",
+        argv[0], (unsigned long long)info.entries, file_bytes, (unsigned long long)info.tree_depth, info.leaf_size,
+        info.signature_bytes * per, info.index_bytes * per,
+        info.uses_flann ? "FLANN kd-tree over the centroids" : "scan of the 16-bit centroid codes",
+        info.distance.w_geodesic, info.distance.w_curvature, info.distance.w_area, info.distance.w_distance);
+  }
+  tm_index_destroy(index);
+  return 0;
+}
+
+}  // namespace
+
+int cmd_index(tm_context* ctx, int argc, char** argv) {
+  if (argc < 1 || wants_help(argc, argv)) {
+    std::printf("%s", kIndexUsage);
+    return argc < 1 ? 1 : 0;
+  }
+  const std::string sub = argv[0];
+  if (sub == "build") return index_build(ctx, argc - 1, argv + 1);
+  if (sub == "add") return index_add(ctx, argc - 1, argv + 1);
+  if (sub == "info") return index_info(ctx, argc - 1, argv + 1);
+  std::fprintf(stderr, "topomatch: unknown index command %s\n%s", sub.c_str(), kIndexUsage);
+  return 1;
+}
+
+int cmd_query(tm_context* ctx, int argc, char** argv) {
+  if (wants_help(argc, argv)) {
+    std::printf("%s", kQueryUsage);
+    return 0;
+  }
+  std::vector<std::string> pos;
+  size_t k = 10;
+  double radius = -1;
+  bool json = false;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "-k" && i + 1 < argc) {
+      k = std::strtoul(argv[++i], nullptr, 10);
+    } else if (a == "--radius" && i + 1 < argc) {
+      radius = std::strtod(argv[++i], nullptr);
+      if (!(radius >= 0)) {
+        std::fprintf(stderr, "topomatch: --radius must be a non-negative number\n");
+        return 1;
+      }
+    } else if (a == "--json") {
+      json = true;
+    } else if (!a.empty() && a[0] == '-') {
+      std::fprintf(stderr, "topomatch: unknown option %s\n%s", a.c_str(), kQueryUsage);
+      return 1;
+    } else {
+      pos.push_back(a);
+    }
+  }
+  if (pos.size() != 2) {
+    std::fprintf(stderr, "%s", kQueryUsage);
+    return 1;
+  }
+  tm_index* index = nullptr;
+  tm_status st = tm_index_load(ctx, pos[0].c_str(), &index);
+  if (st != TM_OK) return fail(ctx, st, pos[0]);
+  tm_signature* q = nullptr;
+  st = signature_of(ctx, pos[1], &q);
+  if (st != TM_OK) {
+    tm_index_destroy(index);
+    return fail(ctx, st, pos[1]);
+  }
+  tm_index_query_stats stats;
+  std::memset(&stats, 0, sizeof stats);
+  stats.struct_size = sizeof stats;
+  std::vector<tm_index_hit> hits;
+  size_t count = 0;
+  if (radius >= 0) {
+    st = tm_index_range(ctx, index, q, radius, nullptr, 0, &count, nullptr);
+    hits.resize(count);
+    if (st == TM_OK) st = tm_index_range(ctx, index, q, radius, hits.data(), hits.size(), &count, &stats);
+  } else {
+    hits.resize(k);
+    st = tm_index_knn(ctx, index, q, k, hits.data(), hits.size(), &count, &stats);
+  }
+  int rc = 0;
+  if (st != TM_OK) {
+    rc = fail(ctx, st, "query");
+  } else {
+    hits.resize(count);
+    if (json) {
+      std::printf("{\"query\":%s,\"entries\":%llu,\"exact_evaluations\":%llu,\"hits\":[", json_string(pos[1]).c_str(),
+                  (unsigned long long)stats.entries, (unsigned long long)stats.exact_evaluations);
+      for (size_t i = 0; i < hits.size(); ++i)
+        std::printf("%s{\"rank\":%zu,\"id\":%llu,\"label\":%s,\"distance\":%.17g}", i ? "," : "", i + 1,
+                    (unsigned long long)hits[i].id, json_string(label_of(ctx, index, hits[i].id)).c_str(),
+                    hits[i].distance);
+      std::printf("]}\n");
+    } else {
+      std::printf("%4s %8s %12s  %s\n", "rank", "id", "distance", "label");
+      for (size_t i = 0; i < hits.size(); ++i)
+        std::printf("%4zu %8llu %12.6f  %s\n", i + 1, (unsigned long long)hits[i].id, hits[i].distance,
+                    label_of(ctx, index, hits[i].id).c_str());
+      std::printf("%llu exact EMD evaluations for %llu entries (%.1f%%)\n", (unsigned long long)stats.exact_evaluations,
+                  (unsigned long long)stats.entries,
+                  stats.entries ? 100.0 * stats.exact_evaluations / stats.entries : 0.0);
+    }
+  }
+  tm_signature_destroy(q);
+  tm_index_destroy(index);
+  return rc;
+}

@@ -1,0 +1,372 @@
+#include "index/index_io.h"
+
+#include "core/byte_io.h"
+#include "core/checksum.h"
+#include "core/error.h"
+#include "core/file_io.h"
+#include "index/centroid_prefilter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace topomatch {
+namespace {
+
+constexpr char kMagic[4] = {'T', 'M', 'I', 'X'};
+constexpr uint16_t kByteOrderMark = 0x0102;
+constexpr size_t kHeaderBytes = 144;
+constexpr size_t kSlotBytes = 16;
+constexpr size_t kFeatureBytes = 8 + 8 + 2 + 3 * kHistogramBands * 2;
+constexpr size_t kNodeBytes = 28;
+constexpr size_t kLeafBytes = 4;
+constexpr size_t kLeafEntryBytes = 8;
+
+// A feature record (kFeatureBytes): little-endian f64 weight, f64 geodesic sum, u8 kind, u8 0,
+// 60 u16. On a little-endian host these are plain copies; elsewhere the bytes are swapped.
+constexpr bool kLittleEndianHost = __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__;
+
+template <class T>
+void put_le(uint8_t* out, T v) {
+  std::memcpy(out, &v, sizeof(T));
+  if (!kLittleEndianHost) std::reverse(out, out + sizeof(T));
+}
+template <class T>
+T get_le(const uint8_t* in) {
+  uint8_t b[sizeof(T)];
+  std::memcpy(b, in, sizeof(T));
+  if (!kLittleEndianHost) std::reverse(b, b + sizeof(T));
+  T v;
+  std::memcpy(&v, b, sizeof(T));
+  return v;
+}
+
+void put_feature(uint8_t* out, const PackedFeature& f) {
+  put_le(out, f.weight);
+  put_le(out + 8, f.geodesic_sum);
+  out[16] = f.kind;
+  out[17] = 0;
+  if (kLittleEndianHost) {
+    std::memcpy(out + 18, f.hist, sizeof(f.hist));
+  } else {
+    for (size_t i = 0; i < 3 * kHistogramBands; ++i) put_le(out + 18 + 2 * i, f.hist[i]);
+  }
+}
+
+// Returns false on a non-zero reserved byte.
+bool get_feature(const uint8_t* in, PackedFeature& f) {
+  f.weight = get_le<double>(in);
+  f.geodesic_sum = get_le<double>(in + 8);
+  f.kind = in[16];
+  if (kLittleEndianHost) {
+    std::memcpy(f.hist, in + 18, sizeof(f.hist));
+  } else {
+    for (size_t i = 0; i < 3 * kHistogramBands; ++i) f.hist[i] = get_le<uint16_t>(in + 18 + 2 * i);
+  }
+  return in[17] == 0;
+}
+
+// Little-endian output in 1 MB pieces to a sink, with the running CRC-32C, so a large index is
+// written to its file without first being built in memory.
+class Emitter {
+ public:
+  using Sink = std::function<void(const uint8_t*, size_t)>;
+  explicit Emitter(Sink sink) : sink_(std::move(sink)) { buf_.reserve(kChunk); }
+  void bytes(const void* p, size_t n) {
+    const auto* b = static_cast<const uint8_t*>(p);
+    crc_ = crc32c(b, n, crc_);
+    buf_.insert(buf_.end(), b, b + n);
+    if (buf_.size() >= kChunk) flush();
+  }
+  void u8(uint8_t v) { bytes(&v, 1); }
+  void u16(uint16_t v) { le(v); }
+  void u32(uint32_t v) { le(v); }
+  void u64(uint64_t v) { le(v); }
+  void f32(float v) { le(v); }
+  void f64(double v) { le(v); }
+  // Appends the CRC of everything so far and flushes.
+  void finish() {
+    uint8_t c[4];
+    put_le(c, crc_);
+    buf_.insert(buf_.end(), c, c + 4);
+    flush();
+  }
+
+ private:
+  static constexpr size_t kChunk = size_t(1) << 20;
+  template <class T>
+  void le(T v) {
+    uint8_t b[sizeof(T)];
+    put_le(b, v);
+    bytes(b, sizeof(T));
+  }
+  void flush() {
+    if (!buf_.empty()) sink_(buf_.data(), buf_.size());
+    buf_.clear();
+  }
+  Sink sink_;
+  std::vector<uint8_t> buf_;
+  uint32_t crc_ = 0;
+};
+
+[[noreturn]] void corrupt(const std::string& what) {
+  fail(ErrorCode::kCorruptData, "index: " + what);
+}
+
+}  // namespace
+
+struct IndexCodec {
+  // Bytes the saved form takes.
+  static size_t saved_size(const SignatureIndex& ix, bool& labels, size_t& label_bytes, size_t& leaf_entries) {
+    labels = !ix.labels_.empty();
+    label_bytes = 0;
+    if (labels)
+      for (size_t s = 0; s < ix.ids_.size(); ++s) label_bytes += 2 + (s < ix.labels_.size() ? ix.labels_[s].size() : 0);
+    leaf_entries = 0;
+    for (const auto& leaf : ix.tree_.leaves()) leaf_entries += leaf.size();
+    return kHeaderBytes + ix.ids_.size() * kSlotBytes + ix.store_.total_features() * kFeatureBytes +
+           ix.tree_.nodes().size() * kNodeBytes + ix.tree_.leaves().size() * kLeafBytes +
+           leaf_entries * kLeafEntryBytes + label_bytes + 4;
+  }
+
+  static std::string save(const SignatureIndex& ix) {
+    std::shared_lock<std::shared_mutex> lock(ix.mutex_);
+    bool labels;
+    size_t label_bytes, leaf_entries;
+    std::string out;
+    out.reserve(saved_size(ix, labels, label_bytes, leaf_entries));
+    emit(ix, [&](const uint8_t* p, size_t n) { out.append(reinterpret_cast<const char*>(p), n); });
+    return out;
+  }
+
+  static void save_file(const SignatureIndex& ix, const std::string& path) {
+    std::shared_lock<std::shared_mutex> lock(ix.mutex_);
+    AtomicFileWriter file(path);
+    emit(ix, [&](const uint8_t* p, size_t n) { file.write(p, n); });
+    file.commit();
+  }
+
+  // The caller holds the reader lock.
+  static void emit(const SignatureIndex& ix, Emitter::Sink sink) {
+    bool labels;
+    size_t label_bytes, leaf_entries;
+    saved_size(ix, labels, label_bytes, leaf_entries);
+    Emitter w(std::move(sink));
+    w.bytes(kMagic, 4);
+    w.u16(kIndexFormatVersion);
+    w.u16(kByteOrderMark);
+    w.u32(static_cast<uint32_t>(SignatureKind::kBdla));
+    w.u32(kHistogramBands);
+    const GroundDistanceOptions& gd = ix.options_.distance;
+    for (double v : {gd.w_geodesic, gd.w_curvature, gd.w_area, gd.w_distance, gd.kind_penalty}) w.f64(v);
+    w.u32(ix.options_.leaf_size);
+    w.u32(ix.options_.bands_per_group);
+    w.u64(ix.options_.seed);
+    w.f64(ix.options_.max_dead_fraction);
+    w.u64(ix.ids_.size());
+    w.u64(ix.store_.total_features());
+    w.u64(ix.tree_.nodes().size());
+    w.u64(ix.tree_.leaves().size());
+    w.u64(leaf_entries);
+    w.u64(labels ? label_bytes : 0);
+    w.u64(ix.built_count_);
+    w.u64(0);
+    for (size_t s = 0; s < ix.ids_.size(); ++s) {
+      w.u64(ix.ids_[s]);
+      w.u32(ix.store_.feature_count(static_cast<uint32_t>(s)));
+      w.u8(ix.live_[s]);
+      w.u8(0), w.u8(0), w.u8(0);
+    }
+    {
+      uint8_t record[kFeatureBytes];
+      for (size_t s = 0; s < ix.ids_.size(); ++s) {
+        const PackedFeature* f = ix.store_.features(static_cast<uint32_t>(s));
+        for (uint32_t i = 0; i < ix.store_.feature_count(static_cast<uint32_t>(s)); ++i) {
+          put_feature(record, f[i]);
+          w.bytes(record, kFeatureBytes);
+        }
+      }
+    }
+    for (const VpNode& n : ix.tree_.nodes()) {
+      w.u32(n.vantage);
+      w.u32(n.child[0]);
+      w.u32(n.child[1]);
+      w.f32(n.lo[0]), w.f32(n.lo[1]), w.f32(n.hi[0]), w.f32(n.hi[1]);
+    }
+    for (const auto& leaf : ix.tree_.leaves()) w.u32(static_cast<uint32_t>(leaf.size()));
+    for (const auto& leaf : ix.tree_.leaves())
+      for (const VpLeafEntry& e : leaf) w.u32(e.slot), w.f32(e.parent_distance);
+    if (labels)
+      for (size_t s = 0; s < ix.ids_.size(); ++s) {
+        const std::string empty;
+        const std::string& l = s < ix.labels_.size() ? ix.labels_[s] : empty;
+        w.u16(static_cast<uint16_t>(l.size()));
+        w.bytes(l.data(), l.size());
+      }
+    w.finish();
+  }
+
+  static SignatureIndex load(const uint8_t* data, size_t size) {
+    if (!data && size) fail(ErrorCode::kInvalidArgument, "index: null data");
+    ByteReader r(data, size, "index");
+    r.need(kHeaderBytes + 4);
+    char magic[4];
+    for (char& c : magic) c = static_cast<char>(r.u8());
+    if (std::memcmp(magic, kMagic, 4) != 0) fail(ErrorCode::kMalformed, "index: not a topomatch index (bad magic)");
+    const uint16_t version = r.u16();
+    if (version == 0 || version > kIndexFormatVersion)
+      fail(ErrorCode::kVersionMismatch, "index format version " + std::to_string(version) +
+                                            " is not supported (this library reads 1.." +
+                                            std::to_string(kIndexFormatVersion) + ")");
+    if (r.u16() != kByteOrderMark) fail(ErrorCode::kVersionMismatch, "index: written with another byte order");
+    if (r.u32() != static_cast<uint32_t>(SignatureKind::kBdla))
+      fail(ErrorCode::kVersionMismatch, "index: unknown signature kind");
+    if (r.u32() != static_cast<uint32_t>(kHistogramBands)) fail(ErrorCode::kVersionMismatch, "index: other band count");
+    const uint32_t stored_crc = static_cast<uint32_t>(data[size - 4]) | static_cast<uint32_t>(data[size - 3]) << 8 |
+                                static_cast<uint32_t>(data[size - 2]) << 16 |
+                                static_cast<uint32_t>(data[size - 1]) << 24;
+    IndexOptions o;
+    o.distance.w_geodesic = r.f64();
+    o.distance.w_curvature = r.f64();
+    o.distance.w_area = r.f64();
+    o.distance.w_distance = r.f64();
+    o.distance.kind_penalty = r.f64();
+    o.leaf_size = r.u32();
+    o.bands_per_group = r.u32();
+    o.seed = r.u64();
+    o.max_dead_fraction = r.f64();
+    const uint64_t n = r.u64(), features = r.u64(), node_count = r.u64(), leaf_count = r.u64(), leaf_entries = r.u64(),
+                   label_bytes = r.u64(), built = r.u64(), flags = r.u64();
+    if (flags != 0) fail(ErrorCode::kMalformed, "index: unknown flags");
+    // Every section's size against the bytes present, before allocating (each count alone is
+    // bounded first so the products cannot overflow).
+    const uint64_t body = size - kHeaderBytes - 4;
+    for (uint64_t c : {n, features, node_count, leaf_count, leaf_entries, label_bytes})
+      if (c > body) fail(ErrorCode::kTruncated, "index: a section count exceeds the file size");
+    const uint64_t need = n * kSlotBytes + features * kFeatureBytes + node_count * kNodeBytes +
+                          leaf_count * kLeafBytes + leaf_entries * kLeafEntryBytes + label_bytes;
+    if (need > body)
+      fail(ErrorCode::kTruncated,
+           "index: " + std::to_string(body) + " bytes of data, the header needs " + std::to_string(need));
+    if (need < body) fail(ErrorCode::kMalformed, "index: trailing bytes after the data");
+    if (crc32c(data, size - 4) != stored_crc) corrupt("checksum mismatch");
+    if (n > 0xFFFFFFF0u) corrupt("too many entries");
+
+    SignatureIndex ix = [&] {
+      try {
+        return SignatureIndex(o);
+      } catch (const Error& e) {
+        corrupt(std::string("stored options: ") + e.what());
+      }
+    }();
+    std::vector<uint32_t> counts(n);
+    ix.ids_.resize(n);
+    ix.live_.resize(n);
+    uint64_t total = 0;
+    for (uint64_t s = 0; s < n; ++s) {
+      ix.ids_[s] = r.u64();
+      counts[s] = r.u32();
+      ix.live_[s] = r.u8();
+      if (r.u8() | r.u8() | r.u8()) fail(ErrorCode::kMalformed, "index: reserved bytes are not zero");
+      if (counts[s] == 0 || counts[s] > 65536) corrupt("entry with " + std::to_string(counts[s]) + " features");
+      if (ix.live_[s] > 1) corrupt("bad live flag");
+      total += counts[s];
+    }
+    if (total != features) corrupt("feature counts do not add up");
+    std::vector<PackedFeature> packed;
+    ix.store_.reserve(n, features);
+    for (uint64_t s = 0; s < n; ++s) {
+      packed.resize(counts[s]);
+      double mass = 0;
+      const uint8_t* records = r.take(static_cast<size_t>(counts[s]) * kFeatureBytes);
+      for (size_t i = 0; i < packed.size(); ++i) {
+        PackedFeature& f = packed[i];
+        if (!get_feature(records + i * kFeatureBytes, f))
+          fail(ErrorCode::kMalformed, "index: reserved byte is not zero");
+        if (!(std::isfinite(f.weight) && f.weight >= 0) || !(f.geodesic_sum >= 0 && f.geodesic_sum <= 1) || f.kind > 1)
+          corrupt("feature value out of range");
+        mass += f.weight;
+      }
+      if (std::abs(mass - 1.0) > 1e-9) corrupt("entry masses do not sum to 1");
+      ix.store_.add_packed(packed.data(), counts[s]);
+    }
+    std::vector<VpNode> nodes(node_count);
+    for (VpNode& nd : nodes) {
+      nd.vantage = r.u32();
+      nd.child[0] = r.u32();
+      nd.child[1] = r.u32();
+      nd.lo[0] = r.f32(), nd.lo[1] = r.f32(), nd.hi[0] = r.f32(), nd.hi[1] = r.f32();
+    }
+    std::vector<std::vector<VpLeafEntry>> leaves(leaf_count);
+    uint64_t entries_declared = 0;
+    for (auto& leaf : leaves) {
+      const uint32_t c = r.u32();
+      entries_declared += c;
+      if (entries_declared > leaf_entries) corrupt("leaf sizes exceed the leaf entries");
+      leaf.resize(c);
+    }
+    if (entries_declared != leaf_entries) corrupt("leaf sizes do not add up");
+    for (auto& leaf : leaves)
+      for (VpLeafEntry& e : leaf) e.slot = r.u32(), e.parent_distance = r.f32();
+    if (label_bytes) {
+      ix.labels_.resize(n);
+      for (uint64_t s = 0; s < n; ++s) {
+        const uint16_t len = r.u16();
+        r.need(len);
+        ix.labels_[s].assign(reinterpret_cast<const char*>(r.data() + r.offset()), len);
+        for (uint16_t i = 0; i < len; ++i) r.u8();
+      }
+    }
+    if (r.offset() != size - 4) corrupt("section sizes do not match the data");
+    VpTreeOptions topt;
+    topt.leaf_size = o.leaf_size;
+    topt.seed = o.seed;
+    ix.tree_.adopt(std::move(nodes), std::move(leaves), topt, static_cast<uint32_t>(n));
+    if (ix.tree_.entry_count() != n) corrupt("the tree does not hold every entry");
+    ix.codes_.resize(n * ix.bound_.dims());
+    ix.live_count_ = 0;
+    for (uint64_t s = 0; s < n; ++s) {
+      ix.bound_.encode(ix.store_.features(static_cast<uint32_t>(s)), counts[s],
+                       ix.codes_.data() + s * ix.bound_.dims());
+      ix.live_count_ += ix.live_[s];
+    }
+    if (built > n) corrupt("bad build count");
+    ix.built_count_ = built;
+    ix.id_table_grow(4.0 / 3.0);
+    for (uint64_t s = 0; s < n; ++s)
+      if (ix.live_[s] && ix.find_slot(ix.ids_[s]) != s) corrupt("repeated id " + std::to_string(ix.ids_[s]));
+    ix.prefilter_rebuild_locked();
+    return ix;
+  }
+};
+
+std::string serialize_index(const SignatureIndex& index) {
+  return IndexCodec::save(index);
+}
+void save_index_file(const SignatureIndex& index, const std::string& path) {
+  IndexCodec::save_file(index, path);
+}
+SignatureIndex load_index_file(const std::string& path) {
+  const MappedFile file(path);
+  try {
+    return IndexCodec::load(file.data(), file.size());
+  } catch (const Error& e) {
+    throw Error(e.code(), path + ": " + e.what());
+  }
+}
+SignatureIndex deserialize_index(const uint8_t* data, size_t size) {
+  return IndexCodec::load(data, size);
+}
+
+std::string SignatureIndex::serialize() const {
+  return serialize_index(*this);
+}
+SignatureIndex SignatureIndex::deserialize(const uint8_t* data, size_t size) {
+  return deserialize_index(data, size);
+}
+
+}  // namespace topomatch

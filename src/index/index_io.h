@@ -1,0 +1,54 @@
+// The saved form of a SignatureIndex: little-endian, self-describing, checksummed.
+//
+//   offset  size  field
+//   0       4     magic "TMIX"
+//   4       2     format version (1)
+//   6       2     byte-order mark 0x0102
+//   8       4     signature kind (1, BDLA)
+//   12      4     histogram bands (20)
+//   16      40    ground distance: W1..W4, kind penalty (f64)
+//   56      4     leaf size
+//   60      4     centroid bands per group
+//   64      8     seed
+//   72      8     max dead fraction (f64)
+//   80      8     slots N (live and tombstoned)
+//   88      8     features F
+//   96      8     tree nodes T
+//   104     8     tree leaves L
+//   112     8     leaf entries E
+//   120     8     label bytes B (0: no labels)
+//   128     8     entries in the tree at its last full build
+//   136     8     flags (0)
+//   144     ...   N slots: id u64, feature count u32, live u8, 3 zero bytes
+//                 F features: weight f64, geodesic sum f64, kind u8, 0 u8, K A H 60 x u16
+//                 T nodes: vantage u32, inner u32, outer u32, lo f32 x 2, hi f32 x 2
+//                 L leaves: entry count u32;  E leaf entries: slot u32, parent distance f32
+//                 if B > 0: N labels: length u16, bytes
+//   end-4   4     CRC-32C of every byte before it
+//
+// Every count is checked against the bytes present before anything is allocated, the checksum
+// before anything is parsed, and every value (masses summing to 1, histogram values, ids unique
+// among live entries, a tree that reaches each slot exactly once) before the index is returned.
+#pragma once
+
+#include "index/signature_index.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace topomatch {
+
+constexpr uint16_t kIndexFormatVersion = 1;
+
+std::string serialize_index(const SignatureIndex& index);
+// Throws Error: kTruncated, kMalformed, kVersionMismatch (newer version, other byte order, other
+// kind), kCorruptData (checksum or structure).
+SignatureIndex deserialize_index(const uint8_t* data, size_t size);
+
+// The same saved form streamed to a file (AtomicFileWriter: a temporary, fsync, rename), and read
+// back from a mapping of the file; errors name the path.
+void save_index_file(const SignatureIndex& index, const std::string& path);
+SignatureIndex load_index_file(const std::string& path);
+
+}  // namespace topomatch

@@ -1,0 +1,424 @@
+#include "index/signature_index.h"
+
+#include "core/error.h"
+#include "index/centroid_prefilter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace topomatch {
+namespace {
+
+uint64_t mix(uint64_t x) {  // splitmix64 finaliser: the id table's hash
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ull;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+// Bucket of an id in a table of cap buckets (Lemire's multiply-shift: any cap, no modulo).
+__extension__ typedef unsigned __int128 Uint128;
+size_t bucket(uint64_t id, size_t cap) {
+  return static_cast<size_t>((static_cast<Uint128>(mix(id)) * cap) >> 64);
+}
+
+bool hit_less(const IndexHit& a, const IndexHit& b) {
+  return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
+}
+
+}  // namespace
+
+// One query's state: the unpacked query, its centroid code, the k best so far (a max-heap by
+// (distance, id)) and the evaluations already made.
+struct SignatureIndex::Searcher : VpSearchVisitor {
+  const SignatureIndex& index;
+  UnpackedSignature query;
+  std::vector<uint16_t> code;
+  DistanceScratch scratch;
+  size_t k = 0;             // 0: range query
+  double range_radius = 0;  // range query radius
+  std::vector<IndexHit> hits;
+  struct Seen {
+    double distance;
+    bool offered;
+  };
+  std::unordered_map<uint32_t, Seen> seen;  // every entry evaluated, so none is solved twice
+  IndexQueryStats stats;
+
+  Searcher(const SignatureIndex& ix, const Signature& q) : index(ix), query(unpack_signature(q)) {
+    code.resize(ix.bound_.dims());
+    SignatureStore one;
+    one.add(q);
+    ix.bound_.encode(one.features(0), one.feature_count(0), code.data());
+    stats.entries = ix.live_count_;
+  }
+
+  double distance(uint32_t slot) override {
+    auto it = seen.find(slot);
+    if (it != seen.end()) return it->second.distance;
+    ++stats.exact_evaluations;
+    const double d = index.store_.distance(query, slot, index.options_.distance, scratch);
+    seen.emplace(slot, Seen{d, false});
+    return d;
+  }
+  double lower_bound(uint32_t slot) override {
+    if (!index.live_[slot]) return std::numeric_limits<double>::infinity();
+    auto it = seen.find(slot);
+    if (it != seen.end()) return it->second.offered ? std::numeric_limits<double>::infinity() : 0.0;
+    ++stats.lower_bounds;
+    return index.bound_.lower_bound(code.data(), index.codes_.data() + static_cast<size_t>(slot) * code.size());
+  }
+  void offer(uint32_t slot, double d) override {
+    if (!index.live_[slot]) return;
+    Seen& entry = seen[slot];
+    if (entry.offered) return;
+    entry.distance = d;
+    entry.offered = true;
+    const IndexHit hit{index.ids_[slot], d};
+    if (k == 0) {
+      if (d <= range_radius) hits.push_back(hit);
+      return;
+    }
+    if (hits.size() < k) {
+      hits.push_back(hit);
+      std::push_heap(hits.begin(), hits.end(), hit_less);
+    } else if (hit_less(hit, hits.front())) {
+      std::pop_heap(hits.begin(), hits.end(), hit_less);
+      hits.back() = hit;
+      std::push_heap(hits.begin(), hits.end(), hit_less);
+    }
+  }
+  // Walks the tree, then returns the hits sorted by (distance, id), filling stats when given.
+  std::vector<IndexHit> search_tree(IndexQueryStats* out) {
+    VpSearchCounters c;
+    index.tree_.search(*this, &c);
+    stats.nodes_visited = c.nodes_visited;
+    stats.pruned_by_tree = c.pruned_by_tree;
+    stats.pruned_by_lower_bound = c.pruned_by_lower_bound;
+    return finish(out);
+  }
+  std::vector<IndexHit> finish(IndexQueryStats* out) {
+    std::sort(hits.begin(), hits.end(), hit_less);
+    if (out) *out = stats;
+    return std::move(hits);
+  }
+  double radius() const override {
+    if (k == 0) return range_radius;
+    return hits.size() < k ? std::numeric_limits<double>::infinity() : hits.front().distance;
+  }
+};
+
+SignatureIndex::SignatureIndex(const IndexOptions& options)
+    : options_(options), bound_(options.distance, options.bands_per_group) {
+  if (options.leaf_size == 0 || options.leaf_size > 4096)
+    fail(ErrorCode::kInvalidArgument, "index: leaf_size must be in [1, 4096]");
+  if (!(options.max_dead_fraction > 0 && options.max_dead_fraction <= 1))
+    fail(ErrorCode::kInvalidArgument, "index: max_dead_fraction must be in (0, 1]");
+  if (options.num_threads > 256) fail(ErrorCode::kInvalidArgument, "index: num_threads must be at most 256");
+  prefilter_ = std::make_unique<CentroidPrefilter>(bound_, options.use_flann);
+}
+
+SignatureIndex::~SignatureIndex() = default;
+
+// The prefilter refers to bound_, which moves with the object: rebuild it after a move.
+SignatureIndex::SignatureIndex(SignatureIndex&& o) noexcept
+    : options_(o.options_),
+      bound_(o.bound_),
+      store_(std::move(o.store_)),
+      ids_(std::move(o.ids_)),
+      live_(std::move(o.live_)),
+      codes_(std::move(o.codes_)),
+      table_(std::move(o.table_)),
+      labels_(std::move(o.labels_)),
+      tree_(std::move(o.tree_)),
+      live_count_(o.live_count_),
+      built_count_(o.built_count_) {
+  prefilter_ = std::make_unique<CentroidPrefilter>(bound_, options_.use_flann);
+  prefilter_rebuild_locked();
+}
+
+SignatureIndex& SignatureIndex::operator=(SignatureIndex&& o) noexcept {
+  if (this != &o) {
+    this->~SignatureIndex();
+    new (this) SignatureIndex(std::move(o));
+  }
+  return *this;
+}
+
+size_t SignatureIndex::size() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return live_count_;
+}
+
+uint32_t SignatureIndex::find_slot(uint64_t id) const {
+  if (table_.empty()) return kVpNone;
+  const size_t cap = table_.size();
+  for (size_t i = bucket(id, cap);; i = i + 1 == cap ? 0 : i + 1) {
+    const uint32_t s = table_[i];
+    if (s == kVpNone) return kVpNone;
+    if (ids_[s] == id) return live_[s] ? s : kVpNone;
+  }
+}
+
+// Sized for a load factor of 1 / headroom: 4/3 after a build or a load (about 5.3 bytes an
+// entry), 2 when adds outgrow it (so growing stays amortised O(1)); grown past 3/4.
+void SignatureIndex::id_table_grow(double headroom) {
+  const size_t cap =
+      std::max<size_t>(16, static_cast<size_t>(std::ceil(static_cast<double>(ids_.size() + 1) * headroom)));
+  table_.assign(cap, kVpNone);
+  table_.shrink_to_fit();
+  for (uint32_t s = 0; s < ids_.size(); ++s)
+    if (live_[s]) id_table_insert(s);
+}
+
+void SignatureIndex::id_table_insert(uint32_t slot) {
+  const size_t cap = table_.size();
+  size_t i = bucket(ids_[slot], cap);
+  while (table_[i] != kVpNone && ids_[table_[i]] != ids_[slot]) i = i + 1 == cap ? 0 : i + 1;
+  table_[i] = slot;  // a tombstoned slot with the same id is replaced
+}
+
+void SignatureIndex::append_entry(uint64_t id, uint32_t slot) {
+  ids_.push_back(id);
+  live_.push_back(1);
+  codes_.resize(codes_.size() + bound_.dims());
+  bound_.encode(store_.features(slot), store_.feature_count(slot), codes_.data() + codes_.size() - bound_.dims());
+  if (4 * (ids_.size() + 1) > 3 * table_.size())
+    id_table_grow(2.0);
+  else
+    id_table_insert(slot);
+  ++live_count_;
+}
+
+bool SignatureIndex::contains(uint64_t id) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return find_slot(id) != kVpNone;
+}
+
+void SignatureIndex::add(uint64_t id, const Signature& signature) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (find_slot(id) != kVpNone)
+    fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is already present");
+  const uint32_t slot = store_.add(signature);
+  append_entry(id, slot);
+  prefilter_->add(slot, codes_.data() + static_cast<size_t>(slot) * bound_.dims());
+  DistanceScratch scratch;
+  UnpackedSignature q;
+  store_.unpack(slot, q);
+  const GroundDistanceOptions& gd = options_.distance;
+  std::vector<DistanceScratch> scratches(1);
+  tree_.insert(
+      slot, [&](uint32_t v) { return store_.distance(q, v, gd, scratch); },
+      [&](uint32_t a, uint32_t b, uint32_t) { return store_.distance(a, b, gd, scratches[0]); });
+  if (needs_rebuild_locked()) rebuild_locked(nullptr);
+}
+
+bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vector<const Signature*>& signatures,
+                               const Progress& progress) {
+  if (ids.size() != signatures.size()) fail(ErrorCode::kInvalidArgument, "index: ids and signatures differ in count");
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  {
+    std::unordered_set<uint64_t> seen;
+    for (uint64_t id : ids)
+      if (!seen.insert(id).second || find_slot(id) != kVpNone)
+        fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is repeated or already present");
+  }
+  // Validate and pack everything before touching the index, so a bad signature changes nothing.
+  SignatureStore staged;
+  for (const Signature* s : signatures) {
+    if (!s) fail(ErrorCode::kInvalidArgument, "index: null signature");
+    staged.add(*s);
+  }
+  const size_t slots_before = ids_.size();
+  const size_t live_count_before = live_count_;
+  for (uint32_t i = 0; i < staged.size(); ++i) {
+    const uint32_t slot = store_.add_packed(staged.features(i), staged.feature_count(i));
+    append_entry(ids[i], slot);
+  }
+  try {
+    rebuild_locked(progress);
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::kCancelled) throw;
+    // rebuild_locked changes nothing before it finishes: drop the appended entries again.
+    store_.truncate(slots_before);
+    ids_.resize(slots_before);
+    live_.resize(slots_before);
+    codes_.resize(slots_before * bound_.dims());
+    live_count_ = live_count_before;
+    id_table_grow(4.0 / 3.0);
+    return false;
+  }
+  return true;
+}
+
+bool SignatureIndex::remove(uint64_t id) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  const uint32_t slot = find_slot(id);
+  if (slot == kVpNone) return false;
+  live_[slot] = 0;
+  --live_count_;
+  prefilter_->remove(slot);
+  if (needs_rebuild_locked()) rebuild_locked(nullptr);
+  return true;
+}
+
+bool SignatureIndex::needs_rebuild_locked() const {
+  const size_t slots = ids_.size();
+  const size_t dead = slots - live_count_;
+  if (slots >= 64 && static_cast<double>(dead) > options_.max_dead_fraction * static_cast<double>(slots)) return true;
+  return slots >= 64 && slots - built_count_ > std::max<size_t>(built_count_, 64);
+}
+
+void SignatureIndex::rebuild() {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  rebuild_locked(nullptr);
+}
+
+// Compacts away tombstones and builds the tree over the live entries. Throws Error(kCancelled) if
+// progress cancels (before anything is changed).
+void SignatureIndex::rebuild_locked(const Progress& progress) {
+  std::vector<uint32_t> keep;
+  keep.reserve(live_count_);
+  for (uint32_t s = 0; s < ids_.size(); ++s)
+    if (live_[s]) keep.push_back(s);
+  SignatureStore store = store_.compacted(keep);
+  std::vector<uint32_t> slots(keep.size());
+  for (uint32_t i = 0; i < slots.size(); ++i) slots[i] = i;
+  const uint32_t threads = std::max<uint32_t>(1, options_.num_threads);
+  std::vector<DistanceScratch> scratch(threads);
+  const GroundDistanceOptions& gd = options_.distance;
+  VpTreeOptions topt;
+  topt.leaf_size = options_.leaf_size;
+  topt.seed = options_.seed;
+  topt.num_threads = options_.num_threads;
+  VpTree tree;
+  VpTree::Progress tree_progress;
+  if (progress) tree_progress = [&](size_t done, size_t total) { return progress(done, total); };
+  const bool ok = tree.build(
+      slots, [&](uint32_t a, uint32_t b, uint32_t t) { return store.distance(a, b, gd, scratch[t]); }, topt,
+      tree_progress);
+  if (!ok) fail(ErrorCode::kCancelled, "index build cancelled");
+  std::vector<uint64_t> ids(keep.size());
+  std::vector<uint16_t> codes(keep.size() * bound_.dims());
+  std::vector<std::string> labels;
+  for (uint32_t i = 0; i < keep.size(); ++i) {
+    ids[i] = ids_[keep[i]];
+    std::copy_n(codes_.data() + static_cast<size_t>(keep[i]) * bound_.dims(), bound_.dims(),
+                codes.data() + static_cast<size_t>(i) * bound_.dims());
+  }
+  if (!labels_.empty()) {
+    labels.resize(keep.size());
+    for (uint32_t i = 0; i < keep.size(); ++i)
+      if (keep[i] < labels_.size()) labels[i] = std::move(labels_[keep[i]]);
+  }
+  store_ = std::move(store);
+  ids_ = std::move(ids);
+  live_.assign(ids_.size(), 1);
+  codes_ = std::move(codes);
+  labels_ = std::move(labels);
+  tree_ = std::move(tree);
+  live_count_ = ids_.size();
+  built_count_ = ids_.size();
+  id_table_grow(4.0 / 3.0);
+  prefilter_rebuild_locked();
+}
+
+void SignatureIndex::prefilter_rebuild_locked() {
+  prefilter_->rebuild(codes_.data(), live_.data(), ids_.size());
+}
+
+void SignatureIndex::set_label(uint64_t id, const std::string& label) {
+  std::unique_lock<std::shared_mutex> lock(mutex_);
+  const uint32_t slot = find_slot(id);
+  if (slot == kVpNone) fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is not present");
+  if (label.size() > 65535) fail(ErrorCode::kLimitExceeded, "index: label longer than 65535 bytes");
+  if (labels_.size() < ids_.size()) labels_.resize(ids_.size());
+  labels_[slot] = label;
+}
+
+std::string SignatureIndex::label(uint64_t id) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  const uint32_t slot = find_slot(id);
+  if (slot == kVpNone) fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is not present");
+  return slot < labels_.size() ? labels_[slot] : std::string();
+}
+
+std::vector<IndexHit> SignatureIndex::knn(const Signature& query, size_t k, IndexQueryStats* stats) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  Searcher s(*this, query);
+  s.k = k;
+  if (k == 0 || live_count_ == 0) return s.finish(stats);
+  // Seed the radius with the k entries whose centroids are nearest.
+  for (uint32_t slot : prefilter_->nearest(s.code.data(), k, codes_.data(), live_.data(), ids_.size()))
+    s.offer(slot, s.distance(slot));
+  return s.search_tree(stats);
+}
+
+std::vector<IndexHit> SignatureIndex::range(const Signature& query, double radius, IndexQueryStats* stats) const {
+  if (!(radius >= 0) || !std::isfinite(radius))
+    fail(ErrorCode::kInvalidArgument, "index: range radius must be finite and non-negative");
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  Searcher s(*this, query);
+  s.k = 0;
+  s.range_radius = radius;
+  return s.search_tree(stats);
+}
+
+// Every live entry evaluated: k > 0 keeps the k nearest, k == 0 those within radius.
+std::vector<IndexHit> SignatureIndex::brute_force(const Signature& query, size_t k, double radius,
+                                                  IndexQueryStats* stats) const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  Searcher s(*this, query);
+  s.k = k;
+  s.range_radius = radius;
+  for (uint32_t slot = 0; slot < ids_.size(); ++slot)
+    if (live_[slot]) s.offer(slot, s.distance(slot));
+  return s.finish(stats);
+}
+
+std::vector<IndexHit> SignatureIndex::brute_force_knn(const Signature& query, size_t k, IndexQueryStats* stats) const {
+  if (k == 0) return {};
+  return brute_force(query, k, 0.0, stats);
+}
+
+std::vector<IndexHit> SignatureIndex::brute_force_range(const Signature& query, double radius) const {
+  return brute_force(query, 0, radius, nullptr);
+}
+
+IndexMemory SignatureIndex::memory() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  IndexMemory m;
+  m.entries = live_count_;
+  m.signature_bytes = store_.feature_bytes();
+  m.index_bytes = store_.bookkeeping_bytes() + ids_.capacity() * sizeof(uint64_t) + live_.capacity() +
+                  codes_.capacity() * sizeof(uint16_t) + table_.capacity() * sizeof(uint32_t) +
+                  labels_.capacity() * sizeof(std::string) + tree_.memory_bytes() + prefilter_->memory_bytes();
+  for (const std::string& l : labels_)
+    if (l.capacity() > 15) m.index_bytes += l.capacity();
+  return m;
+}
+
+bool SignatureIndex::uses_flann() const {
+  return prefilter_->uses_flann();
+}
+
+size_t SignatureIndex::tree_depth() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  return tree_.depth();
+}
+
+std::vector<uint64_t> SignatureIndex::ids() const {
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  std::vector<uint64_t> out;
+  for (uint32_t s = 0; s < ids_.size(); ++s)
+    if (live_[s]) out.push_back(ids_[s]);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace topomatch

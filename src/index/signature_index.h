@@ -1,0 +1,133 @@
+// An exact metric index over BDLA signatures (thesis Sec. 7.2): since the EMD between signatures of
+// total mass 1 under the Eq. 5.18 norm is a metric, a vantage-point tree prunes whole subtrees by the
+// triangle inequality, and the weighted-centroid bound (centroid_bound.h) skips most of the rest
+// without solving an EMD. k-nearest and range queries return exactly what a brute-force scan returns
+// (same ids, same distances, ties broken by id).
+//
+// A query first takes the k entries with the smallest centroid bound (from the centroid prefilter:
+// FLANN's kd-tree when the library is built with it, else a scan of the packed codes) and evaluates
+// them, so the search radius starts small; then a best-first walk of the tree evaluates only entries
+// whose tree bound and centroid bound are both within the radius.
+//
+// Thread safety: const queries from many threads at once; add, remove and rebuild take a writer lock.
+#pragma once
+
+#include "index/centroid_bound.h"
+#include "index/signature_store.h"
+#include "index/vp_tree.h"
+#include "match/ground_distance.h"
+#include "signature/signature.h"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <shared_mutex>
+#include <string>
+#include <vector>
+
+namespace topomatch {
+
+struct IndexOptions {
+  GroundDistanceOptions distance;  // fixed for the index's life; queries use it
+  uint32_t leaf_size = 16;
+  uint32_t bands_per_group = 5;  // centroid bound resolution (centroid_bound.h)
+  uint64_t seed = 1;
+  uint32_t num_threads = 0;  // bulk build threads; 0: the calling thread only
+  // Rebuild when tombstones exceed this fraction of the entries, or when the entries added since the
+  // last build exceed the number built (the tree's balance has degraded).
+  double max_dead_fraction = 0.25;
+  bool use_flann = true;  // ignored when built without FLANN
+};
+
+struct IndexHit {
+  uint64_t id = 0;
+  double distance = 0;
+};
+
+struct IndexQueryStats {
+  uint64_t entries = 0;            // live entries searched
+  uint64_t exact_evaluations = 0;  // EMDs solved
+  uint64_t lower_bounds = 0;       // centroid bounds computed
+  uint64_t nodes_visited = 0;
+  uint64_t pruned_by_tree = 0;
+  uint64_t pruned_by_lower_bound = 0;
+};
+
+struct IndexMemory {
+  size_t signature_bytes = 0;  // packed features
+  size_t index_bytes = 0;      // everything else: ids, codes, tree, id table, labels, prefilter
+  size_t entries = 0;
+};
+
+class CentroidPrefilter;
+
+class SignatureIndex {
+ public:
+  explicit SignatureIndex(const IndexOptions& options = {});
+  ~SignatureIndex();
+  SignatureIndex(SignatureIndex&&) noexcept;
+  SignatureIndex& operator=(SignatureIndex&&) noexcept;
+
+  const IndexOptions& options() const { return options_; }
+  size_t size() const;
+
+  // Adds one entry into the built tree. Throws kInvalidArgument on a repeated id or a signature the
+  // store refuses (signature_store.h).
+  void add(uint64_t id, const Signature& signature);
+  // Adds many and rebuilds the tree once (threads and progress as in the options / callback).
+  // Returns false when progress cancelled; the index is then as before the call.
+  using Progress = std::function<bool(size_t done, size_t total)>;
+  bool add_batch(const std::vector<uint64_t>& ids, const std::vector<const Signature*>& signatures,
+                 const Progress& progress = nullptr);
+  // Tombstones an entry; false if the id is not present.
+  bool remove(uint64_t id);
+  bool contains(uint64_t id) const;
+  // Rebuilds the tree over the live entries, dropping tombstones.
+  void rebuild();
+
+  void set_label(uint64_t id, const std::string& label);  // kInvalidArgument for an absent id
+  std::string label(uint64_t id) const;
+
+  std::vector<IndexHit> knn(const Signature& query, size_t k, IndexQueryStats* stats = nullptr) const;
+  std::vector<IndexHit> range(const Signature& query, double radius, IndexQueryStats* stats = nullptr) const;
+  // The same answers by evaluating every live entry (tests and benchmarks compare against it).
+  std::vector<IndexHit> brute_force_knn(const Signature& query, size_t k, IndexQueryStats* stats = nullptr) const;
+  std::vector<IndexHit> brute_force_range(const Signature& query, double radius) const;
+
+  IndexMemory memory() const;
+  size_t tree_depth() const;
+  bool uses_flann() const;
+  std::vector<uint64_t> ids() const;  // live ids, ascending
+
+  // Saved form (index_io.h documents the layout).
+  std::string serialize() const;
+  static SignatureIndex deserialize(const uint8_t* data, size_t size);
+
+ private:
+  friend struct IndexCodec;
+  struct Searcher;
+  std::vector<IndexHit> brute_force(const Signature& query, size_t k, double radius, IndexQueryStats* stats) const;
+  void append_entry(uint64_t id, uint32_t slot);
+  void rebuild_locked(const Progress& progress);
+  void prefilter_rebuild_locked();
+  bool needs_rebuild_locked() const;
+  uint32_t find_slot(uint64_t id) const;  // kVpNone if absent or removed
+  void id_table_insert(uint32_t slot);
+  void id_table_grow(double headroom);
+
+  IndexOptions options_;
+  CentroidBound bound_;
+  SignatureStore store_;
+  std::vector<uint64_t> ids_;        // per slot
+  std::vector<uint8_t> live_;        // per slot: 0 = tombstone
+  std::vector<uint16_t> codes_;      // per slot: bound_.dims() centroid codes
+  std::vector<uint32_t> table_;      // open addressing id -> slot (kVpNone = empty)
+  std::vector<std::string> labels_;  // per slot, empty unless set (sized lazily)
+  VpTree tree_;
+  size_t live_count_ = 0;
+  size_t built_count_ = 0;  // entries in the tree at the last full build
+  std::unique_ptr<CentroidPrefilter> prefilter_;
+  mutable std::shared_mutex mutex_;
+};
+
+}  // namespace topomatch

@@ -1,0 +1,61 @@
+// Signatures for index tests and benchmarks: perturbed copies of real signatures (so a library of
+// many entries keeps the class structure of the real data) and random valid ones.
+#pragma once
+
+#include "signature/signature.h"
+#include "signature/signature_io.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+
+namespace topomatch::testing {
+
+// Every value moved by Gaussian noise of `sigma` (histogram bands clamped to [0, 1], the A histogram
+// renormalised, masses scaled by 1 + noise), then quantised like a computed signature.
+inline Signature jitter_signature(const Signature& s, double sigma, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  Signature out = s;
+  for (BdlaFeature& f : out.features) {
+    f.geodesic_sum = std::clamp(f.geodesic_sum + noise(rng), 0.0, 1.0);
+    for (double& x : f.k) x = std::clamp(x + noise(rng), 0.0, 1.0);
+    for (double& x : f.h) x = std::clamp(x + noise(rng), 0.0, 1.0);
+    double total = 0;
+    for (double& x : f.a) total += (x = std::max(0.0, x + noise(rng) * 0.2));
+    if (total > 0)
+      for (double& x : f.a) x /= total;
+    f.weight = std::max(1e-6, f.weight * (1.0 + noise(rng)));
+  }
+  double total = 0;
+  for (const BdlaFeature& f : out.features) total += f.weight;
+  for (BdlaFeature& f : out.features) f.weight /= total;
+  quantize_signature(out);
+  return out;
+}
+
+inline Signature random_signature(std::mt19937_64& rng, int features) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Signature s;
+  for (int i = 0; i < features; ++i) {
+    BdlaFeature f;
+    f.kind = u(rng) < 0.5 ? FeatureKind::kPoint : FeatureKind::kRing;
+    f.geodesic_sum = u(rng);
+    f.weight = 0.05 + u(rng);
+    double total = 0;
+    for (int b = 0; b < kHistogramBands; ++b) {
+      f.k[b] = u(rng);
+      f.h[b] = u(rng);
+      total += (f.a[b] = u(rng));
+    }
+    for (double& x : f.a) x /= total;
+    s.features.push_back(f);
+  }
+  double total = 0;
+  for (const BdlaFeature& f : s.features) total += f.weight;
+  for (BdlaFeature& f : s.features) f.weight /= total;
+  quantize_signature(s);
+  return s;
+}
+
+}  // namespace topomatch::testing
