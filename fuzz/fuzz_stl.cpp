@@ -1,0 +1,7 @@
+// libFuzzer target: the STL reader from memory, then repair.
+#include "fuzz_targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  topomatch_fuzz::load(data, size, TM_FORMAT_STL);
+  return 0;
+}
