@@ -1,0 +1,870 @@
+//! Safe Rust over topomatch's C ABI (`include/topomatch.h`): retrieval of deformable 3D models by
+//! their topology.
+//!
+//! ```no_run
+//! let ctx = topomatch::Context::new()?;
+//! let a = ctx.load_mesh("cat0.off", &Default::default())?.describe(&Default::default())?;
+//! let b = ctx.load_mesh("cat1.off", &Default::default())?.describe(&Default::default())?;
+//! println!("{}", a.distance(&b, None)?);
+//! # Ok::<(), topomatch::Error>(())
+//! ```
+//!
+//! Every non-OK status is an [`Error`] carrying the status and the calling thread's message from
+//! the context. Objects free their handles on `Drop`; each keeps its [`Context`] alive, so they
+//! may be dropped in any order. Thread contract (from the header): a context may be shared by
+//! threads, meshes and signatures are immutable and may be read by many threads at once, so all
+//! three are `Send + Sync`; so is an [`Index`], which takes its own writer lock.
+
+pub mod sys;
+
+use std::ffi::{CStr, CString};
+use std::fmt;
+use std::mem::MaybeUninit;
+use std::os::raw::{c_char, c_void};
+use std::os::unix::ffi::OsStrExt;
+use std::path::Path;
+use std::ptr;
+use std::sync::Arc;
+
+pub use sys::tm_centre_result as CentreResult;
+pub use sys::tm_creature_options as CreatureOptions;
+pub use sys::tm_describe_options as DescribeOptions;
+pub use sys::tm_distance_options as DistanceOptions;
+pub use sys::tm_feature as Feature;
+pub use sys::tm_flow as Flow;
+pub use sys::tm_index_hit as Hit;
+pub use sys::tm_index_options as IndexOptions;
+pub use sys::tm_index_query_stats as QueryStats;
+pub use sys::tm_mesh_info as MeshInfo;
+pub use sys::tm_mesh_options as MeshOptions;
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+/// A non-OK `tm_status` and the library's message for it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Error {
+    pub status: i32,
+    pub message: String,
+}
+
+impl Error {
+    fn new(status: i32, message: impl Into<String>) -> Error {
+        Error {
+            status,
+            message: message.into(),
+        }
+    }
+    /// The status's name, e.g. "TM_ERROR_TRUNCATED".
+    pub fn status_name(&self) -> &'static str {
+        status_string(self.status)
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.message.is_empty() {
+            write!(f, "{}", self.status_name())
+        } else {
+            write!(f, "{}: {}", self.status_name(), self.message)
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+fn static_str(p: *const c_char) -> &'static str {
+    if p.is_null() {
+        return "";
+    }
+    // The library's names and version string are static and ASCII.
+    unsafe { CStr::from_ptr(p) }.to_str().unwrap_or("")
+}
+
+/// The static name of a status ("TM_UNKNOWN" for values the library does not know).
+pub fn status_string(status: i32) -> &'static str {
+    static_str(unsafe { sys::tm_status_string(status) })
+}
+
+/// (major, minor, patch) of the library actually loaded.
+pub fn version() -> (u32, u32, u32) {
+    let v = unsafe { sys::tm_version() };
+    (v / 10000, v / 100 % 100, v % 100)
+}
+
+/// "MAJOR.MINOR.PATCH" of the library actually loaded.
+pub fn version_string() -> &'static str {
+    static_str(unsafe { sys::tm_version_string() })
+}
+
+fn c_path(path: &Path) -> Result<CString> {
+    CString::new(path.as_os_str().as_bytes()).map_err(|_| {
+        Error::new(
+            sys::TM_ERROR_INVALID_ARGUMENT,
+            format!("path {:?} contains a NUL byte", path),
+        )
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Options: Default is the library's own *_options_init.
+
+/// Runs a library `*_init` on ample scratch space and keeps this crate's prefix of it: the library
+/// writes its own `sizeof`, larger than the struct here when the library is newer than this crate.
+unsafe fn initialised<T: Copy>(init: unsafe extern "C" fn(*mut T)) -> T {
+    let mut scratch = vec![0u64; 512 + std::mem::size_of::<T>() / 8];
+    init(scratch.as_mut_ptr() as *mut T);
+    let mut value = ptr::read(scratch.as_ptr() as *const T);
+    // Every options struct starts with uint32_t struct_size: say how much of it this crate knows.
+    ptr::write(&mut value as *mut T as *mut u32, std::mem::size_of::<T>() as u32);
+    value
+}
+
+macro_rules! default_from_init {
+    ($t:ty, $init:path) => {
+        impl Default for $t {
+            fn default() -> Self {
+                unsafe { initialised::<$t>($init) }
+            }
+        }
+    };
+}
+
+default_from_init!(sys::tm_mesh_options, sys::tm_mesh_options_init);
+default_from_init!(sys::tm_creature_options, sys::tm_creature_options_init);
+default_from_init!(sys::tm_describe_options, sys::tm_describe_options_init);
+default_from_init!(sys::tm_distance_options, sys::tm_distance_options_init);
+default_from_init!(sys::tm_index_options, sys::tm_index_options_init);
+
+/// Mesh file formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Auto = sys::TM_FORMAT_AUTO as isize,
+    Obj = sys::TM_FORMAT_OBJ as isize,
+    Off = sys::TM_FORMAT_OFF as isize,
+    Ply = sys::TM_FORMAT_PLY as isize,
+    Stl = sys::TM_FORMAT_STL as isize,
+}
+
+/// Geodesic solvers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Geodesic {
+    Dijkstra = sys::TM_GEODESIC_DIJKSTRA as isize,
+    Heat = sys::TM_GEODESIC_HEAT as isize,
+    FastMarching = sys::TM_GEODESIC_FAST_MARCHING as isize,
+}
+
+/// Signature kinds (`DescribeOptions::kind`).
+pub const KIND_BDLA: i32 = sys::TM_SIGNATURE_BDLA;
+pub const KIND_D2: i32 = sys::TM_SIGNATURE_D2;
+pub const KIND_MLSD: i32 = sys::TM_SIGNATURE_MLSD;
+
+// ---------------------------------------------------------------------------------------------
+// Context
+
+type LogFn = Box<dyn Fn(i32, &str) + Send + Sync>;
+
+struct ContextInner {
+    ptr: *mut sys::tm_context,
+    // Boxed twice so the C side holds a thin pointer; lives until tm_context_destroy.
+    _log: Option<Box<LogFn>>,
+}
+
+// The header: "A tm_context may be shared by threads: its last-error message is kept per thread and
+// its log callback may be called from any thread that uses it" (hence LogFn: Send + Sync).
+unsafe impl Send for ContextInner {}
+unsafe impl Sync for ContextInner {}
+
+impl Drop for ContextInner {
+    fn drop(&mut self) {
+        // Runs only when the last Mesh / Signature holding this Arc is gone, as the header requires.
+        unsafe { sys::tm_context_destroy(self.ptr) }
+    }
+}
+
+unsafe extern "C" fn log_trampoline(user: *mut c_void, level: i32, message: *const c_char) {
+    if user.is_null() || message.is_null() {
+        return;
+    }
+    let f = &*(user as *const LogFn);
+    let text = CStr::from_ptr(message).to_string_lossy();
+    // A panic must not unwind into C.
+    let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| f(level, &text)));
+}
+
+/// The per-thread last error and the log callback. Cloning shares the same C context.
+#[derive(Clone)]
+pub struct Context {
+    inner: Arc<ContextInner>,
+}
+
+impl Context {
+    pub fn new() -> Result<Context> {
+        Self::create(None, sys::TM_LOG_WARNING)
+    }
+
+    /// A context whose messages of level <= `level` (sys::TM_LOG_*) go to `log`.
+    pub fn with_log<F: Fn(i32, &str) + Send + Sync + 'static>(level: i32, log: F) -> Result<Context> {
+        Self::create(Some(Box::new(Box::new(log))), level)
+    }
+
+    fn create(log: Option<Box<LogFn>>, level: i32) -> Result<Context> {
+        let mut o = unsafe { initialised(sys::tm_context_options_init) };
+        o.log_level = level;
+        if let Some(f) = &log {
+            o.log_callback = Some(log_trampoline);
+            o.log_user_data = &**f as *const LogFn as *mut c_void;
+        }
+        let mut ptr = ptr::null_mut();
+        let status = unsafe { sys::tm_context_create(&o, &mut ptr) };
+        if status != sys::TM_OK {
+            return Err(Error::new(status, "tm_context_create failed"));
+        }
+        Ok(Context {
+            inner: Arc::new(ContextInner { ptr, _log: log }),
+        })
+    }
+
+    fn raw(&self) -> *mut sys::tm_context {
+        self.inner.ptr
+    }
+
+    fn check(&self, status: i32) -> Result<()> {
+        if status == sys::TM_OK {
+            return Ok(());
+        }
+        // Per-thread: read on the thread that made the call, before its next call.
+        let message = unsafe { sys::tm_context_last_error(self.raw()) };
+        let message = if message.is_null() {
+            String::new()
+        } else {
+            unsafe { CStr::from_ptr(message) }.to_string_lossy().into_owned()
+        };
+        Err(Error::new(status, message))
+    }
+
+    fn mesh(&self, ptr: *mut sys::tm_mesh) -> Mesh {
+        Mesh { ctx: self.clone(), ptr }
+    }
+
+    /// Load and repair a mesh file (.obj .off .ply .stl, else sniffed from the content).
+    pub fn load_mesh(&self, path: impl AsRef<Path>, options: &MeshOptions) -> Result<Mesh> {
+        let path = c_path(path.as_ref())?;
+        let mut out = ptr::null_mut();
+        self.check(unsafe { sys::tm_mesh_load(self.raw(), path.as_ptr(), options, &mut out) })?;
+        Ok(self.mesh(out))
+    }
+
+    /// Load a mesh from bytes in memory.
+    pub fn mesh_from_bytes(&self, data: &[u8], format: Format, options: &MeshOptions) -> Result<Mesh> {
+        let mut out = ptr::null_mut();
+        self.check(unsafe {
+            sys::tm_mesh_load_memory(
+                self.raw(),
+                data.as_ptr() as *const c_void,
+                data.len(),
+                format as i32,
+                options,
+                &mut out,
+            )
+        })?;
+        Ok(self.mesh(out))
+    }
+
+    /// A mesh from an engine's vertex buffer: vertex i's position is
+    /// `positions[i * stride .. i * stride + 3]` (stride in floats, >= 3; 3 for packed xyz), and
+    /// triangles from `indices` (3 per triangle). Nothing is read outside the slices.
+    pub fn create_mesh(
+        &self,
+        positions: &[f32],
+        stride: usize,
+        indices: &[u32],
+        options: &MeshOptions,
+    ) -> Result<Mesh> {
+        let (count, stride_bytes) = vertex_layout(positions.len(), stride, std::mem::size_of::<f32>())?;
+        let mut view = self.view(count, stride_bytes, indices);
+        view.positions = positions.as_ptr();
+        self.create_from_view(&view, options)
+    }
+
+    /// As [`Context::create_mesh`], with double-precision positions.
+    pub fn create_mesh_f64(
+        &self,
+        positions: &[f64],
+        stride: usize,
+        indices: &[u32],
+        options: &MeshOptions,
+    ) -> Result<Mesh> {
+        let (count, stride_bytes) = vertex_layout(positions.len(), stride, std::mem::size_of::<f64>())?;
+        let mut view = self.view(count, stride_bytes, indices);
+        view.positions_f64 = positions.as_ptr();
+        self.create_from_view(&view, options)
+    }
+
+    fn view(&self, count: usize, stride_bytes: usize, indices: &[u32]) -> sys::tm_mesh_view {
+        let mut v = unsafe { initialised(sys::tm_mesh_view_init) };
+        v.vertex_count = count;
+        v.vertex_stride = stride_bytes;
+        v.indices = indices.as_ptr();
+        v.index_count = indices.len();
+        v
+    }
+
+    fn create_from_view(&self, view: &sys::tm_mesh_view, options: &MeshOptions) -> Result<Mesh> {
+        let mut out = ptr::null_mut();
+        self.check(unsafe { sys::tm_mesh_create(self.raw(), view, options, &mut out) })?;
+        Ok(self.mesh(out))
+    }
+
+    /// A synthetic articulated creature (`tm_mesh_create_creature`).
+    pub fn creature(&self, creature: &CreatureOptions, options: &MeshOptions) -> Result<Mesh> {
+        let mut out = ptr::null_mut();
+        self.check(unsafe { sys::tm_mesh_create_creature(self.raw(), creature, options, &mut out) })?;
+        Ok(self.mesh(out))
+    }
+
+    /// A signature from its serialised bytes.
+    pub fn signature_from_bytes(&self, data: &[u8]) -> Result<Signature> {
+        let mut out = ptr::null_mut();
+        self.check(unsafe {
+            sys::tm_signature_deserialize(self.raw(), data.as_ptr() as *const c_void, data.len(), &mut out)
+        })?;
+        Ok(Signature {
+            ctx: self.clone(),
+            ptr: out,
+            vertex_count: None,
+        })
+    }
+
+    /// An empty metric index of BDLA signatures; the distance options are fixed for its life.
+    pub fn index(&self, options: &IndexOptions) -> Result<Index> {
+        let mut o = *options;
+        o.progress = None; // not offered by this wrapper: the pointer would outlive `options`
+        o.progress_user_data = ptr::null_mut();
+        let mut out = ptr::null_mut();
+        self.check(unsafe { sys::tm_index_create(self.raw(), &o, &mut out) })?;
+        Ok(Index {
+            ctx: self.clone(),
+            ptr: out,
+        })
+    }
+
+    pub fn load_index(&self, path: impl AsRef<Path>) -> Result<Index> {
+        let path = c_path(path.as_ref())?;
+        let mut out = ptr::null_mut();
+        self.check(unsafe { sys::tm_index_load(self.raw(), path.as_ptr(), &mut out) })?;
+        Ok(Index {
+            ctx: self.clone(),
+            ptr: out,
+        })
+    }
+
+    pub fn index_from_bytes(&self, data: &[u8]) -> Result<Index> {
+        let mut out = ptr::null_mut();
+        self.check(unsafe {
+            sys::tm_index_deserialize(self.raw(), data.as_ptr() as *const c_void, data.len(), &mut out)
+        })?;
+        Ok(Index {
+            ctx: self.clone(),
+            ptr: out,
+        })
+    }
+
+    pub fn load_signature(&self, path: impl AsRef<Path>) -> Result<Signature> {
+        let path = c_path(path.as_ref())?;
+        let mut out = ptr::null_mut();
+        self.check(unsafe { sys::tm_signature_load(self.raw(), path.as_ptr(), &mut out) })?;
+        Ok(Signature {
+            ctx: self.clone(),
+            ptr: out,
+            vertex_count: None,
+        })
+    }
+}
+
+/// (vertex count, stride in bytes) of a buffer of `len` scalars with `stride` scalars per vertex.
+fn vertex_layout(len: usize, stride: usize, scalar: usize) -> Result<(usize, usize)> {
+    if stride < 3 {
+        return Err(Error::new(
+            sys::TM_ERROR_INVALID_ARGUMENT,
+            format!("stride {} is below 3", stride),
+        ));
+    }
+    let count = if len < 3 { 0 } else { (len - 3) / stride + 1 };
+    Ok((count, stride * scalar))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mesh
+
+/// A repaired, immutable triangle mesh.
+pub struct Mesh {
+    ctx: Context,
+    ptr: *mut sys::tm_mesh,
+}
+
+// The header: "A tm_mesh is immutable after creation and may be read by many threads at once."
+unsafe impl Send for Mesh {}
+unsafe impl Sync for Mesh {}
+
+impl Drop for Mesh {
+    fn drop(&mut self) {
+        unsafe { sys::tm_mesh_destroy(self.ptr) }
+    }
+}
+
+impl Mesh {
+    pub fn info(&self) -> Result<MeshInfo> {
+        let mut info: MeshInfo = unsafe { MaybeUninit::zeroed().assume_init() };
+        info.struct_size = std::mem::size_of::<MeshInfo>() as u32;
+        self.ctx
+            .check(unsafe { sys::tm_mesh_get_info(self.ctx.raw(), self.ptr, &mut info) })?;
+        Ok(info)
+    }
+
+    pub fn vertex_count(&self) -> Result<usize> {
+        Ok(self.info()?.vertex_count as usize)
+    }
+
+    /// The repaired positions.
+    pub fn positions(&self) -> Result<Vec<[f64; 3]>> {
+        let n = self.vertex_count()?;
+        let mut out = vec![[0.0f64; 3]; n];
+        self.ctx.check(unsafe {
+            sys::tm_mesh_get_positions(self.ctx.raw(), self.ptr, out.as_mut_ptr() as *mut f64, 3 * n)
+        })?;
+        Ok(out)
+    }
+
+    /// The repaired triangles.
+    pub fn indices(&self) -> Result<Vec<[u32; 3]>> {
+        let n = self.info()?.face_count as usize;
+        let mut out = vec![[0u32; 3]; n];
+        self.ctx.check(unsafe {
+            sys::tm_mesh_get_indices(self.ctx.raw(), self.ptr, out.as_mut_ptr() as *mut u32, 3 * n)
+        })?;
+        Ok(out)
+    }
+
+    /// Write the repaired mesh (atomically: temporary file, then rename).
+    pub fn save(&self, path: impl AsRef<Path>, format: Format, binary: bool) -> Result<()> {
+        let path = c_path(path.as_ref())?;
+        self.ctx
+            .check(unsafe { sys::tm_mesh_save(self.ctx.raw(), self.ptr, path.as_ptr(), format as i32, binary as i32) })
+    }
+
+    /// Distance of every vertex from the nearest source (infinity on components without one).
+    pub fn geodesic_distance(&self, sources: &[u32], method: Geodesic) -> Result<Vec<f64>> {
+        let n = self.vertex_count()?;
+        let mut out = vec![0.0; n];
+        self.ctx.check(unsafe {
+            sys::tm_mesh_geodesic_distance(
+                self.ctx.raw(),
+                self.ptr,
+                sources.as_ptr(),
+                sources.len(),
+                method as i32,
+                out.as_mut_ptr(),
+                n,
+            )
+        })?;
+        Ok(out)
+    }
+
+    /// The two mutually farthest vertices of the largest component and their edge-path distance.
+    pub fn farthest_pair(&self) -> Result<([u32; 2], f64)> {
+        let mut v = [0u32; 2];
+        let mut d = 0.0;
+        self.ctx
+            .check(unsafe { sys::tm_mesh_farthest_pair(self.ctx.raw(), self.ptr, v.as_mut_ptr(), &mut d) })?;
+        Ok((v, d))
+    }
+
+    /// Integral geodesic G(v) (thesis Eq. 4.1) at each vertex.
+    pub fn integral_geodesic(&self, vertices: &[u32], method: Geodesic) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; vertices.len()];
+        self.ctx.check(unsafe {
+            sys::tm_mesh_integral_geodesic(
+                self.ctx.raw(),
+                self.ptr,
+                vertices.as_ptr(),
+                vertices.len(),
+                method as i32,
+                out.as_mut_ptr(),
+            )
+        })?;
+        Ok(out)
+    }
+
+    pub fn surface_centre(&self, method: Geodesic, exact: bool) -> Result<CentreResult> {
+        let mut r: CentreResult = unsafe { MaybeUninit::zeroed().assume_init() };
+        r.struct_size = std::mem::size_of::<CentreResult>() as u32;
+        self.ctx.check(unsafe {
+            sys::tm_mesh_surface_centre(self.ctx.raw(), self.ptr, method as i32, exact as i32, &mut r)
+        })?;
+        Ok(r)
+    }
+
+    /// The mesh's signature (deterministic for the same mesh and options).
+    pub fn describe(&self, options: &DescribeOptions) -> Result<Signature> {
+        let mut o = *options;
+        o.progress = None; // not offered by this wrapper (a raw fn pointer with user data)
+        let mut out = ptr::null_mut();
+        self.ctx
+            .check(unsafe { sys::tm_signature_compute(self.ctx.raw(), self.ptr, &o, &mut out) })?;
+        Ok(Signature {
+            ctx: self.ctx.clone(),
+            ptr: out,
+            vertex_count: Some(self.vertex_count()?),
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Signature
+
+/// An immutable signature of one mesh.
+pub struct Signature {
+    ctx: Context,
+    ptr: *mut sys::tm_signature,
+    vertex_count: Option<usize>, // of the described mesh, when computed in this process
+}
+
+// The header: "A signature is immutable and may be read by many threads at once."
+unsafe impl Send for Signature {}
+unsafe impl Sync for Signature {}
+
+impl Drop for Signature {
+    fn drop(&mut self) {
+        unsafe { sys::tm_signature_destroy(self.ptr) }
+    }
+}
+
+fn opt_ptr<T>(o: Option<&T>) -> *const T {
+    o.map_or(ptr::null(), |o| o as *const T)
+}
+
+impl Signature {
+    pub fn kind(&self) -> Result<i32> {
+        let mut k = 0;
+        self.ctx
+            .check(unsafe { sys::tm_signature_get_kind(self.ctx.raw(), self.ptr, &mut k) })?;
+        Ok(k)
+    }
+
+    /// The kind's distance to `other` (BDLA: EMD, a metric). `None`: default weights.
+    pub fn distance(&self, other: &Signature, options: Option<&DistanceOptions>) -> Result<f64> {
+        let mut d = 0.0;
+        self.ctx.check(unsafe {
+            sys::tm_signature_distance(self.ctx.raw(), self.ptr, other.ptr, opt_ptr(options), &mut d)
+        })?;
+        Ok(d)
+    }
+
+    /// The distance and the flow realising it, largest masses first.
+    pub fn match_with(&self, other: &Signature, options: Option<&DistanceOptions>) -> Result<(f64, Vec<Flow>)> {
+        let (mut count, mut d) = (0usize, 0.0);
+        let o = opt_ptr(options);
+        self.ctx.check(unsafe {
+            sys::tm_signature_match(
+                self.ctx.raw(),
+                self.ptr,
+                other.ptr,
+                o,
+                ptr::null_mut(),
+                0,
+                &mut count,
+                &mut d,
+            )
+        })?;
+        let mut flow = vec![
+            Flow {
+                from: 0,
+                to: 0,
+                mass: 0.0,
+                cost: 0.0
+            };
+            count
+        ];
+        self.ctx.check(unsafe {
+            sys::tm_signature_match(
+                self.ctx.raw(),
+                self.ptr,
+                other.ptr,
+                o,
+                flow.as_mut_ptr(),
+                count,
+                &mut count,
+                &mut d,
+            )
+        })?;
+        flow.truncate(count);
+        Ok((d, flow))
+    }
+
+    pub fn feature_count(&self) -> Result<usize> {
+        let mut n = 0;
+        self.ctx
+            .check(unsafe { sys::tm_signature_feature_count(self.ctx.raw(), self.ptr, &mut n) })?;
+        Ok(n)
+    }
+
+    pub fn features(&self) -> Result<Vec<Feature>> {
+        let n = self.feature_count()?;
+        let mut out: Vec<Feature> = vec![unsafe { MaybeUninit::zeroed().assume_init() }; n];
+        self.ctx
+            .check(unsafe { sys::tm_signature_get_features(self.ctx.raw(), self.ptr, out.as_mut_ptr(), n) })?;
+        Ok(out)
+    }
+
+    /// The region of every vertex of the described mesh (only for a signature computed here).
+    pub fn vertex_regions(&self) -> Result<Vec<u32>> {
+        let n = self.vertex_count.unwrap_or(0);
+        let mut out = vec![0u32; n];
+        let p = if n == 0 { ptr::null_mut() } else { out.as_mut_ptr() };
+        self.ctx
+            .check(unsafe { sys::tm_signature_get_vertex_regions(self.ctx.raw(), self.ptr, p, n) })?;
+        Ok(out)
+    }
+
+    /// The self-describing, checksummed bytes ([`Context::signature_from_bytes`] reads them).
+    pub fn serialize(&self) -> Result<Vec<u8>> {
+        let mut size = 0usize;
+        self.ctx
+            .check(unsafe { sys::tm_signature_serialize(self.ctx.raw(), self.ptr, ptr::null_mut(), 0, &mut size) })?;
+        let mut out = vec![0u8; size];
+        self.ctx.check(unsafe {
+            sys::tm_signature_serialize(
+                self.ctx.raw(),
+                self.ptr,
+                out.as_mut_ptr() as *mut c_void,
+                size,
+                &mut size,
+            )
+        })?;
+        out.truncate(size);
+        Ok(out)
+    }
+
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = c_path(path.as_ref())?;
+        self.ctx
+            .check(unsafe { sys::tm_signature_save(self.ctx.raw(), self.ptr, path.as_ptr()) })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Index
+
+/// A metric index over BDLA signatures: k-nearest and range queries return exactly a brute-force
+/// scan's ids and distances.
+pub struct Index {
+    ctx: Context,
+    ptr: *mut sys::tm_index,
+}
+
+// The header: queries "may run from many threads at once on one index; add, add_batch, remove and
+// rebuild take a writer lock and may run concurrently with them". The C index synchronises itself,
+// so every method takes &self and the handle is Send + Sync.
+unsafe impl Send for Index {}
+unsafe impl Sync for Index {}
+
+impl Drop for Index {
+    fn drop(&mut self) {
+        unsafe { sys::tm_index_destroy(self.ptr) }
+    }
+}
+
+fn query_stats() -> QueryStats {
+    let mut s: QueryStats = unsafe { MaybeUninit::zeroed().assume_init() };
+    s.struct_size = std::mem::size_of::<QueryStats>() as u32;
+    s
+}
+
+impl Index {
+    /// Adds a copy of the signature under `id` (an error if the id is present).
+    pub fn add(&self, id: u64, signature: &Signature) -> Result<()> {
+        self.ctx
+            .check(unsafe { sys::tm_index_add(self.ctx.raw(), self.ptr, id, signature.ptr) })
+    }
+
+    /// Adds every (id, signature) and rebuilds once; all or nothing.
+    pub fn add_batch(&self, ids: &[u64], signatures: &[&Signature]) -> Result<()> {
+        if ids.len() != signatures.len() {
+            return Err(Error::new(
+                sys::TM_ERROR_INVALID_ARGUMENT,
+                format!("{} ids for {} signatures", ids.len(), signatures.len()),
+            ));
+        }
+        let ptrs: Vec<*const sys::tm_signature> = signatures.iter().map(|s| s.ptr as *const _).collect();
+        self.ctx
+            .check(unsafe { sys::tm_index_add_batch(self.ctx.raw(), self.ptr, ids.as_ptr(), ptrs.as_ptr(), ids.len()) })
+    }
+
+    pub fn remove(&self, id: u64) -> Result<()> {
+        self.ctx
+            .check(unsafe { sys::tm_index_remove(self.ctx.raw(), self.ptr, id) })
+    }
+
+    pub fn rebuild(&self) -> Result<()> {
+        self.ctx
+            .check(unsafe { sys::tm_index_rebuild(self.ctx.raw(), self.ptr) })
+    }
+
+    pub fn len(&self) -> Result<usize> {
+        let mut n = 0;
+        self.ctx
+            .check(unsafe { sys::tm_index_size(self.ctx.raw(), self.ptr, &mut n) })?;
+        Ok(n)
+    }
+
+    pub fn is_empty(&self) -> Result<bool> {
+        Ok(self.len()? == 0)
+    }
+
+    pub fn contains(&self, id: u64) -> Result<bool> {
+        let mut c = 0;
+        self.ctx
+            .check(unsafe { sys::tm_index_contains(self.ctx.raw(), self.ptr, id, &mut c) })?;
+        Ok(c != 0)
+    }
+
+    /// The live ids, ascending.
+    pub fn ids(&self) -> Result<Vec<u64>> {
+        loop {
+            let mut n = 0usize;
+            self.ctx
+                .check(unsafe { sys::tm_index_ids(self.ctx.raw(), self.ptr, ptr::null_mut(), 0, &mut n) })?;
+            let mut out = vec![0u64; n];
+            let p = if n == 0 { ptr::null_mut() } else { out.as_mut_ptr() };
+            match self
+                .ctx
+                .check(unsafe { sys::tm_index_ids(self.ctx.raw(), self.ptr, p, n, &mut n) })
+            {
+                Ok(()) => {
+                    out.truncate(n);
+                    return Ok(out);
+                }
+                // grown by another thread between the two calls
+                Err(e) if e.status == sys::TM_ERROR_BUFFER_TOO_SMALL => continue,
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
+    pub fn set_label(&self, id: u64, label: &str) -> Result<()> {
+        let label = CString::new(label)
+            .map_err(|_| Error::new(sys::TM_ERROR_INVALID_ARGUMENT, "the label contains a NUL byte"))?;
+        self.ctx
+            .check(unsafe { sys::tm_index_set_label(self.ctx.raw(), self.ptr, id, label.as_ptr()) })
+    }
+
+    pub fn label(&self, id: u64) -> Result<String> {
+        let mut size = 0usize;
+        self.ctx
+            .check(unsafe { sys::tm_index_get_label(self.ctx.raw(), self.ptr, id, ptr::null_mut(), 0, &mut size) })?;
+        let mut buf = vec![0u8; size.max(1)];
+        self.ctx.check(unsafe {
+            sys::tm_index_get_label(
+                self.ctx.raw(),
+                self.ptr,
+                id,
+                buf.as_mut_ptr() as *mut c_char,
+                buf.len(),
+                &mut size,
+            )
+        })?;
+        let end = buf.iter().position(|&b| b == 0).unwrap_or(buf.len());
+        Ok(String::from_utf8_lossy(&buf[..end]).into_owned())
+    }
+
+    /// The k nearest entries, nearest first (ties by id), and what the query cost.
+    pub fn knn(&self, query: &Signature, k: usize) -> Result<(Vec<Hit>, QueryStats)> {
+        let mut out = vec![Hit { id: 0, distance: 0.0 }; k];
+        let (mut count, mut stats) = (0usize, query_stats());
+        let p = if k == 0 { ptr::null_mut() } else { out.as_mut_ptr() };
+        self.ctx.check(unsafe {
+            sys::tm_index_knn(self.ctx.raw(), self.ptr, query.ptr, k, p, k, &mut count, &mut stats)
+        })?;
+        out.truncate(count);
+        Ok((out, stats))
+    }
+
+    /// Every entry within `radius`, nearest first.
+    pub fn range(&self, query: &Signature, radius: f64) -> Result<(Vec<Hit>, QueryStats)> {
+        let mut capacity = self.len()?;
+        loop {
+            let mut out = vec![Hit { id: 0, distance: 0.0 }; capacity.max(1)];
+            let (mut count, mut stats) = (0usize, query_stats());
+            let status = unsafe {
+                sys::tm_index_range(
+                    self.ctx.raw(),
+                    self.ptr,
+                    query.ptr,
+                    radius,
+                    out.as_mut_ptr(),
+                    capacity,
+                    &mut count,
+                    &mut stats,
+                )
+            };
+            match self.ctx.check(status) {
+                Ok(()) => {
+                    out.truncate(count);
+                    return Ok((out, stats));
+                }
+                Err(e) if e.status == sys::TM_ERROR_BUFFER_TOO_SMALL && count > capacity => capacity = count,
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
+    /// Describes the mesh, then [`Index::knn`].
+    pub fn query_mesh(&self, mesh: &Mesh, describe: &DescribeOptions, k: usize) -> Result<(Vec<Hit>, QueryStats)> {
+        let mut o = *describe;
+        o.progress = None;
+        let mut out = vec![Hit { id: 0, distance: 0.0 }; k.max(1)];
+        let (mut count, mut stats) = (0usize, query_stats());
+        self.ctx.check(unsafe {
+            sys::tm_index_query_mesh(
+                self.ctx.raw(),
+                self.ptr,
+                mesh.ptr,
+                &o,
+                k,
+                out.as_mut_ptr(),
+                k,
+                &mut count,
+                &mut stats,
+            )
+        })?;
+        out.truncate(count);
+        Ok((out, stats))
+    }
+
+    pub fn serialize(&self) -> Result<Vec<u8>> {
+        let mut size = 0usize;
+        self.ctx
+            .check(unsafe { sys::tm_index_serialize(self.ctx.raw(), self.ptr, ptr::null_mut(), 0, &mut size) })?;
+        let mut out = vec![0u8; size];
+        self.ctx.check(unsafe {
+            sys::tm_index_serialize(
+                self.ctx.raw(),
+                self.ptr,
+                out.as_mut_ptr() as *mut c_void,
+                size,
+                &mut size,
+            )
+        })?;
+        out.truncate(size);
+        Ok(out)
+    }
+
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<()> {
+        let path = c_path(path.as_ref())?;
+        self.ctx
+            .check(unsafe { sys::tm_index_save(self.ctx.raw(), self.ptr, path.as_ptr()) })
+    }
+}

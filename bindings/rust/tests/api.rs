@@ -1,0 +1,329 @@
+//! The safe wrapper against the real library (TOPOMATCH_LIB_DIR at build time).
+use std::sync::{Arc, Mutex};
+use std::thread;
+
+use topomatch::{
+    sys, Context, CreatureOptions, DescribeOptions, DistanceOptions, Format, Geodesic, Mesh, MeshOptions, Signature,
+};
+
+const TETRA_OFF: &[u8] = b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+const CUBE: [[f32; 3]; 8] = [
+    [0., 0., 0.],
+    [1., 0., 0.],
+    [1., 1., 0.],
+    [0., 1., 0.],
+    [0., 0., 1.],
+    [1., 0., 1.],
+    [1., 1., 1.],
+    [0., 1., 1.],
+];
+const CUBE_TRIANGLES: [u32; 36] = [
+    0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4, 1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7,
+];
+
+fn creature(ctx: &Context, kind: i32, seed: u64) -> Mesh {
+    let c = CreatureOptions {
+        creature: kind,
+        seed,
+        resolution: 48.0,
+        ..Default::default()
+    };
+    ctx.creature(&c, &MeshOptions::default()).expect("creature")
+}
+
+fn assert_send_sync<T: Send + Sync>() {}
+
+#[test]
+fn handles_are_send_and_sync_as_the_header_allows() {
+    assert_send_sync::<Context>();
+    assert_send_sync::<Mesh>();
+    assert_send_sync::<Signature>();
+}
+
+#[test]
+fn version_matches_the_declarations() {
+    assert_eq!(
+        topomatch::version(),
+        (
+            sys::TOPOMATCH_VERSION_MAJOR,
+            sys::TOPOMATCH_VERSION_MINOR,
+            sys::TOPOMATCH_VERSION_PATCH
+        )
+    );
+    assert_eq!(topomatch::version_string(), "0.1.0");
+    assert_eq!(topomatch::status_string(sys::TM_ERROR_TRUNCATED), "TM_ERROR_TRUNCATED");
+}
+
+#[test]
+fn mesh_from_bytes_has_the_tetrahedrons_counts() {
+    let ctx = Context::new().unwrap();
+    let m = ctx
+        .mesh_from_bytes(TETRA_OFF, Format::Off, &MeshOptions::default())
+        .unwrap();
+    let info = m.info().unwrap();
+    assert_eq!(
+        (info.vertex_count, info.face_count, info.edge_count, info.genus),
+        (4, 4, 6, 0)
+    );
+    assert!((info.surface_area - (1.5 + 3f64.sqrt() / 2.0)).abs() < 1e-12);
+    let mut p = m.positions().unwrap();
+    p.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    assert_eq!(p, vec![[0., 0., 0.], [0., 0., 1.], [0., 1., 0.], [1., 0., 0.]]);
+    assert_eq!(m.indices().unwrap().len(), 4);
+}
+
+#[test]
+fn create_mesh_reads_an_interleaved_vertex_buffer() {
+    let ctx = Context::new().unwrap();
+    // position + normal per vertex, stride 6 floats; the normals must be ignored
+    let mut vb = Vec::new();
+    for p in CUBE.iter() {
+        vb.extend_from_slice(p);
+        vb.extend_from_slice(&[7.0, 7.0, 7.0]);
+    }
+    let a = ctx
+        .create_mesh(&vb, 6, &CUBE_TRIANGLES, &MeshOptions::default())
+        .unwrap();
+    let flat: Vec<f32> = CUBE.iter().flatten().copied().collect();
+    let b = ctx
+        .create_mesh(&flat, 3, &CUBE_TRIANGLES, &MeshOptions::default())
+        .unwrap();
+    let flat64: Vec<f64> = flat.iter().map(|&x| x as f64).collect();
+    let c = ctx
+        .create_mesh_f64(&flat64, 3, &CUBE_TRIANGLES, &MeshOptions::default())
+        .unwrap();
+    assert_eq!(a.positions().unwrap(), b.positions().unwrap());
+    assert_eq!(a.positions().unwrap(), c.positions().unwrap());
+    let info = a.info().unwrap();
+    assert_eq!((info.vertex_count, info.face_count, info.genus), (8, 12, 0));
+    assert!((info.surface_area - 6.0).abs() < 1e-9);
+}
+
+#[test]
+fn bad_input_is_an_error_with_status_and_message() {
+    let ctx = Context::new().unwrap();
+    let e = ctx
+        .mesh_from_bytes(b"OFF\n", Format::Off, &MeshOptions::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_TRUNCATED);
+    assert!(e.message.contains("line 1"), "{}", e);
+    assert!(e.to_string().starts_with("TM_ERROR_TRUNCATED: "));
+    let flat: Vec<f32> = CUBE.iter().flatten().copied().collect();
+    let e = ctx
+        .create_mesh(&flat, 3, &[0, 1, 8], &MeshOptions::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_OUT_OF_RANGE);
+    let e = ctx
+        .create_mesh(&flat, 3, &[0, 1, 2, 3], &MeshOptions::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_INVALID_ARGUMENT);
+    let e = ctx
+        .create_mesh(&flat, 2, &[0, 1, 2], &MeshOptions::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_INVALID_ARGUMENT);
+    let mut nan = flat.clone();
+    nan[4] = f32::NAN;
+    let e = ctx
+        .create_mesh(&nan, 3, &CUBE_TRIANGLES, &MeshOptions::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_NON_FINITE);
+    let e = ctx
+        .load_mesh("/nonexistent/x.off", &MeshOptions::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_IO);
+    assert!(e.message.contains("x.off"), "{}", e);
+    let e = ctx.load_mesh("a\0b.off", &MeshOptions::default()).err().unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_INVALID_ARGUMENT);
+    let small = MeshOptions {
+        max_faces: 2,
+        ..Default::default()
+    };
+    let e = ctx.mesh_from_bytes(TETRA_OFF, Format::Auto, &small).err().unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_LIMIT_EXCEEDED);
+}
+
+#[test]
+fn same_class_is_nearer_and_the_flow_realises_the_distance() {
+    let ctx = Context::new().unwrap();
+    let d = DescribeOptions::default();
+    let a = creature(&ctx, sys::TM_CREATURE_BIPED, 1).describe(&d).unwrap();
+    let b = creature(&ctx, sys::TM_CREATURE_BIPED, 2).describe(&d).unwrap();
+    let t = creature(&ctx, sys::TM_CREATURE_TABLE, 1).describe(&d).unwrap();
+    assert_eq!(a.kind().unwrap(), topomatch::KIND_BDLA);
+    let same = a.distance(&b, None).unwrap();
+    let other = a.distance(&t, None).unwrap();
+    assert!(0.0 < same && same < other, "{} {}", same, other);
+    assert!((b.distance(&a, None).unwrap() - same).abs() < 1e-12);
+    let (dist, flow) = a.match_with(&b, None).unwrap();
+    assert!((dist - same).abs() < 1e-12);
+    let mass: f64 = flow.iter().map(|f| f.mass).sum();
+    let cost: f64 = flow.iter().map(|f| f.mass * f.cost).sum();
+    assert!((mass - 1.0).abs() < 1e-9 && (cost - dist).abs() < 1e-9 * dist.max(1.0));
+    let na = a.feature_count().unwrap() as u32;
+    assert!(flow.iter().all(|f| f.from < na));
+    let bad = DistanceOptions {
+        w_geodesic: 2.0,
+        ..Default::default()
+    };
+    assert_eq!(
+        a.distance(&b, Some(&bad)).err().unwrap().status,
+        sys::TM_ERROR_INVALID_ARGUMENT
+    );
+}
+
+#[test]
+fn features_regions_and_serialisation() {
+    let ctx = Context::new().unwrap();
+    let mesh = creature(&ctx, sys::TM_CREATURE_QUADRUPED, 3);
+    let s = mesh.describe(&DescribeOptions::default()).unwrap();
+    let features = s.features().unwrap();
+    assert!(features.len() >= 5);
+    let w: f64 = features.iter().map(|f| f.weight).sum();
+    assert!((w - 1.0).abs() < 1e-9);
+    let regions = s.vertex_regions().unwrap();
+    assert_eq!(regions.len(), mesh.vertex_count().unwrap());
+    for f in features.iter().filter(|f| f.kind == sys::TM_FEATURE_POINT) {
+        assert_eq!(regions[f.vertex as usize], f.region);
+    }
+    let bytes = s.serialize().unwrap();
+    let back = ctx.signature_from_bytes(&bytes).unwrap();
+    assert_eq!(back.serialize().unwrap(), bytes);
+    assert!(back.distance(&s, None).unwrap().abs() < 1e-12);
+    assert_eq!(
+        back.vertex_regions().err().unwrap().status,
+        sys::TM_ERROR_INVALID_ARGUMENT
+    );
+    let mut bad = bytes.clone();
+    let mid = bad.len() / 2;
+    bad[mid] ^= 0x40;
+    assert_eq!(
+        ctx.signature_from_bytes(&bad).err().unwrap().status,
+        sys::TM_ERROR_CORRUPT_DATA
+    );
+    let dir = std::env::temp_dir().join(format!("topomatch-rs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("q.tms");
+    s.save(&path).unwrap();
+    assert_eq!(ctx.load_signature(&path).unwrap().serialize().unwrap(), bytes);
+    mesh.save(dir.join("q.ply"), Format::Auto, true).unwrap();
+    let again = ctx.load_mesh(dir.join("q.ply"), &MeshOptions::default()).unwrap();
+    assert_eq!(again.info().unwrap().face_count, mesh.info().unwrap().face_count);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn geodesics_agree_with_the_farthest_pair() {
+    let ctx = Context::new().unwrap();
+    let m = creature(&ctx, sys::TM_CREATURE_SNAKE, 3);
+    let ([v0, v1], d) = m.farthest_pair().unwrap();
+    let edge = m.geodesic_distance(&[v0], Geodesic::Dijkstra).unwrap();
+    assert_eq!(edge[v0 as usize], 0.0);
+    assert!((edge[v1 as usize] - d).abs() < 1e-9 * d);
+    let fm = m.geodesic_distance(&[v0], Geodesic::FastMarching).unwrap();
+    assert!(fm[v1 as usize] > 0.85 * d && fm[v1 as usize] <= d);
+    let g = m.integral_geodesic(&[v0, v1], Geodesic::FastMarching).unwrap();
+    let c = m.surface_centre(Geodesic::FastMarching, false).unwrap();
+    assert!(c.integral_geodesic <= g[0].min(g[1]) + 1e-12);
+    let e = m.geodesic_distance(&[u32::MAX], Geodesic::Dijkstra).err().unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_OUT_OF_RANGE);
+}
+
+#[test]
+fn objects_keep_their_context_alive_in_any_drop_order() {
+    let (mesh, sig) = {
+        let ctx = Context::new().unwrap();
+        let m = ctx
+            .mesh_from_bytes(TETRA_OFF, Format::Off, &MeshOptions::default())
+            .unwrap();
+        let s = creature(&ctx, sys::TM_CREATURE_HAND, 1)
+            .describe(&DescribeOptions::default())
+            .unwrap();
+        (m, s)
+    }; // the Context value is gone; the C context lives on in mesh and sig
+    assert_eq!(mesh.info().unwrap().face_count, 4);
+    assert!(sig.distance(&sig, None).unwrap().abs() < 1e-12);
+    // and errors still read the last message from that context
+    let e = mesh.geodesic_distance(&[9], Geodesic::Dijkstra).err().unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_OUT_OF_RANGE);
+    assert!(e.message.contains("source"), "{}", e);
+    drop(mesh);
+    drop(sig);
+}
+
+#[test]
+fn a_shared_context_keeps_each_threads_last_error() {
+    let ctx = Context::new().unwrap();
+    let failures = Arc::new(Mutex::new(Vec::new()));
+    let cases: [(&'static [u8], i32, &'static str); 2] = [
+        (b"OFF\n", sys::TM_ERROR_TRUNCATED, "line 1"),
+        (
+            b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
+            sys::TM_ERROR_OUT_OF_RANGE,
+            "7",
+        ),
+    ];
+    let handles: Vec<_> = cases
+        .iter()
+        .map(|&(data, status, needle)| {
+            let ctx = ctx.clone();
+            let failures = failures.clone();
+            thread::spawn(move || {
+                for _ in 0..50 {
+                    match ctx.mesh_from_bytes(data, Format::Off, &MeshOptions::default()) {
+                        Ok(_) => failures.lock().unwrap().push("no error".to_string()),
+                        Err(e) if e.status != status || !e.message.contains(needle) => {
+                            failures.lock().unwrap().push(e.to_string())
+                        }
+                        Err(_) => {}
+                    }
+                }
+            })
+        })
+        .collect();
+    for h in handles {
+        h.join().unwrap();
+    }
+    assert!(failures.lock().unwrap().is_empty(), "{:?}", failures.lock().unwrap());
+}
+
+#[test]
+fn meshes_are_described_from_many_threads_identically() {
+    let ctx = Context::new().unwrap();
+    let mesh = Arc::new(creature(&ctx, sys::TM_CREATURE_OCTOPUS, 2));
+    let want = mesh.describe(&DescribeOptions::default()).unwrap().serialize().unwrap();
+    let handles: Vec<_> = (0..2)
+        .map(|_| {
+            let mesh = mesh.clone();
+            thread::spawn(move || mesh.describe(&DescribeOptions::default()).unwrap().serialize().unwrap())
+        })
+        .collect();
+    for h in handles {
+        assert_eq!(h.join().unwrap(), want);
+    }
+}
+
+#[test]
+fn the_log_callback_hears_errors_and_survives_a_panic() {
+    let heard = Arc::new(Mutex::new(Vec::<(i32, String)>::new()));
+    let h = heard.clone();
+    let ctx = Context::with_log(sys::TM_LOG_ERROR, move |level, msg| {
+        h.lock().unwrap().push((level, msg.to_string()));
+        panic!("a host's callback panics");
+    })
+    .unwrap();
+    let e = ctx
+        .mesh_from_bytes(b"OFF\n", Format::Off, &MeshOptions::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_TRUNCATED);
+    let heard = heard.lock().unwrap();
+    assert_eq!(heard.len(), 1);
+    assert_eq!(heard[0].0, sys::TM_LOG_ERROR);
+    assert!(heard[0].1.contains("TM_ERROR_TRUNCATED"), "{}", heard[0].1);
+}
