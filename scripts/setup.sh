@@ -3,7 +3,11 @@
 # Runs apt-get as root (or through sudo); does nothing when every package is already there.
 set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtinyobjloader-dev libgtest-dev
-          libgmock-dev libbenchmark-dev python3 python3-numpy python3-pot xz-utils)
+          libgmock-dev libbenchmark-dev python3 python3-numpy python3-pot python3-scipy xz-utils python3-pytest
+          python3-distributed
+          clang-14 libclang-rt-14-dev)
+# The Rust binding's tests need cargo: Debian's, unless a toolchain is already there (rustup's).
+command -v cargo >/dev/null || [ -x "$HOME/.cargo/bin/cargo" ] || packages+=(cargo)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

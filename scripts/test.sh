@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Every test: a Release build and an AddressSanitizer + UndefinedBehaviorSanitizer build, each
-# running the whole GoogleTest suite; the public header compiled as C99; the shared library's
-# exported symbols checked. Real meshes from ../shared/data are unpacked for the tests that use
-# them (they skip with a message when the archives are absent).
+# Every test, in order: a Release build with the whole GoogleTest suite; the installed package,
+# the Python and Rust bindings (scripts/test_bindings.sh); the public header compiled as C99; the
+# shared library's exported symbols; an AddressSanitizer + UndefinedBehaviorSanitizer build with
+# the whole suite again; a ThreadSanitizer build with the concurrency tests; a bounded libFuzzer
+# run of every fuzz target plus the kept reproducers (scripts/fuzz_smoke.sh). Real meshes from
+# ../shared/data are unpacked for the tests that use them (they skip with a message when the
+# archives are absent).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -18,6 +21,7 @@ fi
 echo "== Release build"
 bash scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release
 (cd build/release && ctest --output-on-failure -j2)
+bash scripts/test_bindings.sh build/release
 
 echo "== Public header as C99"
 cc -std=c99 -pedantic -Wall -Wextra -Werror -Iinclude -c tests/c99/header_check.c -o build/release/header_check.o
@@ -34,4 +38,13 @@ echo "== AddressSanitizer + UndefinedBehaviorSanitizer build"
 bash scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=ON -DTOPOMATCH_BUILD_BENCH=OFF
 (cd build/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
    ctest --output-on-failure -j2)
+
+echo "== ThreadSanitizer build: the tests named *Concurrent* or *Thread*"
+tsan_start=$SECONDS
+bash scripts/build.sh build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=thread \
+   -DTOPOMATCH_BUILD_BENCH=OFF -DTOPOMATCH_BUILD_EXAMPLES=OFF
+(cd build/tsan && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --output-on-failure -j2 -R 'Concurrent|Thread')
+echo "ThreadSanitizer build and tests: $((SECONDS - tsan_start)) s"
+
+bash scripts/fuzz_smoke.sh  # libFuzzer targets (clang-14), 5 s each, plus every kept reproducer
 echo "== All tests passed"
