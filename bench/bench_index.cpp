@@ -6,7 +6,7 @@
 //
 //   build/release/bench/bench_index --signatures DIR [--sizes 1000,10000,100000] [--queries 1000]
 //                                   [--brute 20] [--k 10] [--sigma 0.01] [--threads 2] [--flann 0|1]
-//                                   [--file PATH] [--groups G] [--leaf L]
+//                                   [--file PATH] [--keep 1] [--groups G] [--leaf L]
 //
 // DIR holds .tms files (`topomatch describe MESHES... -o DIR`); without --signatures the meshes
 // under $TOPOMATCH_DATA_DIR are described first (about a minute).
@@ -90,7 +90,8 @@ int main(int argc, char** argv) {
   double sigma = 0.01;
   uint32_t threads = 2;
   bool flann = true;
-  std::string file = "bench_index.tmi";  // where save/load are timed (a disk; /dev/shm for memory)
+  std::string file = "bench_index.tmi";
+  bool keep = false;  // --keep 1: leave the saved index of the last size there  // where save/load are timed (a disk; /dev/shm for memory)
   uint32_t groups = IndexOptions{}.bands_per_group, leaf = IndexOptions{}.leaf_size;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -112,6 +113,8 @@ int main(int argc, char** argv) {
       flann = v != "0";
     else if (a == "--file")
       file = v;
+    else if (a == "--keep")
+      keep = v != "0";
     else if (a == "--groups")
       groups = static_cast<uint32_t>(std::stoul(v));
     else if (a == "--leaf")
@@ -205,7 +208,7 @@ int main(int argc, char** argv) {
     const double deserialize_s = now() - t0;
     std::printf("# N=%zu: file save %.3f s + load %.3f s; in memory serialise %.3f s + deserialise %.3f s\n", n, save_s,
                 load_s, serialize_s, deserialize_s);
-    std::remove(path.c_str());
+    if (!keep) std::remove(path.c_str());
     const double index_ms = index_s / query_set.size() * 1e3;
     const double brute_ms = brute_s / nb * 1e3;
     std::printf("%8zu %9.2f %8zu %10.4f %10.3f %10.3f %8.4f %9.0f %9.1f %8.3f %8.3f %8.1f %3zu/%zu\n", n, build_s,

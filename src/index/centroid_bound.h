@@ -33,8 +33,10 @@ class CentroidBound {
   void scaled(const uint16_t* code, float* out) const;
 
  private:
+  enum class Source : uint8_t { kGeodesic, kHistogram, kKind };
   struct Coordinate {
-    uint32_t first, count;  // feature-vector coordinates summed into this one
+    Source source;
+    uint32_t first, count;  // histogram values (K, A, H as 0..59) summed into this coordinate
     double range;           // the sum lies in [0, range]
   };
   uint32_t bands_per_group_;
