@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <fcntl.h>
 #include <malloc.h>
 #include <sys/mman.h>
@@ -412,11 +414,15 @@ TEST(Cancellation, progress_reports_every_stage_in_order_and_changes_nothing) {
   d.progress_user_data = &r;
   tm_signature* watched = nullptr;
   ASSERT_EQ(tm_signature_compute(c.ctx, m, &d, &watched), TM_OK) << c.error();
-  EXPECT_EQ(r.stages, (std::vector<std::string>{"topology", "centre", "features", "quantize", "done"}));
-  ASSERT_EQ(r.fractions.size(), 5u);
+  // Each stage is announced, then reported again before each of its geodesic fields.
+  std::vector<std::string> distinct;
+  for (const std::string& st : r.stages)
+    if (distinct.empty() || distinct.back() != st) distinct.push_back(st);
+  EXPECT_EQ(distinct, (std::vector<std::string>{"topology", "centre", "features", "quantize", "done"}));
+  EXPECT_GT(r.fractions.size(), 20u) << "reports within the stages";
   EXPECT_EQ(r.fractions.front(), 0.0);
   EXPECT_EQ(r.fractions.back(), 1.0);
-  for (size_t i = 1; i < r.fractions.size(); ++i) EXPECT_GT(r.fractions[i], r.fractions[i - 1]);
+  for (size_t i = 1; i < r.fractions.size(); ++i) EXPECT_GT(r.fractions[i], r.fractions[i - 1]) << i;
   EXPECT_EQ(serialized(c.ctx, plain), serialized(c.ctx, watched));
   tm_signature_destroy(plain);
   tm_signature_destroy(watched);
@@ -443,10 +449,29 @@ TEST(Cancellation, split_centre_stage_gives_the_same_signature) {
 TEST(Cancellation, cancel_at_every_stage_is_clean) {
   Context c;
   tm_mesh* m = creature(c.ctx, 48);
-  const std::vector<std::string> stages = {"topology", "centre", "features", "quantize", "done"};
   for (tm_signature_kind kind : {TM_SIGNATURE_BDLA, TM_SIGNATURE_D2, TM_SIGNATURE_MLSD}) {
-    const size_t n = kind == TM_SIGNATURE_BDLA ? 5 : 3;
-    for (size_t k = 0; k < n; ++k) {
+    // Where each stage starts, and for BDLA also a call in the middle of each long stage (the
+    // reports made before each geodesic field), from a run that is only watched.
+    Recorder all;
+    {
+      tm_describe_options d;
+      tm_describe_options_init(&d);
+      d.kind = kind;
+      d.progress = Recorder::callback;
+      d.progress_user_data = &all;
+      tm_signature* s = nullptr;
+      ASSERT_EQ(tm_signature_compute(c.ctx, m, &d, &s), TM_OK) << c.error();
+      tm_signature_destroy(s);
+    }
+    std::vector<size_t> at;
+    std::vector<std::string> named;
+    for (size_t i = 0; i < all.stages.size(); ++i) {
+      const bool first = i == 0 || all.stages[i] != all.stages[i - 1];
+      const bool last = i + 1 == all.stages.size() || all.stages[i + 1] != all.stages[i];
+      if (first || (!last && i % 3 == 0)) at.push_back(i), named.push_back(all.stages[i]);
+    }
+    for (size_t j = 0; j < at.size(); ++j) {
+      const size_t k = at[j];
       Recorder r;
       r.cancel_at = static_cast<int>(k);
       tm_describe_options d;
@@ -459,9 +484,7 @@ TEST(Cancellation, cancel_at_every_stage_is_clean) {
       EXPECT_EQ(s, nullptr);
       EXPECT_EQ(r.fractions.size(), k + 1) << "no stage runs after the cancel";
       EXPECT_NE(c.error().find("cancelled"), std::string::npos) << c.error();
-      if (kind == TM_SIGNATURE_BDLA) {
-        EXPECT_NE(c.error().find(stages[k]), std::string::npos) << c.error();
-      }
+      EXPECT_NE(c.error().find("'" + named[j] + "'"), std::string::npos) << c.error();
     }
     tm_describe_options d;
     tm_describe_options_init(&d);
@@ -474,36 +497,47 @@ TEST(Cancellation, cancel_at_every_stage_is_clean) {
   tm_mesh_destroy(m);
 }
 
-// Where the time goes between the stages (what the fractions passed to the callback are based on).
+// Where the time goes between the stages (what the fractions passed to the callback are based on),
+// and how often a long stage reports: before each of its geodesic fields, so a cancel waits for one
+// field, not a stage. The times are printed, not asserted (timings flake on a loaded machine).
 TEST(Cancellation, stage_times_of_a_describe) {
   Context c;
   tm_mesh* m = creature(c.ctx, 96);
   struct Clock {
-    std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
-    std::vector<double> gaps;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    std::vector<std::pair<std::string, double>> reports;  // stage, seconds since start
   } clock;
   tm_describe_options d;
   tm_describe_options_init(&d);
-  d.progress = [](void* user, double, const char*) -> int32_t {
+  d.progress = [](void* user, double, const char* stage) -> int32_t {
     auto* k = static_cast<Clock*>(user);
-    const auto now = std::chrono::steady_clock::now();
-    k->gaps.push_back(std::chrono::duration<double>(now - k->last).count());
-    k->last = now;
+    k->reports.push_back({stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - k->start).count()});
     return 0;
   };
   d.progress_user_data = &clock;
   tm_signature* s = nullptr;
   ASSERT_EQ(tm_signature_compute(c.ctx, m, &d, &s), TM_OK);
-  ASSERT_EQ(clock.gaps.size(), 5u);
-  const double topology = clock.gaps[1], centre = clock.gaps[2], features = clock.gaps[3], quantize = clock.gaps[4];
-  const double total = topology + centre + features + quantize;
+  std::map<std::string, double> first, last;
+  std::map<std::string, int> count;
+  double longest_gap = 0;
+  for (size_t i = 0; i < clock.reports.size(); ++i) {
+    const auto& [stage, t] = clock.reports[i];
+    if (!first.count(stage)) first[stage] = t;
+    last[stage] = t;
+    ++count[stage];
+    if (i) longest_gap = std::max(longest_gap, t - clock.reports[i - 1].second);
+  }
+  const double topology = first["centre"] - first["topology"], centre = first["features"] - first["centre"],
+               features = first["quantize"] - first["features"], total = first["done"] - first["topology"];
   std::printf(
-      "describe of %llu vertices: topology %.1f ms (%.0f%%), centre %.1f ms (%.0f%%), features %.1f ms "
-      "(%.0f%%), quantize %.3f ms\n",
-      static_cast<unsigned long long>(vertices_of(c.ctx, m)), 1e3 * topology, 100 * topology / total, 1e3 * centre,
-      100 * centre / total, 1e3 * features, 100 * features / total, 1e3 * quantize);
-  // No stage holds most of the time: a cancel waits for at most part of a describe.
-  EXPECT_LT(std::max({topology, centre, features}) / total, 0.8);
+      "describe of %llu vertices: topology %.1f ms (%.0f%%, %d reports), centre %.1f ms (%.0f%%, %d), features "
+      "%.1f ms (%.0f%%, %d); longest wait between two reports %.1f ms (%.0f%% of %.1f ms)\n",
+      static_cast<unsigned long long>(vertices_of(c.ctx, m)), 1e3 * topology, 100 * topology / total,
+      count["topology"], 1e3 * centre, 100 * centre / total, count["centre"], 1e3 * features,
+      100 * features / total, count["features"], 1e3 * longest_gap, 100 * longest_gap / total, 1e3 * total);
+  for (const char* stage : {"topology", "centre", "features"}) EXPECT_GE(count[stage], 3) << stage;
+  EXPECT_EQ(count["quantize"], 1);
+  EXPECT_EQ(count["done"], 1);
   tm_signature_destroy(s);
   tm_mesh_destroy(m);
 }

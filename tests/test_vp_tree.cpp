@@ -126,8 +126,14 @@ TEST(VpTree, progress_can_cancel_a_build) {
   std::vector<uint32_t> slots(pts.xs.size());
   for (uint32_t i = 0; i < slots.size(); ++i) slots[i] = i;
   VpTree tree;
+  // The first report cancels: while the build runs, or, if it finished before the first report,
+  // at the final one (a finished build is discarded too), so the outcome does not depend on timing.
   size_t calls = 0;
-  EXPECT_FALSE(tree.build(slots, metric(pts), {}, [&](size_t, size_t) { return ++calls < 2; }));
+  EXPECT_FALSE(tree.build(slots, metric(pts), {}, [&](size_t, size_t) {
+    ++calls;
+    return false;
+  }));
+  EXPECT_GE(calls, 1u);
   EXPECT_EQ(tree.entry_count(), 0u);
   EXPECT_TRUE(tree.nodes().empty());
 }

@@ -9,7 +9,7 @@
 namespace topomatch {
 
 IntegralGeodesicSolver::IntegralGeodesicSolver(const SurfaceMesh& mesh, const IntegralGeodesicOptions& options)
-    : kind_(options.solver), mass_(lumped_mass(mesh)), graph_(mesh) {
+    : kind_(options.solver), check_(options.check), mass_(lumped_mass(mesh)), graph_(mesh) {
   if (kind_ == GeodesicSolver::kHeatMethod) heat_ = std::make_unique<HeatMethodSolver>(mesh, options.heat);
   if (kind_ == GeodesicSolver::kFastMarching) marching_ = std::make_unique<FastMarchingSolver>(mesh);
   field_.reserve(mesh.n_vertices());
@@ -17,6 +17,7 @@ IntegralGeodesicSolver::IntegralGeodesicSolver(const SurfaceMesh& mesh, const In
 
 double IntegralGeodesicSolver::evaluate(Vertex v) {
   if (v.idx >= mass_.size()) fail(ErrorCode::kInvalidArgument, "integral geodesic: vertex out of range");
+  if (check_) check_();
   if (heat_) {
     heat_->compute({v}, field_);
   } else if (marching_) {

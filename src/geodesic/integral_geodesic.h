@@ -3,6 +3,8 @@
 // Small at the "centre" of a shape, large at its extremities; Eq. 5.11 normalises it to [0, 1].
 #pragma once
 
+#include <functional>
+
 #include "geodesic/dijkstra.h"
 #include "geodesic/fast_marching.h"
 #include "geodesic/heat_method.h"
@@ -23,6 +25,9 @@ enum class GeodesicSolver {
 struct IntegralGeodesicOptions {
   GeodesicSolver solver = GeodesicSolver::kHeatMethod;
   HeatMethodOptions heat;
+  // Called before every field evaluate() computes; it may throw (describe's progress callback
+  // throws Error(kCancelled) from here, so a long surface-centre search stops within one field).
+  std::function<void()> check;
 };
 
 // Holds the distance solver (factorised or precomputed once) and the vertex areas, so G can be evaluated at
@@ -36,6 +41,10 @@ class IntegralGeodesicSolver {
   double evaluate(Vertex v);
 
   uint32_t evaluations() const { return evaluations_; }
+  // Runs the options' check (if any): for searches that sweep fields of their own through graph().
+  void check() const {
+    if (check_) check_();
+  }
   const std::vector<double>& vertex_area() const { return mass_; }
   // The distance field of the last evaluate() (+inf off v's component).
   const std::vector<double>& last_distances() const { return field_; }
@@ -43,6 +52,7 @@ class IntegralGeodesicSolver {
 
  private:
   GeodesicSolver kind_;
+  std::function<void()> check_;
   std::vector<double> mass_;
   DijkstraSolver graph_;
   std::unique_ptr<HeatMethodSolver> heat_;

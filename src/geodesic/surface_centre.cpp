@@ -140,6 +140,7 @@ SurfaceCentre sampled_surface_centre(IntegralGeodesicSolver& solver, const Surfa
   std::vector<uint32_t> owner(n, 0);
   uint32_t next = region.front();
   for (uint32_t k = 0; k < samples; ++k) {
+    solver.check();
     graph.run(Vertex(next));
     fields.push_back(graph.distances());
     const std::vector<double>& d = fields.back();

@@ -14,7 +14,7 @@ struct SurfaceCentreOptions {
   // Dijkstra by default: on some TOSCA meshes the heat method's field collapses for a few sources
   // (see heat_method.h), and those vertices then look like a spurious minimum of G.
   // GeodesicSolver::kFastMarching is as robust and ~10x more accurate at ~2.5x the cost per field.
-  IntegralGeodesicOptions integral = {GeodesicSolver::kDijkstra, {}};
+  IntegralGeodesicOptions integral = {GeodesicSolver::kDijkstra, {}, nullptr};
   // First partition radius r = radius_factor * sqrt(area(S)). The thesis writes 0.1 x area(S),
   // which is not a length; the square root keeps its factor and makes r scale with the shape.
   double radius_factor = 0.1;

@@ -352,6 +352,7 @@ Signature bdla_signature(const SurfaceMesh& mesh, const BdlaResult& bdla, const 
   double total_weight = 0;
   double g_max = g_min;
   for (PendingFeature& p : pending) {
+    if (options.check) options.check();
     describe(mesh, field(p.sources), data, options, scratch, p.feature);
     total_weight += p.feature.weight;
     g_max = std::max(g_max, p.feature.geodesic_sum);  // Sec. 5.3.2.2: G_max is the largest G(U)

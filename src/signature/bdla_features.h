@@ -11,6 +11,8 @@
 // vertex-index order).
 #pragma once
 
+#include <functional>
+
 #include "geodesic/integral_geodesic.h"
 #include "geodesic/surface_centre.h"
 #include "mesh/surface_mesh.h"
@@ -57,6 +59,8 @@ struct BdlaFeatureOptions {
   // the search is skipped. The search costs 70-120 full Dijkstra fields at 10k vertices, more
   // than everything else here together.
   Vertex known_centre;
+  // Called before each feature's distance field; it may throw to stop (describe's cancellation).
+  std::function<void()> check;
 };
 
 // One BdlaFeature per protrusion tip (kPoint, banded from the tip) and per non-empty ring of a

@@ -5,6 +5,8 @@
 #include "geodesic/surface_centre.h"
 #include "signature/signature_io.h"
 
+#include <functional>
+#include <memory>
 #include <string>
 
 namespace topomatch {
@@ -15,22 +17,35 @@ namespace {
 void check_describe_limits(const SurfaceMesh& mesh, const DescribeOptions& o) {
   const uint64_t nv = mesh.n_vertices(), nf = mesh.n_faces();
   if (o.max_vertices != 0 && nv > o.max_vertices)
-    fail(ErrorCode::kLimitExceeded, "describe: the mesh has " + std::to_string(nv) + " vertices, over max_vertices = " +
-                                        std::to_string(o.max_vertices));
+    fail(ErrorCode::kLimitExceeded, "describe: the mesh has " + std::to_string(nv) +
+                                        " vertices, over max_vertices = " + std::to_string(o.max_vertices));
   if (o.max_faces != 0 && nf > o.max_faces)
     fail(ErrorCode::kLimitExceeded,
          "describe: the mesh has " + std::to_string(nf) + " faces, over max_faces = " + std::to_string(o.max_faces));
   const uint64_t need = describe_memory_estimate(mesh, o);
   if (o.max_memory_bytes != 0 && need > o.max_memory_bytes)
     fail(ErrorCode::kLimitExceeded, "describe: a mesh of " + std::to_string(nv) + " vertices needs about " +
-                                        std::to_string(need) + " bytes, over max_memory_bytes = " +
-                                        std::to_string(o.max_memory_bytes));
+                                        std::to_string(need) +
+                                        " bytes, over max_memory_bytes = " + std::to_string(o.max_memory_bytes));
 }
 
 // One stage boundary: tells the callback, and stops if it says so.
 void stage(const DescribeOptions& o, double fraction, const char* name) {
   if (o.progress && !o.progress(fraction, name))
     fail(ErrorCode::kCancelled, std::string("describe: cancelled by the progress callback before '") + name + "'");
+}
+
+// Within a stage [begin, end): called before each geodesic field (or LSD sweep) of the stage, it
+// reports the stage again with a fraction that climbs towards end, and stops if told to, so a
+// cancel takes effect within one field, not at the end of the stage.
+std::function<void()> within(const DescribeOptions& o, double begin, double end, const char* name) {
+  if (!o.progress) return nullptr;
+  auto calls = std::make_shared<uint64_t>(0);
+  return [&o, begin, end, name, calls] {
+    const double f = begin + (end - begin) * (1.0 - 1.0 / static_cast<double>(++*calls + 1));
+    if (!o.progress(f, name))
+      fail(ErrorCode::kCancelled, std::string("describe: cancelled by the progress callback during '") + name + "'");
+  };
 }
 
 }  // namespace
@@ -44,7 +59,8 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
   check_describe_limits(mesh, options);
   if (options.kind == SignatureKind::kD2 || options.kind == SignatureKind::kMlsd) {
     stage(options, 0.0, options.kind == SignatureKind::kD2 ? "d2" : "mlsd");
-    Signature s = options.kind == SignatureKind::kD2 ? d2_signature(mesh, options.d2) : mlsd_signature(mesh, options.mlsd);
+    Signature s =
+        options.kind == SignatureKind::kD2 ? d2_signature(mesh, options.d2) : mlsd_signature(mesh, options.mlsd);
     stage(options, 0.95, "quantize");
     quantize_signature(s);
     stage(options, 1.0, "done");
@@ -52,22 +68,28 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
     return s;
   }
   if (options.kind != SignatureKind::kBdla)
-    fail(ErrorCode::kInvalidArgument, "describe: unknown signature kind " + std::to_string(static_cast<uint32_t>(options.kind)));
+    fail(ErrorCode::kInvalidArgument,
+         "describe: unknown signature kind " + std::to_string(static_cast<uint32_t>(options.kind)));
   // Fractions from the measured split of the time at 28k vertices, 18% topology, 52% centre,
   // 29% features (tests/test_limits.cpp, stage_times_of_a_describe, prints it).
   stage(options, 0.0, "topology");
-  BdlaResult regions = bidirectional_lsd_analysis(mesh, options.topology);
+  BdlaOptions topology = options.topology;
+  topology.check = within(options, 0.0, 0.18, "topology");
+  BdlaResult regions = bidirectional_lsd_analysis(mesh, topology);
   // The surface centre search is most of the feature stage, so it runs here as a stage of its
   // own, the same search bdla_signature would make, and is handed over as known_centre.
   BdlaFeatureOptions features = options.features;
   if (!features.known_centre.is_valid()) {
     stage(options, 0.18, "centre");
-    IntegralGeodesicSolver solver(mesh, features.centre.integral);
+    IntegralGeodesicOptions integral = features.centre.integral;
+    integral.check = within(options, 0.18, 0.7, "centre");
+    IntegralGeodesicSolver solver(mesh, integral);
     features.known_centre = features.centre_samples > 0
                                 ? sampled_surface_centre(solver, mesh, features.centre, features.centre_samples).centre
                                 : hierarchical_surface_centre(solver, mesh, features.centre).centre;
   }
   stage(options, 0.7, "features");
+  features.check = within(options, 0.7, 0.99, "features");
   Signature s = bdla_signature(mesh, regions, features);
   stage(options, 0.99, "quantize");
   quantize_signature(s);

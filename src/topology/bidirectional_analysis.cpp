@@ -242,6 +242,7 @@ class Analysis {
   }
 
   void add_diagram() {
+    if (options_.check) options_.check();
     const Vertex seed(result_.seeds.back());
     if (!options_.heat_method_lsd) {
       result_.diagrams.push_back(modified_level_set_diagram(mesh_, seed, options_.lsd));

@@ -4,6 +4,8 @@
 // into bounded regions, with their topological points (protrusion tips) and rings (boundaries).
 #pragma once
 
+#include <functional>
+
 #include "geodesic/heat_method.h"
 #include "mesh/surface_mesh.h"
 #include "topology/level_set_diagram.h"
@@ -61,6 +63,8 @@ struct BdlaOptions {
   // mesh, tens of milliseconds at 10k vertices); the regions' geodesic balls stay edge Dijkstra.
   bool heat_method_lsd = false;
   HeatMethodOptions heat;
+  // Called before each Modified LSD is swept; it may throw to stop (describe's cancellation).
+  std::function<void()> check;
 };
 
 // The Bi-Directional LSD Analysis of the largest connected component (by area); the vertices of
