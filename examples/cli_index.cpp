@@ -53,7 +53,7 @@ bool has_suffix(const std::string& s, const char* suffix) {
 }
 
 bool is_input_file(const std::string& p) {
-  for (const char* ext : {".obj", ".off", ".ply", ".stl", ".tms"})
+  for (const char* ext : {".obj", ".off", ".ply", ".stl", ".tms", ".gltf", ".glb", ".fbx", ".dae"})
     if (has_suffix(p, ext)) return true;
   return false;
 }

@@ -107,7 +107,10 @@ TM_API const char* tm_context_last_error(const tm_context* context);
 typedef struct tm_mesh_s tm_mesh;
 
 typedef int32_t tm_mesh_format;
-enum { TM_FORMAT_AUTO = 0, TM_FORMAT_OBJ = 1, TM_FORMAT_OFF = 2, TM_FORMAT_PLY = 3, TM_FORMAT_STL = 4 };
+/* TM_FORMAT_ASSIMP: glTF 2.0, FBX, COLLADA, 3DS and the other formats Assimp reads (load only),
+ * when the library is built with it (TOPOMATCH_WITH_ASSIMP; tm_mesh_load then also takes them by
+ * extension, and binary glTF / FBX are recognised by their content). Without it: TM_ERROR_UNKNOWN_FORMAT. */
+enum { TM_FORMAT_AUTO = 0, TM_FORMAT_OBJ = 1, TM_FORMAT_OFF = 2, TM_FORMAT_PLY = 3, TM_FORMAT_STL = 4, TM_FORMAT_ASSIMP = 5 };
 
 /* How a mesh is repaired after it is read. Every step is on by default. */
 typedef struct tm_mesh_options {

@@ -2,7 +2,7 @@
 # Installs what topomatch needs to build and test, from Debian's packages, when it is missing.
 # Runs apt-get as root (or through sudo); does nothing when every package is already there.
 set -euo pipefail
-packages=(build-essential cmake pkg-config libeigen3-dev libtinyobjloader-dev libgtest-dev
+packages=(build-essential cmake pkg-config libeigen3-dev libtinyobjloader-dev libassimp-dev libgtest-dev
           libgmock-dev libbenchmark-dev python3 python3-numpy python3-pot python3-scipy xz-utils python3-pytest
           python3-distributed
           clang-14 libclang-rt-14-dev)

@@ -58,7 +58,8 @@ static_assert(TM_FORMAT_OBJ == static_cast<int>(tp::MeshFormat::kObj) &&
                   TM_FORMAT_OFF == static_cast<int>(tp::MeshFormat::kOff) &&
                   TM_FORMAT_PLY == static_cast<int>(tp::MeshFormat::kPly) &&
                   TM_FORMAT_STL == static_cast<int>(tp::MeshFormat::kStl) &&
-                  TM_FORMAT_AUTO == static_cast<int>(tp::MeshFormat::kAuto),
+                  TM_FORMAT_AUTO == static_cast<int>(tp::MeshFormat::kAuto) &&
+                  TM_FORMAT_ASSIMP == static_cast<int>(tp::MeshFormat::kAssimp),
               "format values");
 
 struct tm_context_s {
@@ -323,7 +324,7 @@ tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
   *out_mesh = nullptr;
   TM_REQUIRE(context, data || size == 0, "data is NULL");
-  TM_REQUIRE(context, format >= TM_FORMAT_AUTO && format <= TM_FORMAT_STL, "unknown tm_mesh_format value");
+  TM_REQUIRE(context, format >= TM_FORMAT_AUTO && format <= TM_FORMAT_ASSIMP, "unknown tm_mesh_format value");
   MeshSettings s;
   tm_status st;
   if (!to_settings(context, options, s, st)) return st;
@@ -476,7 +477,7 @@ tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* pat
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, path && *path, "path is NULL or empty");
-  TM_REQUIRE(context, format >= TM_FORMAT_AUTO && format <= TM_FORMAT_STL, "unknown tm_mesh_format value");
+  TM_REQUIRE(context, format >= TM_FORMAT_AUTO && format <= TM_FORMAT_ASSIMP, "unknown tm_mesh_format value");
   TM_TRY
   tp::MeshFormat f = static_cast<tp::MeshFormat>(format);
   if (f == tp::MeshFormat::kAuto) f = tp::format_from_path(path);

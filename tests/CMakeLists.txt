@@ -5,6 +5,11 @@ file(GLOB TOPOMATCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/t
 add_executable(topomatch_tests ${TOPOMATCH_TEST_SOURCES})
 target_link_libraries(topomatch_tests PRIVATE topomatch_static GTest::gtest_main)
 target_compile_options(topomatch_tests PRIVATE -Wall -Wextra)
+if(TOPOMATCH_WITH_ASSIMP)
+  # test_assimp_format.cpp writes its glTF and FBX files with Assimp's own exporter.
+  target_link_libraries(topomatch_tests PRIVATE assimp::assimp)
+  target_compile_definitions(topomatch_tests PRIVATE TOPOMATCH_TEST_ASSIMP)
+endif()
 target_compile_definitions(topomatch_tests PRIVATE
   TOPOMATCH_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 gtest_discover_tests(topomatch_tests DISCOVERY_TIMEOUT 60

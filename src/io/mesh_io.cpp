@@ -1,6 +1,7 @@
 #include "io/mesh_io.h"
 
 #include "core/error.h"
+#include "io/assimp_format.h"
 #include "io/obj_format.h"
 #include "io/off_format.h"
 #include "io/ply_format.h"
@@ -282,6 +283,8 @@ const char* format_name(MeshFormat f) {
       return "PLY";
     case MeshFormat::kStl:
       return "STL";
+    case MeshFormat::kAssimp:
+      return "Assimp";
     case MeshFormat::kAuto:
       break;
   }
@@ -301,6 +304,7 @@ MeshFormat format_from_path(const std::string& path) {
   if (ends_with_ci(name, ".off")) return MeshFormat::kOff;
   if (ends_with_ci(name, ".ply")) return MeshFormat::kPly;
   if (ends_with_ci(name, ".stl")) return MeshFormat::kStl;
+  if (assimp_extension(name)) return MeshFormat::kAssimp;
   return MeshFormat::kAuto;
 }
 
@@ -308,6 +312,10 @@ MeshFormat sniff_format(const uint8_t* data, size_t size) {
   if (data == nullptr || size == 0) return MeshFormat::kAuto;
   // Binary STL first: its 80-byte header may start with "solid" like an ascii file.
   if (is_binary_stl_size(data, size)) return MeshFormat::kStl;
+  // Binary glTF, FBX (binary or ascii) and XML formats such as COLLADA announce themselves; Assimp
+  // reads them (or the load says it is not built in).
+  for (const char* magic : {"glTF", "Kaydara FBX Binary", "; FBX", "<?xml", "<COLLADA"})
+    if (size >= std::strlen(magic) && std::memcmp(data, magic, std::strlen(magic)) == 0) return MeshFormat::kAssimp;
   const char* begin = reinterpret_cast<const char*>(data);
   const char* end = begin + size;
   if (size >= 3 && std::memcmp(begin, "\xEF\xBB\xBF", 3) == 0) begin += 3;
@@ -342,6 +350,8 @@ TriangleSoup read_mesh(const uint8_t* data, size_t size, MeshFormat format, cons
       return read_ply(data, size, limits);
     case MeshFormat::kStl:
       return read_stl(data, size, limits);
+    case MeshFormat::kAssimp:
+      return read_assimp(data, size, "", limits);
     case MeshFormat::kAuto:
       break;
   }
@@ -365,6 +375,9 @@ TriangleSoup read_mesh_file(const std::string& path, MeshFormat format, const Lo
   };
   if (budget != 0 && S_ISREG(info.st_mode) && static_cast<uint64_t>(info.st_size) > budget)
     over_budget(static_cast<uint64_t>(info.st_size));
+  // Assimp reads the file itself (a glTF's buffers and textures may be other files beside it).
+  if ((format == MeshFormat::kAuto ? format_from_path(path) : format) == MeshFormat::kAssimp)
+    return read_assimp_file(path, limits);
   std::string bytes;
   try {
     if (S_ISREG(info.st_mode) && info.st_size > 0) bytes.reserve(static_cast<size_t>(info.st_size));
@@ -400,6 +413,8 @@ std::string write_mesh(const TriangleSoup& soup, MeshFormat format, bool binary)
       if (binary)
         fail(ErrorCode::kInvalidArgument, std::string(format_name(format)) + " writer has no binary encoding");
       return format == MeshFormat::kOff ? write_off(soup) : write_obj(soup);
+    case MeshFormat::kAssimp:
+      fail(ErrorCode::kInvalidArgument, "meshes are read through Assimp, not written: save as OBJ, OFF, PLY or STL");
     case MeshFormat::kAuto:
       break;
   }

@@ -15,7 +15,8 @@
 namespace topomatch {
 
 // The numbers are those of the public header; never renumber.
-enum class MeshFormat : int32_t { kAuto = 0, kObj = 1, kOff = 2, kPly = 3, kStl = 4 };
+// kAssimp: any format Assimp reads (assimp_format.h), when the library is built with it.
+enum class MeshFormat : int32_t { kAuto = 0, kObj = 1, kOff = 2, kPly = 3, kStl = 4, kAssimp = 5 };
 
 struct LoadLimits {
   uint64_t max_vertices = 1ull << 27;

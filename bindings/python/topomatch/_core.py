@@ -58,7 +58,7 @@ def version_string():
 _LOG_LEVELS = {"error": C.TM_LOG_ERROR, "warning": C.TM_LOG_WARNING, "info": C.TM_LOG_INFO,
                "debug": C.TM_LOG_DEBUG}
 _FORMATS = {"auto": C.TM_FORMAT_AUTO, "obj": C.TM_FORMAT_OBJ, "off": C.TM_FORMAT_OFF, "ply": C.TM_FORMAT_PLY,
-            "stl": C.TM_FORMAT_STL}
+            "stl": C.TM_FORMAT_STL, "assimp": C.TM_FORMAT_ASSIMP}
 _METHODS = {"dijkstra": C.TM_GEODESIC_DIJKSTRA, "heat": C.TM_GEODESIC_HEAT,
             "fast_marching": C.TM_GEODESIC_FAST_MARCHING, "fast-marching": C.TM_GEODESIC_FAST_MARCHING}
 _KINDS = {"bdla": C.TM_SIGNATURE_BDLA, "d2": C.TM_SIGNATURE_D2, "mlsd": C.TM_SIGNATURE_MLSD}

@@ -146,6 +146,8 @@ pub enum Format {
     Off = sys::TM_FORMAT_OFF as isize,
     Ply = sys::TM_FORMAT_PLY as isize,
     Stl = sys::TM_FORMAT_STL as isize,
+    /// glTF, FBX, COLLADA, ... through Assimp, when the library is built with it (load only).
+    Assimp = sys::TM_FORMAT_ASSIMP as isize,
 }
 
 /// Geodesic solvers.

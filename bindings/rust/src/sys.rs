@@ -36,6 +36,7 @@ pub const TM_FORMAT_OBJ: i32 = 1;
 pub const TM_FORMAT_OFF: i32 = 2;
 pub const TM_FORMAT_PLY: i32 = 3;
 pub const TM_FORMAT_STL: i32 = 4;
+pub const TM_FORMAT_ASSIMP: i32 = 5;
 pub const TM_GEODESIC_DIJKSTRA: i32 = 0;
 pub const TM_GEODESIC_HEAT: i32 = 1;
 pub const TM_GEODESIC_FAST_MARCHING: i32 = 2;
