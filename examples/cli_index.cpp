@@ -2,6 +2,8 @@
 // through the public C ABI.
 #include "topomatch.h"
 
+#include "cli_common.h"
+
 #include <dirent.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -33,16 +35,8 @@ const char* kQueryUsage =
     "  first, with id, label and EMD; or, with --radius, every entry within R. Also prints how\n"
     "  many exact EMD evaluations the search needed out of the library's size.\n";
 
-int fail(tm_context* ctx, tm_status st, const std::string& what) {
-  std::fprintf(stderr, "topomatch: %s: %s (%s)\n", what.c_str(), tm_context_last_error(ctx), tm_status_string(st));
-  return 2;
-}
-
-bool wants_help(int argc, char** argv) {
-  for (int i = 0; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return true;
-  return false;
-}
+using cli::fail;
+using Bar = cli::Progress;
 
 bool has_suffix(const std::string& s, const char* suffix) {
   const size_t n = std::strlen(suffix);
@@ -92,19 +86,6 @@ bool expand(const std::string& input, std::vector<std::string>& out) {
   out.insert(out.end(), files.begin(), files.end());
   return true;
 }
-
-struct Bar {
-  bool enabled = isatty(2) != 0;
-  void show(size_t done, size_t total, const char* what) const {
-    if (!enabled) return;
-    const int width = 30;
-    const int filled = total ? static_cast<int>(width * done / total) : width;
-    std::fprintf(stderr, "\r%-14s [%.*s%*s] %zu/%zu", what, filled, "##############################", width - filled,
-                 "", done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-};
 
 int32_t build_progress(void* user, double fraction, const char*) {
   static_cast<const Bar*>(user)->show(static_cast<size_t>(fraction * 1000), 1000, "building tree");
@@ -316,7 +297,7 @@ int index_info(tm_context* ctx, int argc, char** argv) {
 }  // namespace
 
 int cmd_index(tm_context* ctx, int argc, char** argv) {
-  if (argc < 1 || wants_help(argc, argv)) {
+  if (argc < 1 || cli::has_help(argc, argv)) {
     std::printf("%s", kIndexUsage);
     return argc < 1 ? 1 : 0;
   }
@@ -329,7 +310,7 @@ int cmd_index(tm_context* ctx, int argc, char** argv) {
 }
 
 int cmd_query(tm_context* ctx, int argc, char** argv) {
-  if (wants_help(argc, argv)) {
+  if (cli::has_help(argc, argv)) {
     std::printf("%s", kQueryUsage);
     return 0;
   }

@@ -11,6 +11,8 @@
 //   topomatch demo [MESH...]
 #include "topomatch.h"
 
+#include "cli_common.h"
+
 #include "eval/plot_svg.h"
 #include "eval/retrieval_metrics.h"
 
@@ -87,16 +89,9 @@ struct InfoSettings {
   bool keep_largest = false;
 };
 
-int fail(tm_context* ctx, tm_status st, const std::string& what) {
-  std::fprintf(stderr, "topomatch: %s: %s (%s)\n", what.c_str(), tm_context_last_error(ctx), tm_status_string(st));
-  return 2;
-}
-
-bool has_help(int argc, char** argv) {
-  for (int i = 0; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) return true;
-  return false;
-}
+using cli::fail;
+using cli::has_help;
+using cli::Progress;
 
 int info_one(tm_context* ctx, const char* path, const InfoSettings& s) {
   tm_mesh_options options;
@@ -352,19 +347,6 @@ const char* kEvalUsage =
     "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n"
     "  --method M     bdla (default), d2 (Osada 2001) or mlsd (thesis ch. 4); see describe --help\n"
     "  --seeds N      Modified LSD seeds (bdla; default 4)\n";
-
-struct Progress {
-  bool enabled = isatty(2) != 0;
-  void show(size_t done, size_t total, const std::string& what) const {
-    if (!enabled) return;
-    const int width = 30;
-    const int filled = total ? static_cast<int>(width * done / total) : width;
-    std::fprintf(stderr, "\r[%.*s%*s] %zu/%zu %-30.30s", filled, "##############################", width - filled, "",
-                 done, total, what.c_str());
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-};
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;

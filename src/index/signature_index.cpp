@@ -50,10 +50,12 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
   std::unordered_map<uint32_t, Seen> seen;  // every entry evaluated, so none is solved twice
   IndexQueryStats stats;
 
-  Searcher(const SignatureIndex& ix, const Signature& q) : index(ix), query(unpack_signature(q)) {
-    code.resize(ix.bound_.dims());
+  // The query is validated and packed once; its vectors and its centroid code both come from that.
+  Searcher(const SignatureIndex& ix, const Signature& q) : index(ix) {
     SignatureStore one;
     one.add(q);
+    one.unpack(0, query);
+    code.resize(ix.bound_.dims());
     ix.bound_.encode(one.features(0), one.feature_count(0), code.data());
     stats.entries = ix.live_count_;
   }
@@ -207,14 +209,14 @@ void SignatureIndex::add(uint64_t id, const Signature& signature) {
   const uint32_t slot = store_.add(signature);
   append_entry(id, slot);
   prefilter_->add(slot, codes_.data() + static_cast<size_t>(slot) * bound_.dims());
+  // One scratch serves both callbacks: the descent and a leaf split never overlap.
   DistanceScratch scratch;
   UnpackedSignature q;
   store_.unpack(slot, q);
   const GroundDistanceOptions& gd = options_.distance;
-  std::vector<DistanceScratch> scratches(1);
   tree_.insert(
       slot, [&](uint32_t v) { return store_.distance(q, v, gd, scratch); },
-      [&](uint32_t a, uint32_t b, uint32_t) { return store_.distance(a, b, gd, scratches[0]); });
+      [&](uint32_t a, uint32_t b, uint32_t) { return store_.distance(a, b, gd, scratch); });
   if (needs_rebuild_locked()) rebuild_locked(nullptr);
 }
 

@@ -101,9 +101,8 @@ double SignatureStore::distance(const UnpackedSignature& q, uint32_t slot, const
 
 double SignatureStore::distance(uint32_t a, uint32_t b, const GroundDistanceOptions& options,
                                 DistanceScratch& s) const {
-  UnpackedSignature qa;
-  unpack(a, qa);
-  return distance(qa, b, options, s);
+  unpack(a, s.first);  // the tree build's hot path: both sides unpack into reused buffers
+  return distance(s.first, b, options, s);
 }
 
 void SignatureStore::truncate(size_t count) {
@@ -120,14 +119,6 @@ SignatureStore SignatureStore::compacted(const std::vector<uint32_t>& keep) cons
   out.offsets_.reserve(keep.size() + 1);
   for (uint32_t slot : keep) out.add_packed(features(slot), feature_count(slot));
   return out;
-}
-
-UnpackedSignature unpack_signature(const Signature& s) {
-  SignatureStore one;
-  one.add(s);
-  UnpackedSignature u;
-  one.unpack(0, u);
-  return u;
 }
 
 }  // namespace topomatch

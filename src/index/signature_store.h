@@ -31,7 +31,7 @@ struct UnpackedSignature {
 
 // Per-thread scratch for evaluations (the EMD solver keeps its buffers between calls).
 struct DistanceScratch {
-  UnpackedSignature other;
+  UnpackedSignature first, other;  // entry-to-entry distances unpack both sides
   std::vector<double> cost;
   EmdSolver solver;
 };
@@ -73,8 +73,6 @@ class SignatureStore {
   std::vector<uint64_t> offsets_{0};
 };
 
-// The unpacked form of a signature the store accepts (same validation as SignatureStore::add).
-UnpackedSignature unpack_signature(const Signature& signature);
 // 16-bit histogram value -> the double a Signature holds (q / 65535, from a table).
 double unit_from_u16(uint16_t q);
 // The inverse for a quantised value; returns false if x is not exactly q / 65535 for some q.
