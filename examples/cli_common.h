@@ -27,6 +27,27 @@ inline bool& json_mode() {
   return on;
 }
 
+// The options of any subcommand that take a value: main's scan for --json skips their values, so
+// "-o --json" names an output file instead of switching JSON mode on.
+inline bool takes_value(const char* option) {
+  static const char* const kWithValue[] = {
+      "-o",       "-k",           "--alpha",  "--baseline", "--classes",        "--curves", "--first-id",
+      "--leaf",   "--limb-scale", "--matrix", "--method",   "--mrg-resolution", "--noise",  "--out",
+      "--radius", "--resolution", "--seed",   "--seeds",    "--threads"};
+  for (const char* o : kWithValue)
+    if (!std::strcmp(option, o)) return true;
+  return false;
+}
+
+// True when --json is one of the options in argv[first..argc): not when it is an option's value.
+inline bool json_requested(int argc, char** argv, int first) {
+  for (int i = first; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--json")) return true;
+    if (takes_value(argv[i])) ++i;
+  }
+  return false;
+}
+
 // s as a JSON string literal (RFC 8259): quote, backslash and control characters escaped; valid
 // UTF-8 passed through as is; a byte that is not part of valid UTF-8 (a Latin-1 file name, say)
 // becomes U+FFFD, so the output always parses.

@@ -1051,8 +1051,7 @@ int cmd_index(tm_context* ctx, int argc, char** argv);  // cli_index.cpp
 int cmd_query(tm_context* ctx, int argc, char** argv);
 
 int main(int argc, char** argv) {
-  for (int i = 1; i < argc; ++i)
-    if (!std::strcmp(argv[i], "--json")) cli::json_mode() = true;
+  cli::json_mode() = cli::json_requested(argc, argv, 1);
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     if (argc < 2) return usage_error("", kUsage);
     std::printf("%s", kUsage);

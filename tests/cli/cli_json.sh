@@ -131,6 +131,16 @@ fi
 help_text=$("$tm" --help)
 grep -q "exit codes:" <<<"$help_text" || fail "--help does not document the exit codes"
 
+# An option's value is not an option: "-o --json" writes a file named --json, and the output stays
+# text (the scan for --json skips the values of options that take one).
+rc=0
+"$tm" describe "$dir/hand_1.off" -o --json >"$tmp/out" 2>"$tmp/err" || rc=$?
+if [ "$rc" -ne 0 ] || [ ! -s "$tmp/--json" ] || grep -q '^{' "$tmp/out" || [ ! -s "$tmp/out" ]; then
+  fail "-o --json: exit code $rc, stdout $(head -c 200 "$tmp/out"), stderr $(head -c 200 "$tmp/err")"
+else
+  echo "cli_json: ok: -o --json names the output file"
+fi
+
 if [ "$failures" -ne 0 ]; then
   echo "cli_json: $failures check(s) failed" >&2
   exit 1
