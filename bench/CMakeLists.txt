@@ -9,3 +9,4 @@ target_link_libraries(bench_index PRIVATE topomatch_static)
 target_include_directories(bench_index PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_executable(bench_methods bench_methods.cpp)
 target_link_libraries(bench_methods PRIVATE topomatch_static)
+target_include_directories(bench_methods PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # cli_common.h: JSON strings

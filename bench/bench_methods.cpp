@@ -10,6 +10,7 @@
 // $TOPOMATCH_DATA_DIR/tosca5k. K = 4 meshes per group, each described N = 3 times (the median of
 // all K x N runs is reported); every pair of a group's signatures is compared until 0.2 s have
 // passed and the median of the per-pair means is reported.
+#include "cli_common.h"
 #include "core/error.h"
 #include "io/mesh_io.h"
 #include "match/signature_distance.h"
@@ -226,8 +227,9 @@ int main(int argc, char** argv) {
   char host[256] = "";
   gethostname(host, sizeof host - 1);
   if (json) {
-    std::printf("{\"data\": \"%s\", \"cpu\": \"%s\", \"cores\": %ld, \"loadavg\": \"%s\", \"threads\": 1,\n",
-                data.c_str(), cpu.c_str(), cores, load.c_str());
+    using cli::json_string;
+    std::printf("{\"data\": %s, \"cpu\": %s, \"cores\": %ld, \"loadavg\": %s, \"threads\": 1,\n",
+                json_string(data).c_str(), json_string(cpu).c_str(), cores, json_string(load).c_str());
     std::printf(
         " \"groups\": {\"5k\": {\"meshes\": %zu, \"vertices\": \"%s\"}, \"largest\": {\"meshes\": %zu, \"vertices\": "
         "\"%s\"}},\n",
@@ -237,10 +239,10 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       std::printf(
-          "%s\n  {\"method\": \"%s\", \"describe_ms_5k\": %.3f, \"compare_ms_5k\": %.5f, \"describe_ms_largest\": "
+          "%s\n  {\"method\": %s, \"describe_ms_5k\": %.3f, \"compare_ms_5k\": %.5f, \"describe_ms_largest\": "
           "%.3f, "
           "\"compare_ms_largest\": %.5f, \"signature_bytes\": %.0f}",
-          i ? "," : "", r.method.c_str(), r.describe_ms[0], r.compare_ms[0], r.describe_ms[1], r.compare_ms[1],
+          i ? "," : "", json_string(r.method).c_str(), r.describe_ms[0], r.compare_ms[0], r.describe_ms[1], r.compare_ms[1],
           r.bytes);
     }
     std::printf("\n]}\n");
