@@ -1,8 +1,13 @@
 // Sweeps the ground-distance weights W1..W4 of Eq. 5.18 (step 0.1, summing to 1) and the
 // point/ring kind penalty over labelled sets, describing each model once, and prints the
 // retrieval figures of every setting, best first by NN + FT + ST + DCG summed over the sets.
+// Options before the sets change how the models are described (the library's defaults
+// otherwise), so the describe settings can be compared too; --weights evaluates one W only.
 //
-//   tune_weights SET_DIR[:class,class,...] ...      (e.g. build/data/tosca5k)
+//   tune_weights [OPTIONS] SET_DIR[:class,class,...] ...      (e.g. build/data/tosca5k)
+//     --seeds N  --angle DEG  --source-parent F  --min-final F  --centre-samples N
+//     --distances dijkstra|fmm|heat  --heat-lsd  --weighting uniform|area  --min-component F
+//     --curvature mean|normalized  --weights W1,W2,W3,W4  --kind-penalty P
 #include "eval/retrieval_metrics.h"
 #include "io/mesh_io.h"
 #include "match/signature_distance.h"
@@ -11,6 +16,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -24,9 +31,73 @@ struct Set {
   std::vector<std::string> labels;
 };
 
+[[noreturn]] void usage(const char* why) {
+  std::fprintf(stderr, "tune_weights: %s (see the comment at the top of bench/tune_weights.cpp)\n", why);
+  std::exit(1);
+}
+
 int main(int argc, char** argv) {
   std::vector<Set> sets;
+  DescribeOptions describe;
+  bool one_weight = false;
+  GroundDistanceOptions fixed;
   for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag.rfind("--", 0) == 0) {
+      if (flag == "--heat-lsd") {
+        describe.topology.heat_method_lsd = true;
+        continue;
+      }
+      if (i + 1 >= argc) usage(("missing value after " + flag).c_str());
+      const std::string value = argv[++i];
+      const double x = std::atof(value.c_str());
+      if (flag == "--seeds")
+        describe.topology.seed_count = static_cast<uint32_t>(x);
+      else if (flag == "--angle")
+        describe.topology.normal_angle_threshold_deg = x;
+      else if (flag == "--source-parent")
+        describe.topology.source_parent_fraction = x;
+      else if (flag == "--min-final")
+        describe.topology.min_final_fraction = x;
+      else if (flag == "--centre-samples")
+        describe.features.centre_samples = static_cast<uint32_t>(x);
+      else if (flag == "--min-component")
+        describe.features.min_component_fraction = x;
+      else if (flag == "--kind-penalty")
+        fixed.kind_penalty = x;
+      else if (flag == "--distances") {
+        if (value == "dijkstra")
+          describe.features.distances = GeodesicSolver::kDijkstra;
+        else if (value == "fmm")
+          describe.features.distances = GeodesicSolver::kFastMarching;
+        else if (value == "heat")
+          describe.features.distances = GeodesicSolver::kHeatMethod;
+        else
+          usage("--distances takes dijkstra, fmm or heat");
+      } else if (flag == "--weighting") {
+        if (value == "uniform")
+          describe.features.component_weighting = ComponentWeighting::kUniform;
+        else if (value == "area")
+          describe.features.component_weighting = ComponentWeighting::kArea;
+        else
+          usage("--weighting takes uniform or area");
+      } else if (flag == "--curvature") {
+        if (value == "mean")
+          describe.features.curvature = CurvatureAveraging::kNormalizeMean;
+        else if (value == "normalized")
+          describe.features.curvature = CurvatureAveraging::kMeanOfNormalized;
+        else
+          usage("--curvature takes mean or normalized");
+      } else if (flag == "--weights") {
+        if (std::sscanf(value.c_str(), "%lf,%lf,%lf,%lf", &fixed.w_geodesic, &fixed.w_curvature, &fixed.w_area,
+                        &fixed.w_distance) != 4)
+          usage("--weights takes W1,W2,W3,W4");
+        one_weight = true;
+      } else {
+        usage(("unknown option " + flag).c_str());
+      }
+      continue;
+    }
     std::string arg = argv[i], dir = arg, filter;
     const size_t colon = arg.find(':');
     if (colon != std::string::npos) dir = arg.substr(0, colon), filter = "," + arg.substr(colon + 1) + ",";
@@ -41,7 +112,7 @@ int main(int argc, char** argv) {
       const std::string label = line.substr(c + 1);
       if (!filter.empty() && filter.find("," + label + ",") == std::string::npos) continue;
       const SurfaceMesh mesh = repair_mesh(read_mesh_file(dir + "/" + line.substr(0, c), MeshFormat::kAuto)).mesh;
-      s.sigs.push_back(describe_mesh(mesh));
+      s.sigs.push_back(describe_mesh(mesh, describe));
       s.labels.push_back(label);
     }
     std::fprintf(stderr, "%s: %zu models described\n", arg.c_str(), s.sigs.size());
@@ -53,34 +124,48 @@ int main(int argc, char** argv) {
     std::vector<RetrievalScores> scores;
   };
   std::vector<Row> rows;
-  EmdSolver solver;
-  for (int a = 0; a <= 10; ++a)
-    for (int b = 0; a + b <= 10; ++b)
-      for (int c = 0; a + b + c <= 10; ++c)
-        for (double kp : {0.0, 0.25}) {
-          Row r;
-          r.g.w_geodesic = a / 10.0;
-          r.g.w_curvature = b / 10.0;
-          r.g.w_area = c / 10.0;
-          r.g.w_distance = (10 - a - b - c) / 10.0;
-          r.g.kind_penalty = kp;
-          for (const Set& s : sets) {
-            const size_t n = s.sigs.size();
-            std::vector<double> d(n * n, 0.0);
-            for (size_t i = 0; i < n; ++i)
-              for (size_t j = i + 1; j < n; ++j) d[i * n + j] = d[j * n + i] = signature_distance(s.sigs[i], s.sigs[j], r.g, &solver);
-            r.scores.push_back(evaluate_retrieval(d, s.labels));
-            const RetrievalScores& x = r.scores.back();
-            r.score += x.nn + x.ft + x.st + x.dcg;
+  if (sets.empty()) usage("no labelled set given");
+  std::vector<GroundDistanceOptions> grid;
+  if (one_weight) {
+    check_ground_distance_options(fixed);
+    grid.push_back(fixed);
+  } else {
+    for (int a = 0; a <= 10; ++a)
+      for (int b = 0; a + b <= 10; ++b)
+        for (int c = 0; a + b + c <= 10; ++c)
+          for (double kp : {0.0, 0.25}) {
+            GroundDistanceOptions g;
+            g.w_geodesic = a / 10.0;
+            g.w_curvature = b / 10.0;
+            g.w_area = c / 10.0;
+            g.w_distance = (10 - a - b - c) / 10.0;
+            g.kind_penalty = kp;
+            grid.push_back(g);
           }
-          rows.push_back(r);
-        }
+  }
+  EmdSolver solver;
+  for (const GroundDistanceOptions& g : grid) {
+    Row r;
+    r.g = g;
+    for (const Set& s : sets) {
+      const size_t n = s.sigs.size();
+      std::vector<double> d(n * n, 0.0);
+      for (size_t i = 0; i < n; ++i)
+        for (size_t j = i + 1; j < n; ++j)
+          d[i * n + j] = d[j * n + i] = signature_distance(s.sigs[i], s.sigs[j], r.g, &solver);
+      r.scores.push_back(evaluate_retrieval(d, s.labels));
+      const RetrievalScores& x = r.scores.back();
+      r.score += x.nn + x.ft + x.st + x.dcg;
+    }
+    rows.push_back(r);
+  }
   std::sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.score > y.score; });
   for (size_t k = 0; k < std::min<size_t>(rows.size(), 15); ++k) {
     const Row& r = rows[k];
     std::printf("W=(%.1f %.1f %.1f %.1f) kind %.2f  score %.3f", r.g.w_geodesic, r.g.w_curvature, r.g.w_area,
                 r.g.w_distance, r.g.kind_penalty, r.score);
-    for (const auto& x : r.scores) std::printf(" | NN %.3f FT %.3f ST %.3f E %.3f DCG %.3f", x.nn, x.ft, x.st, x.e, x.dcg);
+    for (const auto& x : r.scores)
+      std::printf(" | NN %.3f FT %.3f ST %.3f E %.3f DCG %.3f", x.nn, x.ft, x.st, x.e, x.dcg);
     std::printf("\n");
   }
   return 0;
