@@ -756,33 +756,24 @@ tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_s
 
 namespace {
 
-bool to_ground(const tm_context* ctx, const tm_distance_options* options, tp::GroundDistanceOptions& g, tm_status& st,
-               tp::MlsdDistanceOptions* mlsd = nullptr, tp::StringDistanceOptions* strings = nullptr,
-               tp::ReebDistanceOptions* reeb = nullptr) {
+// The C options as the library's, every kind's checked (a bad field is refused even when the
+// signatures compared are of another kind, so a mistake cannot wait for the first such pair).
+bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out, tm_status& st) {
   tm_distance_options o = distance_defaults();
   if (!read_options(options, o, kDistanceOptionsV1)) {
     st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_distance_options.struct_size is too small");
     return false;
   }
-  g.w_geodesic = o.w_geodesic;
-  g.w_curvature = o.w_curvature;
-  g.w_area = o.w_area;
-  g.w_distance = o.w_distance;
+  out.bdla.w_geodesic = o.w_geodesic;
+  out.bdla.w_curvature = o.w_curvature;
+  out.bdla.w_area = o.w_area;
+  out.bdla.w_distance = o.w_distance;
+  out.mlsd.w_t = o.mlsd_w_t;
+  out.mlsd.w_s = o.mlsd_w_s;
+  out.strings.alpha = o.strings_alpha;
+  out.reeb.weight = o.mrg_weight;
   try {
-    tp::check_ground_distance_options(g);
-    if (mlsd) {
-      mlsd->w_t = o.mlsd_w_t;
-      mlsd->w_s = o.mlsd_w_s;
-      tp::check_mlsd_distance_options(*mlsd);
-    }
-    if (strings) {
-      strings->alpha = o.strings_alpha;
-      tp::check_string_distance_options(*strings);
-    }
-    if (reeb) {
-      reeb->weight = o.mrg_weight;
-      tp::check_reeb_distance_options(*reeb);
-    }
+    tp::check_distance_options(out);
   } catch (const tp::Error& e) {
     st = report(ctx, TM_ERROR_INVALID_ARGUMENT, e.what());
     return false;
@@ -862,14 +853,11 @@ tm_status tm_signature_distance(tm_context* context, const tm_signature* a, cons
   context->clear_error();
   TM_REQUIRE(context, a && b, "signature is NULL");
   TM_REQUIRE(context, out_distance, "out_distance is NULL");
-  tp::GroundDistanceOptions g;
+  tp::DistanceOptions d;
   tm_status st;
-  tp::MlsdDistanceOptions mlsd;
-  tp::StringDistanceOptions strings;
-  tp::ReebDistanceOptions reeb;
-  if (!to_ground(context, options, g, st, &mlsd, &strings, &reeb)) return st;
+  if (!to_distance(context, options, d, st)) return st;
   TM_TRY
-  *out_distance = tp::signature_distance(a->signature, b->signature, g, nullptr, mlsd, strings, reeb);
+  *out_distance = tp::signature_distance(a->signature, b->signature, d);
   return TM_OK;
   TM_CATCH(context)
 }
@@ -882,14 +870,11 @@ tm_status tm_signature_match(tm_context* context, const tm_signature* a, const t
   TM_REQUIRE(context, a && b, "signature is NULL");
   TM_REQUIRE(context, out_count, "out_count is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  tp::GroundDistanceOptions g;
+  tp::DistanceOptions d;
   tm_status st;
-  tp::MlsdDistanceOptions mlsd;
-  tp::StringDistanceOptions strings;
-  tp::ReebDistanceOptions reeb;
-  if (!to_ground(context, options, g, st, &mlsd, &strings, &reeb)) return st;
+  if (!to_distance(context, options, d, st)) return st;
   TM_TRY
-  const tp::SignatureMatch m = tp::signature_match(a->signature, b->signature, g, mlsd, strings, reeb);
+  const tp::SignatureMatch m = tp::signature_match(a->signature, b->signature, d);
   *out_count = m.flow.size();
   if (out_distance) *out_distance = m.distance;
   if (!out) return TM_OK;
@@ -1211,7 +1196,9 @@ tm_status tm_index_create(tm_context* context, const tm_index_options* options, 
              "tm_index_options.struct_size is too small (use tm_index_options_init)");
   tp::IndexOptions io;
   tm_status st;
-  if (!to_ground(context, o.distance, io.distance, st)) return st;
+  tp::DistanceOptions distance;
+  if (!to_distance(context, o.distance, distance, st)) return st;
+  io.distance = distance.bdla;  // the index holds BDLA signatures only
   TM_REQUIRE(context, o.leaf_size >= 1 && o.leaf_size <= 4096, "leaf_size must be in [1, 4096]");
   TM_REQUIRE(context, o.num_threads <= 256, "num_threads must be at most 256");
   io.leaf_size = o.leaf_size;

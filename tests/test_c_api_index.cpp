@@ -167,6 +167,11 @@ TEST(CApiIndex, bad_calls_get_statuses) {
   bad_weights.w_area = 0.7;
   o.distance = &bad_weights;
   EXPECT_EQ(tm_index_create(lib.ctx, &o, &ix), TM_ERROR_INVALID_ARGUMENT);
+  // Every kind's fields are checked, not only the BDLA weights the index uses.
+  tm_distance_options_init(&bad_weights, sizeof bad_weights);
+  bad_weights.strings_alpha = -1;
+  EXPECT_EQ(tm_index_create(lib.ctx, &o, &ix), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(tm_context_last_error(lib.ctx)).find("alpha"), std::string::npos) << tm_context_last_error(lib.ctx);
   tm_index_options_init(&o, sizeof o);
   o.progress = cancel_at_once;
   ix = lib.build(nullptr);

@@ -44,16 +44,21 @@ const char* signature_kind_name(SignatureKind kind) {
   return "unknown";
 }
 
-double signature_distance(const Signature& a, const Signature& b, const GroundDistanceOptions& options,
-                          EmdSolver* solver, const MlsdDistanceOptions& mlsd, const StringDistanceOptions& strings,
-                          const ReebDistanceOptions& reeb) {
+void check_distance_options(const DistanceOptions& options) {
+  check_ground_distance_options(options.bdla);
+  check_mlsd_distance_options(options.mlsd);
+  check_string_distance_options(options.strings);
+  check_reeb_distance_options(options.reeb);
+}
+
+double signature_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver* solver) {
   check_same_kind(a, b);
-  if (a.kind == SignatureKind::kReeb) return reeb_distance(a.reeb, b.reeb, reeb);
+  if (a.kind == SignatureKind::kReeb) return reeb_distance(a.reeb, b.reeb, options.reeb);
   if (a.kind == SignatureKind::kD2) return d2_distance(a.histogram, b.histogram);
-  if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, mlsd);
-  if (a.kind == SignatureKind::kStrings) return string_distance(a, b, strings);
+  if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, options.mlsd);
+  if (a.kind == SignatureKind::kStrings) return string_distance(a, b, options.strings);
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
-  const std::vector<double> cost = ground_distance_matrix(a, b, options);
+  const std::vector<double> cost = ground_distance_matrix(a, b, options.bdla);
   std::vector<double> wa, wb;
   masses(a, wa);
   masses(b, wb);
@@ -62,10 +67,9 @@ double signature_distance(const Signature& a, const Signature& b, const GroundDi
   return earth_movers_distance(wa.data(), n, wb.data(), m, cost.data()).distance;
 }
 
-SignatureMatch signature_match(const Signature& a, const Signature& b, const GroundDistanceOptions& options,
-                               const MlsdDistanceOptions& mlsd, const StringDistanceOptions& strings,
-                               const ReebDistanceOptions& reeb) {
+SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
   check_same_kind(a, b);
+  const ReebDistanceOptions& reeb = options.reeb;
   if (a.kind == SignatureKind::kReeb) {
     const ReebMatch m = reeb_match(a.reeb, b.reeb, reeb);
     SignatureMatch match;
@@ -96,7 +100,7 @@ SignatureMatch signature_match(const Signature& a, const Signature& b, const Gro
   if (a.kind == SignatureKind::kD2)
     fail(ErrorCode::kInvalidArgument, "a D2 signature has no correspondence to match (only a distance)");
   if (a.kind == SignatureKind::kMlsd) {
-    const MlsdMatch m = mlsd_match(a, b, mlsd);
+    const MlsdMatch m = mlsd_match(a, b, options.mlsd);
     SignatureMatch match;
     match.distance = m.distance;
     for (const MlsdPointPair& p : m.pairs) {
@@ -106,7 +110,7 @@ SignatureMatch signature_match(const Signature& a, const Signature& b, const Gro
     return match;
   }
   if (a.kind == SignatureKind::kStrings) {
-    const StringMatch m = string_match(a, b, strings);
+    const StringMatch m = string_match(a, b, options.strings);
     SignatureMatch match;
     match.distance = m.distance;
     for (const StringPair& p : m.pairs) {
@@ -116,7 +120,7 @@ SignatureMatch signature_match(const Signature& a, const Signature& b, const Gro
     return match;
   }
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
-  const std::vector<double> cost = ground_distance_matrix(a, b, options);
+  const std::vector<double> cost = ground_distance_matrix(a, b, options.bdla);
   std::vector<double> wa, wb;
   masses(a, wa);
   masses(b, wb);

@@ -6,8 +6,8 @@
 #include "match/emd.h"
 #include "match/ground_distance.h"
 #include "match/mlsd_distance.h"
-#include "match/string_distance.h"
 #include "match/reeb_distance.h"
+#include "match/string_distance.h"
 #include "signature/signature.h"
 
 #include <vector>
@@ -20,15 +20,29 @@ struct SignatureMatch {
   std::vector<double> cost;   // ground distance of each flow entry
 };
 
-// Dispatches on the kind: kBdla the EMD above (options; reuses solver's buffers when given, one
-// solver per thread), kD2 the L1 distance of the histograms (d2_distribution.h, a metric), kMlsd
-// 1 - Eq. 4.11 (mlsd_distance.h, with mlsd), kStrings Hong & Kim's Hungarian matching of the
-// strings (string_distance.h, with strings), kReeb 1 - Hilaga's SIM (reeb_distance.h, with reeb).
+// The options of every kind's distance, so that one struct goes wherever a distance is taken
+// (each field is read only for its own kind). Converts from the BDLA ground distance alone, which is
+// what most callers set.
+struct DistanceOptions {
+  GroundDistanceOptions bdla;     // kBdla: Eq. 5.18's weights
+  MlsdDistanceOptions mlsd;       // kMlsd: Eq. 4.11's W_t, W_s
+  StringDistanceOptions strings;  // kStrings: Eq. 4's alpha
+  ReebDistanceOptions reeb;       // kReeb: the area/length weight of sim
+  DistanceOptions() = default;
+  DistanceOptions(const GroundDistanceOptions& ground) : bdla(ground) {}  // NOLINT: implicit on purpose
+};
+
+// Throws Error(kInvalidArgument) when any kind's options are invalid (each kind's check_* function).
+void check_distance_options(const DistanceOptions& options);
+
+// Dispatches on the kind: kBdla the EMD above (options.bdla; reuses solver's buffers when given,
+// one solver per thread), kD2 the L1 distance of the histograms (d2_distribution.h, a metric),
+// kMlsd 1 - Eq. 4.11 (mlsd_distance.h), kStrings Hong & Kim's Hungarian matching of the strings
+// (string_distance.h), kReeb 1 - Hilaga's SIM (reeb_distance.h), each with its field of options.
 // Throws Error(kInvalidArgument) when the two kinds differ ("cannot compare a D2 signature with a
 // BDLA signature") or a signature is empty.
-double signature_distance(const Signature& a, const Signature& b, const GroundDistanceOptions& options = {},
-                          EmdSolver* solver = nullptr, const MlsdDistanceOptions& mlsd = {},
-                          const StringDistanceOptions& strings = {}, const ReebDistanceOptions& reeb = {});
+double signature_distance(const Signature& a, const Signature& b, const DistanceOptions& options = {},
+                          EmdSolver* solver = nullptr);
 
 // The distance and the correspondence that realises it, largest masses first. kMlsd: one flow
 // entry per matched pair of points (from/to index a.points/b.points, mass = the pair's share of
@@ -41,9 +55,7 @@ double signature_distance(const Signature& a, const Signature& b, const GroundDi
 // sim(m, n) / (R + 1), the pair's part of SIM(a, b), cost = w |a(m) - a(n)| + (1 - w) |l(m) - l(n)|),
 // largest masses first; the coarser levels' pairs are not listed. kD2 has no correspondence:
 // Error(kInvalidArgument).
-SignatureMatch signature_match(const Signature& a, const Signature& b, const GroundDistanceOptions& options = {},
-                               const MlsdDistanceOptions& mlsd = {}, const StringDistanceOptions& strings = {},
-                               const ReebDistanceOptions& reeb = {});
+SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options = {});
 
 // "BDLA", "D2", "MLSD", "strings", "MRG" (or "unknown") for messages.
 const char* signature_kind_name(SignatureKind kind);
