@@ -8,6 +8,7 @@
 #include "signature/d2_distribution.h"
 #include "signature/describe.h"
 #include "signature/signature_io.h"
+#include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
 #include "support/shared_data.h"
@@ -110,34 +111,19 @@ TEST(D2Distribution, distance_is_l1_symmetric_with_identity_and_triangle_inequal
 }
 
 TEST(D2Distribution, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_classes) {
-  const auto rows = testing::labelled_set("tosca5k");
-  if (rows.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
-  std::vector<std::pair<std::string, TriangleSoup>> picks;
-  for (const std::string name : {"cat0", "dog0", "horse0", "david0", "centaur0"})
-    for (const auto& r : rows)
-      if (r.path.size() > name.size() + 5 &&
-          r.path.compare(r.path.size() - name.size() - 5, name.size() + 5, "/" + name + ".off") == 0)
-        picks.push_back({r.label, read_mesh_file(r.path, MeshFormat::kAuto)});
-  ASSERT_EQ(picks.size(), 5u);
   DescribeOptions d;
   d.kind = SignatureKind::kD2;
-  std::vector<Signature> originals;
-  for (const auto& p : picks) originals.push_back(describe_mesh(repair_mesh(p.second).mesh, d));
-  for (size_t i = 0; i < picks.size(); ++i) {
-    double nearest_other = HUGE_VAL;
-    for (size_t j = 0; j < picks.size(); ++j)
-      if (j != i) nearest_other = std::min(nearest_other, signature_distance(originals[i], originals[j]));
-    const double moved = signature_distance(
-        originals[i], describe_mesh(repair_mesh(testing::moved_and_scaled(picks[i].second)).mesh, d));
-    const double finer =
-        signature_distance(originals[i], describe_mesh(repair_mesh(testing::subdivided(picks[i].second)).mesh, d));
-    std::printf("  %-8s moved+scaled %.4f, subdivided %.4f, nearest other class %.4f\n", picks[i].first.c_str(), moved,
-                finer, nearest_other);
+  const auto cases = testing::invariance_cases(d);
+  if (cases.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  ASSERT_EQ(cases.size(), testing::invariance_models().size());
+  for (const auto& c : cases) {
+    std::printf("  %-8s moved+scaled %.4f, subdivided %.4f, nearest other class %.4f\n", c.label.c_str(),
+                c.moved_distance, c.subdivided_distance, c.nearest_other);
     // Sampling noise of two 200k-pair histograms is about 0.02 in L1.
-    EXPECT_LT(moved, 0.04);
-    EXPECT_LT(finer, 0.04);
-    EXPECT_LT(moved, 0.5 * nearest_other);
-    EXPECT_LT(finer, 0.5 * nearest_other);
+    EXPECT_LT(c.moved_distance, 0.04);
+    EXPECT_LT(c.subdivided_distance, 0.04);
+    EXPECT_LT(c.moved_distance, 0.5 * c.nearest_other);
+    EXPECT_LT(c.subdivided_distance, 0.5 * c.nearest_other);
   }
 }
 

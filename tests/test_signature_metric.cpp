@@ -7,6 +7,7 @@
 #include "mesh/repair.h"
 #include "signature/describe.h"
 #include "signature/signature_io.h"
+#include "support/invariance.h"
 #include "support/real_signatures.h"
 #include "support/shared_data.h"
 #include "synth/articulated.h"
@@ -196,15 +197,10 @@ TEST(SignatureMetric, transformed_copies_stay_closer_than_other_classes) {
 }
 
 TEST(SignatureMetric, real_meshes_transformed_stay_closer_than_other_classes) {
-  const auto rows = topomatch::testing::labelled_set("tosca5k");
-  if (rows.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
   // One model of each of four classes; each transformed copy must be nearer its original than
   // any other class's model.
-  std::vector<std::pair<std::string, TriangleSoup>> picks;
-  for (const std::string name : {"cat0", "dog0", "horse0", "david0"})
-    for (const auto& r : rows)
-      if (r.path.size() > name.size() + 4 && r.path.compare(r.path.size() - name.size() - 4, name.size() + 4, name + ".off") == 0)
-        picks.push_back({r.label, read_mesh_file(r.path, MeshFormat::kAuto)});
+  const auto picks = topomatch::testing::tosca_models({"cat0", "dog0", "horse0", "david0"});
+  if (picks.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
   ASSERT_EQ(picks.size(), 4u);
   std::vector<Signature> originals;
   for (const auto& p : picks) originals.push_back(describe_mesh(repair_mesh(p.second).mesh));
@@ -212,27 +208,8 @@ TEST(SignatureMetric, real_meshes_transformed_stay_closer_than_other_classes) {
     double nearest_other = HUGE_VAL;
     for (size_t j = 0; j < picks.size(); ++j)
       if (j != i) nearest_other = std::min(nearest_other, signature_distance(originals[i], originals[j]));
-    // Re-tessellation: split every triangle into four (midpoint subdivision).
-    TriangleSoup sub = picks[i].second;
-    std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
-    std::vector<std::array<uint32_t, 3>> tris;
-    auto midpoint = [&](uint32_t a, uint32_t b) {
-      const auto key = std::minmax(a, b);
-      auto it = mid.find(key);
-      if (it != mid.end()) return it->second;
-      const auto& p = sub.positions[a];
-      const auto& q = sub.positions[b];
-      sub.positions.push_back({(p[0] + q[0]) / 2, (p[1] + q[1]) / 2, (p[2] + q[2]) / 2});
-      return mid[key] = static_cast<uint32_t>(sub.positions.size() - 1);
-    };
-    for (const auto& t : picks[i].second.triangles) {
-      const uint32_t ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
-      tris.push_back({t[0], ab, ca});
-      tris.push_back({ab, t[1], bc});
-      tris.push_back({ca, bc, t[2]});
-      tris.push_back({ab, bc, ca});
-    }
-    sub.triangles = tris;
+    // Re-tessellation: every triangle split into four (midpoint subdivision).
+    const TriangleSoup sub = topomatch::testing::subdivided(picks[i].second);
     for (const TriangleSoup& v : variants(picks[i].second, sub)) {
       const double d = signature_distance(originals[i], describe_mesh(repair_mesh(v).mesh));
       EXPECT_LT(d, nearest_other) << picks[i].first;

@@ -14,6 +14,7 @@
 #include "signature/describe.h"
 #include "signature/signature_io.h"
 #include "signature/topological_strings.h"
+#include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
 #include "support/shared_data.h"
@@ -230,34 +231,17 @@ TEST(TopologicalStrings, distance_is_symmetric_with_identity_on_creatures) {
 }
 
 TEST(TopologicalStrings, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_classes) {
-  const auto rows = testing::labelled_set("tosca5k");
-  if (rows.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
-  std::vector<std::pair<std::string, TriangleSoup>> picks;
-  for (const std::string name : {"cat0", "dog0", "horse0", "david0", "centaur0"})
-    for (const auto& r : rows)
-      if (r.path.size() > name.size() + 5 &&
-          r.path.compare(r.path.size() - name.size() - 5, name.size() + 5, "/" + name + ".off") == 0)
-        picks.push_back({r.label, read_mesh_file(r.path, MeshFormat::kAuto)});
-  ASSERT_EQ(picks.size(), 5u);
-  std::vector<Signature> originals;
-  for (const auto& p : picks) originals.push_back(describe_mesh(repair_mesh(p.second).mesh, strings_options()));
-  for (size_t i = 0; i < picks.size(); ++i) {
-    double nearest_other = HUGE_VAL;
-    for (size_t j = 0; j < picks.size(); ++j)
-      if (j != i) nearest_other = std::min(nearest_other, signature_distance(originals[i], originals[j]));
-    const Signature moved_sig =
-        describe_mesh(repair_mesh(testing::moved_and_scaled(picks[i].second)).mesh, strings_options());
-    const Signature finer_sig =
-        describe_mesh(repair_mesh(testing::subdivided(picks[i].second)).mesh, strings_options());
-    const double moved = signature_distance(originals[i], moved_sig);
-    const double finer = signature_distance(originals[i], finer_sig);
+  const auto cases = testing::invariance_cases(strings_options());
+  if (cases.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  ASSERT_EQ(cases.size(), testing::invariance_models().size());
+  for (const auto& c : cases) {
     std::printf(
         "  %-8s %zu strings (moved %zu, subdivided %zu); moved+scaled %.5f, subdivided %.5f, nearest other "
         "class %.5f\n",
-        picks[i].first.c_str(), originals[i].strings.size(), moved_sig.strings.size(), finer_sig.strings.size(), moved,
-        finer, nearest_other);
-    EXPECT_LT(moved, 1e-3);
-    EXPECT_LT(finer, 0.5 * nearest_other);
+        c.label.c_str(), c.original.strings.size(), c.moved.strings.size(), c.subdivided.strings.size(),
+        c.moved_distance, c.subdivided_distance, c.nearest_other);
+    EXPECT_LT(c.moved_distance, 1e-3);
+    EXPECT_LT(c.subdivided_distance, 0.5 * c.nearest_other);
   }
 }
 
