@@ -298,8 +298,19 @@ typedef int32_t tm_signature_kind;
  *         Eq. 1-5); distance >= 0, symmetric, 0 for identical signatures, not a metric.
  *   MRG:  Hilaga et al. 2001 multiresolution Reeb graph of the normalised integral geodesic (the
  *         thesis's chapter-6 comparison), coarse-to-fine topology matching; distance = 1 - SIM in
- *         [0, 1], symmetric, 0 for identical signatures, triangle inequality not guaranteed. */
-enum { TM_SIGNATURE_BDLA = 1, TM_SIGNATURE_D2 = 2, TM_SIGNATURE_MLSD = 3, TM_SIGNATURE_STRINGS = 4, TM_SIGNATURE_MRG = 5 };
+ *         [0, 1], symmetric, 0 for identical signatures, triangle inequality not guaranteed.
+ *   FUSED: the BDLA features and the STRINGS strings of the same mesh (each part as its own kind
+ *         computes it); distance = BDLA's EMD + fused_strings_weight x the STRINGS distance,
+ *         symmetric, 0 for identical signatures, not a metric (the index takes BDLA only). Its
+ *         features (tm_signature_get_features) and flow (tm_signature_match) are BDLA's. */
+enum {
+  TM_SIGNATURE_BDLA = 1,
+  TM_SIGNATURE_D2 = 2,
+  TM_SIGNATURE_MLSD = 3,
+  TM_SIGNATURE_STRINGS = 4,
+  TM_SIGNATURE_MRG = 5,
+  TM_SIGNATURE_FUSED = 6
+};
 
 /* Progress of a long call: fraction in [0, 1] and the stage about to run (a static string).
  * Return 0 to go on, nonzero to cancel. */
@@ -355,6 +366,9 @@ typedef struct tm_distance_options {
                          * default 0.2 */
   /* TM_SIGNATURE_MRG only: w of Hilaga's sim = w min(area) + (1 - w) min(length), [0, 1], default 0.5 */
   double mrg_weight;
+  /* TM_SIGNATURE_FUSED only (it also uses W1..W4 and strings_alpha): the weight of the strings
+   * distance added to the EMD, >= 0, default 0.4 (chosen by retrieval measurements, README) */
+  double fused_strings_weight;
 } tm_distance_options;
 
 TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size);

@@ -267,6 +267,7 @@ tm_distance_options distance_defaults() {
   o.mlsd_w_s = m.w_s;
   o.strings_alpha = tp::StringDistanceOptions{}.alpha;
   o.mrg_weight = tp::ReebDistanceOptions{}.weight;
+  o.fused_strings_weight = tp::FusedDistanceOptions{}.strings_weight;
   return o;
 }
 
@@ -772,6 +773,7 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
   out.mlsd.w_s = o.mlsd_w_s;
   out.strings.alpha = o.strings_alpha;
   out.reeb.weight = o.mrg_weight;
+  out.fused.strings_weight = o.fused_strings_weight;
   try {
     tp::check_distance_options(out);
   } catch (const tp::Error& e) {
@@ -794,9 +796,9 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   TM_REQUIRE(context, read_options(options, o, kDescribeOptionsV1), "tm_describe_options.struct_size is too small");
   TM_REQUIRE(context,
              o.kind == TM_SIGNATURE_BDLA || o.kind == TM_SIGNATURE_D2 || o.kind == TM_SIGNATURE_MLSD ||
-                 o.kind == TM_SIGNATURE_STRINGS || o.kind == TM_SIGNATURE_MRG,
+                 o.kind == TM_SIGNATURE_STRINGS || o.kind == TM_SIGNATURE_MRG || o.kind == TM_SIGNATURE_FUSED,
              "unknown tm_signature_kind (TM_SIGNATURE_BDLA, TM_SIGNATURE_D2, TM_SIGNATURE_MLSD, "
-             "TM_SIGNATURE_STRINGS or TM_SIGNATURE_MRG)");
+             "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG or TM_SIGNATURE_FUSED)");
   TM_REQUIRE(context, o.strings_sdf_rays >= 1 && o.strings_sdf_rays <= 1024, "strings_sdf_rays must be in [1, 1024]");
   TM_REQUIRE(context, o.strings_exact_integral == 0 || o.strings_exact_integral == 1,
              "strings_exact_integral must be 0 or 1");

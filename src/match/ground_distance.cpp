@@ -75,8 +75,9 @@ double ground_distance(const BdlaFeature& a, const BdlaFeature& b, const GroundD
 std::vector<double> ground_distance_matrix(const Signature& a, const Signature& b,
                                            const GroundDistanceOptions& options) {
   check_ground_distance_options(options);
-  if (a.kind != SignatureKind::kBdla || b.kind != SignatureKind::kBdla)
-    fail(ErrorCode::kInvalidArgument, "ground distance: signatures must be of the BDLA kind");
+  const auto has_features = [](SignatureKind k) { return k == SignatureKind::kBdla || k == SignatureKind::kFused; };
+  if (!has_features(a.kind) || !has_features(b.kind))
+    fail(ErrorCode::kInvalidArgument, "ground distance: signatures must be of the BDLA (or fused) kind");
   std::vector<FeatureVector> xa, xb;
   xa.reserve(a.features.size());
   xb.reserve(b.features.size());

@@ -52,7 +52,7 @@ double ground_distance(const BdlaFeature& a, const BdlaFeature& b, const GroundD
 
 // The a.features.size() x b.features.size() cost matrix for the EMD, row-major:
 // cost[i * m + j] = d(a.features[i], b.features[j]). Throws Error(kInvalidArgument) on bad
-// options, a signature that is not of kind kBdla, or a non-finite feature value.
+// options, a signature that is not of kind kBdla or kFused, or a non-finite feature value.
 std::vector<double> ground_distance_matrix(const Signature& a, const Signature& b,
                                            const GroundDistanceOptions& options = {});
 

@@ -40,8 +40,15 @@ const char* signature_kind_name(SignatureKind kind) {
       return "strings";
     case SignatureKind::kReeb:
       return "MRG";
+    case SignatureKind::kFused:
+      return "BDLA+strings";
   }
   return "unknown";
+}
+
+void check_fused_distance_options(const FusedDistanceOptions& options) {
+  if (!(options.strings_weight >= 0) || !std::isfinite(options.strings_weight))
+    fail(ErrorCode::kInvalidArgument, "fused distance: strings_weight must be finite and non-negative");
 }
 
 void check_distance_options(const DistanceOptions& options) {
@@ -49,6 +56,7 @@ void check_distance_options(const DistanceOptions& options) {
   check_mlsd_distance_options(options.mlsd);
   check_string_distance_options(options.strings);
   check_reeb_distance_options(options.reeb);
+  check_fused_distance_options(options.fused);
 }
 
 double signature_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver* solver) {
@@ -57,14 +65,20 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
   if (a.kind == SignatureKind::kD2) return d2_distance(a.histogram, b.histogram);
   if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, options.mlsd);
   if (a.kind == SignatureKind::kStrings) return string_distance(a, b, options.strings);
+  double strings_term = 0;
+  if (a.kind == SignatureKind::kFused) {
+    check_fused_distance_options(options.fused);
+    strings_term = options.fused.strings_weight * string_distance(a, b, options.strings);
+  }
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
   const std::vector<double> cost = ground_distance_matrix(a, b, options.bdla);
   std::vector<double> wa, wb;
   masses(a, wa);
   masses(b, wb);
   const auto n = static_cast<uint32_t>(wa.size()), m = static_cast<uint32_t>(wb.size());
-  if (solver) return solver->solve(wa.data(), n, wb.data(), m, cost.data()).distance;
-  return earth_movers_distance(wa.data(), n, wb.data(), m, cost.data()).distance;
+  const double emd = solver ? solver->solve(wa.data(), n, wb.data(), m, cost.data()).distance
+                            : earth_movers_distance(wa.data(), n, wb.data(), m, cost.data()).distance;
+  return emd + strings_term;
 }
 
 SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
@@ -130,6 +144,10 @@ SignatureMatch signature_match(const Signature& a, const Signature& b, const Dis
   EmdResult r = earth_movers_distance(wa.data(), static_cast<uint32_t>(wa.size()), wb.data(), m, cost.data(), o);
   SignatureMatch match;
   match.distance = r.distance;
+  if (a.kind == SignatureKind::kFused) {
+    check_fused_distance_options(options.fused);
+    match.distance += options.fused.strings_weight * string_distance(a, b, options.strings);
+  }
   match.flow = std::move(r.flow);
   std::stable_sort(match.flow.begin(), match.flow.end(), [](const EmdFlow& x, const EmdFlow& y) {
     return x.mass != y.mass ? x.mass > y.mass : (x.from != y.from ? x.from < y.from : x.to < y.to);

@@ -20,6 +20,18 @@ struct SignatureMatch {
   std::vector<double> cost;   // ground distance of each flow entry
 };
 
+// kFused: EMD(BDLA features) + strings_weight * (Hong & Kim's string distance). 0.4 by measurement
+// (topomatch eval of both parts' distance matrices summed, beta in 0 .. 1): NN + FT + ST + DCG
+// summed over tosca5k, all of shrec07-watertight and its 11 articulated classes peaks at 0.4, on a
+// plateau from 0.3 to 0.5 within 0.1% (docs/RESULTS.md). The string distance is not a metric, so
+// neither is the sum: the index takes BDLA signatures only.
+struct FusedDistanceOptions {
+  double strings_weight = 0.4;  // finite, >= 0
+};
+
+// Throws Error(kInvalidArgument) for a negative or non-finite strings_weight.
+void check_fused_distance_options(const FusedDistanceOptions& options);
+
 // The options of every kind's distance, so that one struct goes wherever a distance is taken
 // (each field is read only for its own kind). Converts from the BDLA ground distance alone, which is
 // what most callers set.
@@ -28,6 +40,7 @@ struct DistanceOptions {
   MlsdDistanceOptions mlsd;       // kMlsd: Eq. 4.11's W_t, W_s
   StringDistanceOptions strings;  // kStrings: Eq. 4's alpha
   ReebDistanceOptions reeb;       // kReeb: the area/length weight of sim
+  FusedDistanceOptions fused;     // kFused: the strings term's weight (bdla and strings as above)
   DistanceOptions() = default;
   DistanceOptions(const GroundDistanceOptions& ground) : bdla(ground) {}  // NOLINT: implicit on purpose
 };
@@ -38,7 +51,8 @@ void check_distance_options(const DistanceOptions& options);
 // Dispatches on the kind: kBdla the EMD above (options.bdla; reuses solver's buffers when given,
 // one solver per thread), kD2 the L1 distance of the histograms (d2_distribution.h, a metric),
 // kMlsd 1 - Eq. 4.11 (mlsd_distance.h), kStrings Hong & Kim's Hungarian matching of the strings
-// (string_distance.h), kReeb 1 - Hilaga's SIM (reeb_distance.h), each with its field of options.
+// (string_distance.h), kReeb 1 - Hilaga's SIM (reeb_distance.h), kFused the BDLA EMD plus
+// fused.strings_weight times the string distance, each with its field of options.
 // Throws Error(kInvalidArgument) when the two kinds differ ("cannot compare a D2 signature with a
 // BDLA signature") or a signature is empty.
 double signature_distance(const Signature& a, const Signature& b, const DistanceOptions& options = {},
@@ -53,7 +67,9 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
 // sum(mass * cost) plus the padded entries' share. kReeb: one entry per matched pair of
 // finest-level nodes of the a-led matching (from/to index a.reeb.levels[R].nodes / b's, mass =
 // sim(m, n) / (R + 1), the pair's part of SIM(a, b), cost = w |a(m) - a(n)| + (1 - w) |l(m) - l(n)|),
-// largest masses first; the coarser levels' pairs are not listed. kD2 has no correspondence:
+// largest masses first; the coarser levels' pairs are not listed. kFused: the BDLA features' EMD
+// flow and costs (their sum of mass * cost is the EMD term) with the fused distance; the strings'
+// pairs are signature_match of the two strings parts. kD2 has no correspondence:
 // Error(kInvalidArgument).
 SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options = {});
 

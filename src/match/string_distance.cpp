@@ -10,8 +10,8 @@ namespace topomatch {
 namespace {
 
 void check_signature(const Signature& s) {
-  if (s.kind != SignatureKind::kStrings)
-    fail(ErrorCode::kInvalidArgument, "strings distance: a signature is not of kind strings");
+  if (s.kind != SignatureKind::kStrings && s.kind != SignatureKind::kFused)
+    fail(ErrorCode::kInvalidArgument, "strings distance: a signature is not of kind strings (or fused)");
   if (s.strings.empty()) fail(ErrorCode::kInvalidArgument, "strings distance: a signature has no strings");
 }
 

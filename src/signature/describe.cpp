@@ -5,6 +5,7 @@
 #include "geodesic/surface_centre.h"
 #include "signature/signature_io.h"
 
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -51,6 +52,14 @@ std::function<void()> within(const DescribeOptions& o, double begin, double end,
 }  // namespace
 
 uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions& options) {
+  // kFused: the two parts run one after the other, so the peak is the larger part's.
+  if (options.kind == SignatureKind::kFused) {
+    DescribeOptions part = options;
+    part.kind = SignatureKind::kBdla;
+    const uint64_t bdla = describe_memory_estimate(mesh, part);
+    part.kind = SignatureKind::kStrings;
+    return std::max(bdla, describe_memory_estimate(mesh, part));
+  }
   // kReeb: the sampled integral geodesic keeps one float field per base vertex until the cells are
   // known. Measured: `topomatch describe --method mrg` of a 27.8k-vertex SHREC mesh peaks at 32.8 MB
   // resident against 20.0 MB for D2 (the process and the mesh), within this 1152 B per vertex.
@@ -97,6 +106,28 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
         mrg.integral.check = std::move(check);
         return mrg_signature(mesh, mrg);
       });
+    case SignatureKind::kFused: {
+      // Each part exactly as its own kind describes it (so it equals that signature byte for byte):
+      // BDLA in the first 30% of the progress range (its share of the time at 5k vertices, 50 of
+      // 160 ms), then the strings; the first part's "done" is not passed on.
+      const auto part_progress = [&](double begin, double end, bool last) -> std::function<bool(double, const char*)> {
+        if (!options.progress) return nullptr;
+        return [&options, begin, end, last](double f, const char* name) {
+          if (!last && std::string(name) == "done") return true;
+          return options.progress(begin + (end - begin) * f, name);
+        };
+      };
+      DescribeOptions part = options;
+      part.max_vertices = part.max_faces = part.max_memory_bytes = 0;  // checked above, for the whole
+      part.kind = SignatureKind::kBdla;
+      part.progress = part_progress(0.0, 0.3, false);
+      Signature s = describe_mesh(mesh, part, regions_out);
+      part.kind = SignatureKind::kStrings;
+      part.progress = part_progress(0.3, 1.0, true);
+      s.strings = describe_mesh(mesh, part).strings;
+      s.kind = SignatureKind::kFused;
+      return s;
+    }
     case SignatureKind::kBdla:
       break;
   }

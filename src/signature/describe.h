@@ -60,8 +60,9 @@ uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions
 // kBdla (thesis chapter 5): Bi-Directional LSD Analysis, then per-point and per-ring features.
 // When regions_out is given it receives the partition the features came from (for
 // visualisation); for the other kinds it is reset to an empty BdlaResult. kD2: d2_signature;
-// kMlsd: mlsd_signature; kStrings: strings_signature; kReeb: mrg_signature. Throws
-// Error(kInvalidArgument) for an unknown kind.
+// kMlsd: mlsd_signature; kStrings: strings_signature; kReeb: mrg_signature; kFused: the kBdla
+// signature (regions_out as for kBdla) with the kStrings signature's strings, each part equal to
+// what its own kind gives. Throws Error(kInvalidArgument) for an unknown kind.
 Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options = {}, BdlaResult* regions_out = nullptr);
 
 }  // namespace topomatch

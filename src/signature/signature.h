@@ -5,6 +5,8 @@
 // (Sec. 5.3). The other kinds keep their own payload beside it: D2 a histogram (Osada 2001),
 // MLSD a list of topological points (thesis chapter 4), strings the topological strings of Hong &
 // Kim (seed 001), MRG a multiresolution Reeb graph (Hilaga 2001); `features` stays empty for them.
+// The fused kind holds both a BDLA feature set (`features`) and topological strings (`strings`)
+// of the same mesh, compared by the sum of the two distances (match/signature_distance.h).
 #pragma once
 
 #include <array>
@@ -21,6 +23,7 @@ enum class SignatureKind : uint32_t {
   kMlsd = 3,  // thesis chapter 4: Modified LSD points + maximum-weight bipartite matching
   kStrings = 4,  // Hong & Kim (seed 001): topological strings of SDF values + Hungarian matching
   kReeb = 5,  // Hilaga et al. 2001: multiresolution Reeb graph + coarse-to-fine topology matching
+  kFused = 6,  // kBdla's features and kStrings' strings of one mesh: EMD + w * string distance
 };
 
 enum class FeatureKind : uint8_t {
@@ -67,10 +70,10 @@ struct TopologicalString {
 
 struct Signature {
   SignatureKind kind = SignatureKind::kBdla;
-  std::vector<BdlaFeature> features;  // kBdla only
+  std::vector<BdlaFeature> features;  // kBdla and kFused
   std::vector<double> histogram;      // kD2 only: probability per distance bin, sums to 1
   std::vector<MlsdPoint> points;      // kMlsd only: maxima first, then saddles, each in LSD order
-  std::vector<TopologicalString> strings;  // kStrings only: by decreasing integral geodesic of the tip
+  std::vector<TopologicalString> strings;  // kStrings and kFused: by decreasing integral geodesic of the tip
   ReebGraph reeb;                     // kReeb only: levels 0..R
 };
 

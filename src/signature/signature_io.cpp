@@ -21,12 +21,16 @@ uint16_t quantize_unit(double x) {
   if (x >= 1) return 65535;
   return static_cast<uint16_t>(std::lround(x * 65535.0));
 }
-double dequantize_unit(uint16_t q) { return q / 65535.0; }
+double dequantize_unit(uint16_t q) {
+  return q / 65535.0;
+}
 
 // GCC 12's SLP vectoriser dropped two of the three double->float->double round trips of a
 // position when this was inlined into the loop (caught by the round-trip test at -O2/-O3; fine
 // with -fno-tree-slp-vectorize and with clang), so the rounding stays out of line.
-[[gnu::noinline]] double to_float_precision(double x) { return static_cast<double>(static_cast<float>(x)); }
+[[gnu::noinline]] double to_float_precision(double x) {
+  return static_cast<double>(static_cast<float>(x));
+}
 
 }  // namespace
 
@@ -327,6 +331,59 @@ Signature deserialize_reeb(ByteReader& r, const uint8_t* data, uint32_t resoluti
   return s;
 }
 
+// kFused: the two parts as complete signatures of their own kinds (header, payload, checksum),
+// each behind its byte length, so a part is checked and read exactly as a file of that kind.
+std::string serialize_fused(const Signature& s) {
+  Signature bdla;
+  bdla.kind = SignatureKind::kBdla;
+  bdla.features = s.features;
+  Signature strings;
+  strings.kind = SignatureKind::kStrings;
+  strings.strings = s.strings;
+  ByteWriter w;
+  write_header(w, SignatureKind::kFused, 0, 2);
+  for (const std::string& part : {serialize_signature(bdla), serialize_signature(strings)}) {
+    w.u32(static_cast<uint32_t>(part.size()));
+    w.bytes(part.data(), part.size());
+  }
+  return finish(w);
+}
+
+Signature deserialize_fused(ByteReader& r, const uint8_t* data, uint32_t bands, uint32_t count) {
+  if (bands != 0) fail(ErrorCode::kMalformed, "signature byte 12: a fused signature's band count is not 0");
+  if (count != 2)
+    fail(ErrorCode::kMalformed, "signature byte 16: a fused signature holds 2 parts, not " + std::to_string(count));
+  r.need(4);
+  check_body(r, data, r.remaining() - 4);  // the whole payload, whatever the parts' lengths say
+  Signature s;
+  s.kind = SignatureKind::kFused;
+  for (const SignatureKind kind : {SignatureKind::kBdla, SignatureKind::kStrings}) {
+    const size_t at = r.offset();
+    r.need(4);
+    const uint32_t length = r.u32();
+    if (length > r.remaining() - 4)
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": part length " + std::to_string(length) +
+                                      " runs past the payload");
+    const uint8_t* bytes = r.take(length);
+    // The part's kind is checked before it is read, so a fused part cannot nest another (no
+    // recursion for a crafted file to exhaust the stack with).
+    uint32_t part_kind = 0;
+    for (int i = 0; i < 4 && length >= 12; ++i) part_kind |= static_cast<uint32_t>(bytes[8 + i]) << (8 * i);
+    if (length >= 12 && part_kind != static_cast<uint32_t>(kind))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at + 12) + ": fused part is of kind " +
+                                      std::to_string(part_kind) + ", not " +
+                                      std::to_string(static_cast<uint32_t>(kind)));
+    Signature part = deserialize_signature(bytes, length);
+    if (kind == SignatureKind::kBdla)
+      s.features = std::move(part.features);
+    else
+      s.strings = std::move(part.strings);
+  }
+  if (r.remaining() != 4)
+    fail(ErrorCode::kMalformed, "signature has " + std::to_string(r.remaining() - 4) + " bytes after its parts");
+  return s;
+}
+
 }  // namespace
 
 std::string serialize_signature(const Signature& s) {
@@ -334,6 +391,7 @@ std::string serialize_signature(const Signature& s) {
   if (s.kind == SignatureKind::kD2) return serialize_d2(s);
   if (s.kind == SignatureKind::kStrings) return serialize_strings(s);
   if (s.kind == SignatureKind::kMlsd) return serialize_mlsd(s);
+  if (s.kind == SignatureKind::kFused) return serialize_fused(s);
   if (s.kind != SignatureKind::kBdla)
     fail(ErrorCode::kInvalidArgument, "unknown signature kind " + std::to_string(static_cast<uint32_t>(s.kind)));
   if (s.features.size() > kMaxSignatureFeatures)
@@ -372,14 +430,15 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
     if (r.u8() != static_cast<uint8_t>(kMagic[i])) fail(ErrorCode::kMalformed, "not a topomatch signature (bad magic)");
   const uint16_t version = r.u16();
   if (version == 0 || version > kSignatureFormatVersion)
-    fail(ErrorCode::kVersionMismatch, "signature format version " + std::to_string(version) + " is not supported (this library reads 1.." +
+    fail(ErrorCode::kVersionMismatch, "signature format version " + std::to_string(version) +
+                                          " is not supported (this library reads 1.." +
                                           std::to_string(kSignatureFormatVersion) + ")");
   const uint16_t bom = r.u16();
   if (bom != kByteOrderMark) fail(ErrorCode::kVersionMismatch, "signature byte order is not little-endian");
   const uint32_t kind = r.u32();
   if (kind != static_cast<uint32_t>(SignatureKind::kBdla) && kind != static_cast<uint32_t>(SignatureKind::kD2) &&
       kind != static_cast<uint32_t>(SignatureKind::kMlsd) && kind != static_cast<uint32_t>(SignatureKind::kStrings) &&
-      kind != static_cast<uint32_t>(SignatureKind::kReeb))
+      kind != static_cast<uint32_t>(SignatureKind::kReeb) && kind != static_cast<uint32_t>(SignatureKind::kFused))
     fail(ErrorCode::kVersionMismatch, "unknown signature kind " + std::to_string(kind));
   const uint32_t bands = r.u32();
   if (kind != static_cast<uint32_t>(SignatureKind::kBdla)) {
@@ -388,14 +447,17 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
     if (kind == static_cast<uint32_t>(SignatureKind::kD2)) return deserialize_d2(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kStrings)) return deserialize_strings(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kReeb)) return deserialize_reeb(r, data, bands, count);
+    if (kind == static_cast<uint32_t>(SignatureKind::kFused)) return deserialize_fused(r, data, bands, count);
     return deserialize_mlsd(r, data, bands, count);
   }
-  if (bands != kHistogramBands) fail(ErrorCode::kVersionMismatch, "signature has " + std::to_string(bands) + " histogram bands, not 20");
+  if (bands != kHistogramBands)
+    fail(ErrorCode::kVersionMismatch, "signature has " + std::to_string(bands) + " histogram bands, not 20");
   const uint32_t n = r.u32();
   const uint32_t flags = r.u32();
   if (flags != 0) fail(ErrorCode::kMalformed, "signature byte 20: unknown flags");
   if (n == 0) fail(ErrorCode::kMalformed, "signature byte 16: no features");
-  if (n > kMaxSignatureFeatures) fail(ErrorCode::kLimitExceeded, "signature byte 16: declares " + std::to_string(n) + " features");
+  if (n > kMaxSignatureFeatures)
+    fail(ErrorCode::kLimitExceeded, "signature byte 16: declares " + std::to_string(n) + " features");
   const uint64_t body = static_cast<uint64_t>(n) * kSignatureFeatureBytes + 4;
   r.need(body);
   if (r.remaining() != body)
@@ -423,7 +485,8 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
     f.region = r.u32();
     for (double& p : f.position) {
       p = r.f32();
-      if (!std::isfinite(p)) fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite position");
+      if (!std::isfinite(p))
+        fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite position");
     }
     f.weight = r.f64();
     f.geodesic_sum = r.f64();
@@ -433,7 +496,8 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
     for (auto* hist : {&f.k, &f.a, &f.h})
       for (double& x : *hist) x = dequantize_unit(r.u16());
   }
-  if (std::abs(total - 1.0) > 1e-9) fail(ErrorCode::kMalformed, "signature weights sum to " + std::to_string(total) + ", not 1");
+  if (std::abs(total - 1.0) > 1e-9)
+    fail(ErrorCode::kMalformed, "signature weights sum to " + std::to_string(total) + ", not 1");
   return s;
 }
 

@@ -31,6 +31,9 @@
 //                  2^-32; all sum to 1), mu_min f32, mu_max f32, position 3 x f32; E x (u32, u32)
 //                  pairs of nodes of neighbouring intervals. The coarser levels are rebuilt from
 //                  these (reeb_graph_from_finest), so they are not stored.
+//   kind 6 (fused): bands = 0, count = 2 parts; the BDLA part and then the strings part, each as
+//                  u32 byte length L and L bytes holding a complete signature of kind 1 / kind 4
+//                  (its own header and CRC), so a part reads exactly as a file of its kind
 // then the CRC-32C as for BDLA.
 #pragma once
 

@@ -375,3 +375,20 @@ def test_mrg_kind_describes_compares_and_lists_its_finest_nodes(ctx):
     with pytest.raises(tm.Error) as e:
         sa.distance(a.describe("mrg"))  # resolution 6 against 5
     assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT
+
+
+def test_fused_kind_is_the_emd_plus_the_weighted_strings_distance(ctx):
+    a, b = (ctx.creature("quadruped", seed=s, resolution=40) for s in (1, 2))
+    fa, fb = a.describe("fused"), b.describe("fused")
+    assert fa.kind == "fused"
+    assert fa.distance(fa) == 0.0
+    emd = a.describe("bdla").distance(b.describe("bdla"))
+    strings = a.describe("strings").distance(b.describe("strings"))
+    assert fa.distance(fb) == pytest.approx(emd + 0.4 * strings, rel=1e-12)
+    assert fa.distance(fb, {"fused_strings_weight": 0.0}) == pytest.approx(emd, rel=1e-12)
+    assert len(fa.features) == len(a.describe("bdla").features)
+    with ctx.signature_from_bytes(fa.serialize()) as c:
+        assert c.kind == "fused" and c.distance(fa) == 0.0 and c.serialize() == fa.serialize()
+    with pytest.raises(tm.Error) as e:
+        fa.distance(fb, {"fused_strings_weight": -1.0})
+    assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT

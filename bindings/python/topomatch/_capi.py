@@ -63,6 +63,7 @@ TM_SIGNATURE_D2 = 2
 TM_SIGNATURE_MLSD = 3
 TM_SIGNATURE_STRINGS = 4
 TM_SIGNATURE_MRG = 5
+TM_SIGNATURE_FUSED = 6
 
 TM_FEATURE_POINT = 0
 TM_FEATURE_RING = 1
@@ -224,6 +225,7 @@ class tm_distance_options(Structure):
         ("mlsd_w_s", c_double),
         ("strings_alpha", c_double),
         ("mrg_weight", c_double),
+        ("fused_strings_weight", c_double),
     ]
 
 

@@ -62,7 +62,8 @@ _FORMATS = {"auto": C.TM_FORMAT_AUTO, "obj": C.TM_FORMAT_OBJ, "off": C.TM_FORMAT
 _METHODS = {"dijkstra": C.TM_GEODESIC_DIJKSTRA, "heat": C.TM_GEODESIC_HEAT,
             "fast_marching": C.TM_GEODESIC_FAST_MARCHING, "fast-marching": C.TM_GEODESIC_FAST_MARCHING}
 _KINDS = {"bdla": C.TM_SIGNATURE_BDLA, "d2": C.TM_SIGNATURE_D2, "mlsd": C.TM_SIGNATURE_MLSD,
-          "strings": C.TM_SIGNATURE_STRINGS, "mrg": C.TM_SIGNATURE_MRG}
+          "strings": C.TM_SIGNATURE_STRINGS, "mrg": C.TM_SIGNATURE_MRG,
+          "fused": C.TM_SIGNATURE_FUSED}
 CREATURES = ("biped", "quadruped", "hand", "octopus", "snake", "table")
 
 
@@ -427,11 +428,11 @@ class Mesh(_Owned):
 
     def describe(self, kind="bdla", **options):
         """The mesh's signature (deterministic for the same mesh and options). kind: "bdla" (the
-        default), "d2", "mlsd", "strings" or "mrg"; options: tm_describe_options fields (seed_count,
-        normal_angle_threshold_deg, d2_sample_pairs, d2_bins, d2_seed, max_vertices, max_faces,
-        max_memory_bytes, strings_sdf_rays, strings_exact_integral, strings_cone_angle_deg,
-        strings_base_vertices, mrg_resolution, mrg_base_vertices) and progress, a
-        callable(fraction, stage) returning True to cancel."""
+        default), "d2", "mlsd", "strings", "mrg" or "fused" (bdla + strings); options:
+        tm_describe_options fields (seed_count, normal_angle_threshold_deg, d2_sample_pairs,
+        d2_bins, d2_seed, max_vertices, max_faces, max_memory_bytes, strings_sdf_rays,
+        strings_exact_integral, strings_cone_angle_deg, strings_base_vertices, mrg_resolution,
+        mrg_base_vertices) and progress, a callable(fraction, stage) returning True to cancel."""
         o = _defaults(C.tm_describe_options, "tm_describe_options_init")
         progress = _Progress(options.pop("progress", None))
         _describe_fields(o, kind, options)
@@ -484,7 +485,7 @@ def _distance_struct(weights):
     names = ("w_geodesic", "w_curvature", "w_area", "w_distance")
     if isinstance(weights, dict):
         for k, v in weights.items():
-            if k not in names + ("mlsd_w_t", "mlsd_w_s", "strings_alpha", "mrg_weight"):
+            if k not in names + ("mlsd_w_t", "mlsd_w_s", "strings_alpha", "mrg_weight", "fused_strings_weight"):
                 raise TypeError("unknown weight %r; one of %s" % (k, ", ".join(names)))
             setattr(o, k, v)
     else:
@@ -516,7 +517,7 @@ class Signature(_Owned):
 
     @property
     def kind(self):
-        """"bdla", "d2", "mlsd", "strings" or "mrg" (an int for a kind newer than this binding)."""
+        """"bdla", "d2", "mlsd", "strings", "mrg" or "fused" (an int for a kind newer than this binding)."""
         k = C.tm_signature_kind()
         self._call("tm_signature_get_kind", byref(k))
         return {v: n for n, v in _KINDS.items()}.get(k.value, k.value)
@@ -524,7 +525,7 @@ class Signature(_Owned):
     def distance(self, other, weights=None):
         """The kind's distance (BDLA: EMD over the Eq. 5.18 ground distance). weights: the four BDLA
         weights as a tuple, or a dict of tm_distance_options fields (mlsd_w_t, mlsd_w_s,
-        strings_alpha, mrg_weight too)."""
+        strings_alpha, mrg_weight, fused_strings_weight too)."""
         d = c_double()
         self._call("tm_signature_distance", self._other(other), _distance_options(weights), byref(d))
         return d.value

@@ -230,6 +230,7 @@ pub const KIND_D2: i32 = sys::TM_SIGNATURE_D2;
 pub const KIND_MLSD: i32 = sys::TM_SIGNATURE_MLSD;
 pub const KIND_STRINGS: i32 = sys::TM_SIGNATURE_STRINGS;
 pub const KIND_MRG: i32 = sys::TM_SIGNATURE_MRG;
+pub const KIND_FUSED: i32 = sys::TM_SIGNATURE_FUSED;
 
 // ---------------------------------------------------------------------------------------------
 // Context

@@ -51,6 +51,7 @@ pub const TM_SIGNATURE_D2: i32 = 2;
 pub const TM_SIGNATURE_MLSD: i32 = 3;
 pub const TM_SIGNATURE_STRINGS: i32 = 4;
 pub const TM_SIGNATURE_MRG: i32 = 5;
+pub const TM_SIGNATURE_FUSED: i32 = 6;
 pub const TM_FEATURE_POINT: i32 = 0;
 pub const TM_FEATURE_RING: i32 = 1;
 
@@ -203,6 +204,7 @@ pub struct tm_distance_options {
     pub mlsd_w_s: f64,
     pub strings_alpha: f64,
     pub mrg_weight: f64,
+    pub fused_strings_weight: f64,
 }
 
 #[repr(C)]
