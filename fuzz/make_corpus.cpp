@@ -159,6 +159,9 @@ int main(int argc, char** argv) {
     mrg.kind = tp::SignatureKind::kReeb;
     mrg.mrg.graph.resolution = 4;
     put("signature", name + "_mrg.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, mrg)));
+    tp::DescribeOptions fused = options;  // two complete signatures nested in one (kind 6)
+    fused.kind = tp::SignatureKind::kFused;
+    put("signature", name + "_fused.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, fused)));
   }
   // Saved indexes: empty, one entry, and all of the signatures above with labels and a removal.
   tm_context* ctx = nullptr;
