@@ -45,6 +45,7 @@ const Method kMethods[] = {
     {"mlsd", SignatureKind::kMlsd},
     {"strings", SignatureKind::kStrings},
     {"mrg", SignatureKind::kReeb},
+    {"fused", SignatureKind::kFused},
 };
 
 double now() {

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs `topomatch eval` for every signature kind (bdla, d2, mlsd, strings, mrg) on tosca5k, all of
+# Runs `topomatch eval` for every signature kind (bdla, d2, mlsd, strings, mrg, fused) on tosca5k, all of
 # shrec07-watertight and its 11 articulated classes, and writes docs/RESULTS.md (one table per
 # set with NN, FT, ST, E, DCG, median describe time per mesh and median time per comparison,
 # beside the reference D2 / ShapeDNA figures of ../shared/baselines) and docs/results_*.svg
@@ -23,7 +23,7 @@ done
 out="$root/build/compare"
 mkdir -p "$out" "$root/docs"
 articulated=human,glasses,ant,octopus,teddy,hand,plier,fish,bird,armadillo,fourleg
-methods=(bdla d2 mlsd strings mrg)
+methods=(bdla d2 mlsd strings mrg fused)
 
 run_set() {  # name dataset baseline.json [--classes list]
   local name=$1 dir=$2 base=$3
@@ -54,7 +54,8 @@ sets = [("tosca5k", "tosca5k", "base_tosca.json"),
         ("shrec07-artic", "shrec07-watertight, 11 articulated classes", "base_shrec07-artic.json")]
 names = {"bdla": "topomatch BDLA (ch. 5, EMD)", "d2": "topomatch D2 (Osada 2001)", "mlsd": "topomatch MLSD (ch. 4, bipartite)",
          "strings": "topomatch strings (Hong & Kim, SDF + Hungarian)",
-         "mrg": "topomatch MRG (Hilaga 2001, Reeb graph)"}
+         "mrg": "topomatch MRG (Hilaga 2001, Reeb graph)",
+         "fused": "topomatch fused (BDLA EMD + 0.4 x strings)"}
 lines = ["# Retrieval results: every method on the same sets", "",
          "Written by `scripts/compare_methods.sh` (do not edit by hand). Every model queries all the",
          "others; NN, FT, ST, E, DCG as in `../shared/baselines/retrieval_metrics.py`. Times are the",
@@ -66,7 +67,7 @@ for key, title, base in sets:
     lines += ["## " + title, "", "| method | NN | FT | ST | E | DCG | describe ms / mesh | compare ms / pair |",
               "|---|---|---|---|---|---|---|---|"]
     n = None
-    for m in ("bdla", "d2", "mlsd", "strings", "mrg"):
+    for m in ("bdla", "d2", "mlsd", "strings", "mrg", "fused"):
         r = json.load(open(os.path.join(out, f"{key}-{m}.json")))
         n = r["models"]
         t = r["median_ms"]

@@ -21,10 +21,10 @@ struct SignatureMatch {
 };
 
 // kFused: EMD(BDLA features) + strings_weight * (Hong & Kim's string distance). 0.4 by measurement
-// (topomatch eval of both parts' distance matrices summed, beta in 0 .. 1): NN + FT + ST + DCG
-// summed over tosca5k, all of shrec07-watertight and its 11 articulated classes peaks at 0.4, on a
-// plateau from 0.3 to 0.5 within 0.1% (docs/RESULTS.md). The string distance is not a metric, so
-// neither is the sum: the index takes BDLA signatures only.
+// (the two parts' topomatch eval distance matrices summed with strings_weight 0 .. 1): NN + FT + ST
+// + DCG summed over tosca5k, all of shrec07-watertight and its 11 articulated classes is 10.227 at
+// 0.4, 10.225 at 0.3, 10.199 at 0.5, 10.194 at 0.2 and 9.732 at 0 (BDLA alone); docs/RESULTS.md.
+// The string distance is not a metric, so neither is the sum: the index takes BDLA signatures only.
 struct FusedDistanceOptions {
   double strings_weight = 0.4;  // finite, >= 0
 };

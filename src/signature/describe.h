@@ -22,9 +22,17 @@ namespace topomatch {
 // NN/FT/ST/E/DCG on tosca5k .778/.642/.880/.434/.855 with 2 seeds, .852/.678/.891/.446/.877
 // with 3, .864/.679/.895/.450/.877 with 4, .864/.674/.888/.446/.878 with 6; on the 11
 // articulated SHREC classes .959/.686/.777/.565/.896 (2), .959/.688/.789/.571/.904 (4).
+// The final region (the body) keeps at least 30% of the area (BdlaOptions' own default is 0.1), by
+// measurement with bench/tune_weights --min-final F at W = (0, .4, .1, .5), NN + FT + ST + DCG summed
+// over tosca5k and the 11 articulated classes: 6.654 at 0.1, 6.718 / 6.715 / 6.713 / 6.740 / 6.719 at
+// 0.15 / 0.2 / 0.25 / 0.3 / 0.4 (a plateau: tosca5k .864/.679/.895/.450/.877 -> .901/.702/.901/.445/.890
+// at 0.3, the articulated classes .959/.688/.789/.571/.904 -> .955/.695/.792/.575/.904). Our reading,
+// not measured: fewer segment rings are cut from the torso, where their places move with the pose.
+// The full W grid at 0.3 peaks at (0, .5, .1, .4), 6.748, within 0.1% of the default W.
 inline BdlaOptions default_describe_topology() {
   BdlaOptions o;
   o.seed_count = 4;
+  o.min_final_fraction = 0.3;
   return o;
 }
 
