@@ -249,15 +249,15 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
   }
 
   // Sum in node order: the same order with or without the flow, so the distance is bit-identical.
+  const int root = node_num_;
   for (int u = 0; u < node_num_; ++u) {
-    const int e = pred_[u];
-    if (e >= arc_num_ || flow_[e] <= 0) continue;
-    result.distance += flow_[e] * cost_[e];
+    if (parent_[u] == root || flow_[u] <= 0) continue;
+    result.distance += flow_[u] * pred_cost_[u];
     if (options.compute_flow) {
       // A tree arc joins the node and its parent, one supply and one demand node.
       const int i = u < n_ ? u : parent_[u];
       const int j = (u < n_ ? parent_[u] : u) - n_;
-      result.flow.push_back({rows_[i], cols_[j], flow_[e]});
+      result.flow.push_back({rows_[i], cols_[j], flow_[u]});
     }
   }
   if (options.compute_flow) {
@@ -269,15 +269,14 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
 }
 
 void EmdSolver::init_tree(const double* a, const double* b, const double* cost, uint32_t m_full) {
-  const int all_arcs = arc_num_ + node_num_;
   const int nodes = node_num_ + 1;
-  cost_.resize(all_arcs);
-  flow_.resize(all_arcs);
+  cost_.resize(arc_num_);
   state_.resize(arc_num_);
+  flow_.resize(nodes);
+  pred_cost_.resize(nodes);
   pi_.resize(nodes);
   path_.resize(2 * static_cast<size_t>(nodes));
   parent_.resize(nodes);
-  pred_.resize(nodes);
   pred_dir_.resize(nodes);
   thread_.resize(nodes);
   rev_thread_.resize(nodes);
@@ -309,142 +308,128 @@ void EmdSolver::init_tree(const double* a, const double* b, const double* cost, 
 
 // Initial basis by the matrix-minimum rule (repeatedly saturate the cheapest arc between a row and a
 // column with mass left): far fewer pivots than LEMON's all-artificial start. Each greedy arc exhausts a
-// row or a column, so the arcs form a forest; every component hangs from the root by its artificial arc.
-// Tree flows are recomputed from subtree supplies, so rounding residues (totals equal only to 1e-9)
-// land on the artificial arcs. Zero-flow artificial arcs point away from the root and greedy arcs carry
-// positive flow, so the tree is strongly feasible.
+// row or a column (the row on a tie), and an exhausted node gets no later arc, so hanging every exhausted
+// node below the other end of the arc that exhausted it gives a forest in which a parent's arc always
+// comes later than its children's. Nodes never exhausted (and the column of a tie) are the component
+// roots and hang from the artificial root by an arc carrying their residual: the excess when the totals
+// differ within the tolerance, zero otherwise. The tree is built straight from the greedy arcs, without
+// a search: walking them backwards meets every parent before its children, so each child can be linked
+// into the preorder thread right after its parent and given its potential; walking them forwards meets
+// every child's subtree complete before its parent, which gives subtree sizes and last successors.
+// Zero-flow artificial arcs point away from the root and greedy arcs carry positive flow (a live
+// residual stays positive: x - y != 0 for x > y), so the tree is strongly feasible.
 void EmdSolver::build_initial_tree(const double* a, const double* b, double big_m) {
-  const int nodes = node_num_ + 1;
   const int root = node_num_;
   residual_.resize(node_num_);
   row_best_.resize(n_);
   row_best_cost_.resize(n_);
   col_dead_.assign(m_, 0.0);
-  greedy_arcs_.clear();
+  greedy_child_.resize(node_num_);
+  greedy_flow_.resize(node_num_);
   for (int i = 0; i < n_; ++i) residual_[i] = a[rows_[i]];
   for (int j = 0; j < m_; ++j) residual_[n_ + j] = b[cols_[j]];
   const double* cost = cost_.data();
   const double* dead = col_dead_.data();  // +inf on exhausted columns, so they never win a row minimum
-  const auto cheapest_column = [&](int i) {
-    const double* row = cost + static_cast<size_t>(i) * m_;
-    row_best_[i] = first_min_sum(row, dead, m_, &row_best_cost_[i]);
-  };
-  for (int i = 0; i < n_; ++i) cheapest_column(i);
+  for (int i = 0; i < n_; ++i) {
+    row_best_[i] = first_min_sum(cost + static_cast<size_t>(i) * m_, dead, m_, &row_best_cost_[i]);
+  }
   // Local pointers: nothing in the loop can reallocate, so they stay in registers.
-  greedy_arcs_.resize(2 * static_cast<size_t>(node_num_));  // each greedy arc exhausts a row or a column
-  int* arcs = greedy_arcs_.data();
   int* best_col = row_best_.data();
   double* best_cost = row_best_cost_.data();
   double* residual = residual_.data();
   double* col_dead = col_dead_.data();
-  int greedy_count = 0;
+  int* child = greedy_child_.data();
+  double* gflow = greedy_flow_.data();
+  int* parent = parent_.data();
+  std::fill(parent_.begin(), parent_.end(), root);  // root: not hung below a greedy arc (yet)
+  int count = 0;
   int rows_left = n_, cols_left = m_;
   while (rows_left > 0 && cols_left > 0) {
     const int i = first_min(best_cost, n_);
     const int j = best_col[i];
-    arcs[2 * greedy_count] = i;
-    arcs[2 * greedy_count + 1] = j;
-    ++greedy_count;
+    if (col_dead[j] != 0) {
+      // The row minimum sat on a column exhausted since: a lower bound only, so recompute it. Rows are
+      // refreshed lazily, when they come up, which picks the same arcs as refreshing them all at once
+      // (a stale minimum is never above the true one).
+      best_col[i] = first_min_sum(cost + static_cast<size_t>(i) * m_, dead, m_, &best_cost[i]);
+      continue;
+    }
     double& ra = residual[i];
     double& rb = residual[n_ + j];
     const bool row_done = ra <= rb;
-    const bool col_done = rb <= ra;
     const double x = row_done ? ra : rb;
     ra -= x;
     rb -= x;
+    gflow[count] = x;
     if (row_done) {
-      best_col[i] = -1;
+      child[count] = i;
+      parent[i] = n_ + j;
       best_cost[i] = std::numeric_limits<double>::infinity();
       --rows_left;
-    }
-    if (col_done) {
-      col_dead[j] = std::numeric_limits<double>::infinity();
-      if (--cols_left == 0) break;
-      for (int r = 0; r < n_; ++r) {
-        if (best_col[r] == j) best_col[r] = first_min_sum(cost + static_cast<size_t>(r) * m_, dead, m_, &best_cost[r]);
+      if (rb == 0) {  // both exhausted: the column stays a component root, with no flow left
+        col_dead[j] = std::numeric_limits<double>::infinity();
+        --cols_left;
       }
-    }
-  }
-  greedy_arcs_.resize(2 * static_cast<size_t>(greedy_count));
-
-  // Adjacency of the forest (CSR), then a DFS from the root gives the preorder thread.
-  adj_start_.assign(nodes + 1, 0);
-  for (int g = 0; g < greedy_count; ++g) {
-    ++adj_start_[greedy_arcs_[2 * g] + 1];
-    ++adj_start_[n_ + greedy_arcs_[2 * g + 1] + 1];
-  }
-  for (int u = 0; u < nodes; ++u) adj_start_[u + 1] += adj_start_[u];
-  adj_.resize(greedy_arcs_.size());
-  order_.assign(adj_start_.begin(), adj_start_.end() - 1);  // fill cursors
-  for (int g = 0; g < greedy_count; ++g) {
-    const int i = greedy_arcs_[2 * g], t = n_ + greedy_arcs_[2 * g + 1];
-    adj_[order_[i]++] = t;  // neighbour nodes; the arc index follows from the pair
-    adj_[order_[t]++] = i;
-  }
-  order_.clear();
-  std::fill(parent_.begin(), parent_.end(), -2);  // -2: not reached yet
-  parent_[root] = -1;
-  pred_[root] = -1;
-  pred_dir_[root] = 0;
-  order_.push_back(root);
-  for (int start = 0; start < node_num_; ++start) {
-    if (parent_[start] != -2) continue;
-    parent_[start] = root;
-    pred_[start] = arc_num_ + start;
-    stack_.clear();
-    stack_.push_back(start);
-    while (!stack_.empty()) {
-      const int u = stack_.back();
-      stack_.pop_back();
-      order_.push_back(u);
-      // Push in reverse so that the neighbours are visited in arc order.
-      for (int k = adj_start_[u + 1] - 1; k >= adj_start_[u]; --k) {
-        const int v = adj_[k];
-        if (parent_[v] != -2) continue;
-        parent_[v] = u;
-        pred_[v] = u < n_ ? u * m_ + (v - n_) : v * m_ + (u - n_);
-        pred_dir_[v] = v < n_ ? kUp : kDown;  // real arcs point supply -> demand
-        stack_.push_back(v);
-      }
-    }
-  }
-
-  // Thread, subtree sizes and last successors from the preorder.
-  for (int k = 0; k < nodes; ++k) {
-    const int u = order_[k];
-    const int next = order_[(k + 1) % nodes];
-    thread_[u] = next;
-    rev_thread_[next] = u;
-    succ_num_[u] = 1;
-  }
-  // Flows from subtree supplies, leaves first.
-  for (int u = 0; u < node_num_; ++u) residual_[u] = u < n_ ? a[rows_[u]] : -b[cols_[u - n_]];
-  std::fill(flow_.begin(), flow_.end(), 0.0);
-  for (int k = nodes - 1; k >= 1; --k) {
-    const int u = order_[k];
-    const int p = parent_[u];
-    const double sub = residual_[u];
-    if (p == root) {
-      const int e = arc_num_ + u;
-      pred_dir_[u] = sub > 0 ? kUp : kDown;
-      cost_[e] = sub > 0 ? 0.0 : big_m;
-      flow_[e] = std::fabs(sub);
     } else {
-      residual_[p] += sub;
-      // Exactly the greedy flow up to rounding; clamp the rounding below zero.
-      flow_[pred_[u]] = std::max(0.0, pred_dir_[u] == kUp ? sub : -sub);
+      child[count] = n_ + j;
+      parent[n_ + j] = i;
+      col_dead[j] = std::numeric_limits<double>::infinity();
+      --cols_left;
     }
-    succ_num_[p] += succ_num_[u];
+    ++count;
   }
-  for (int k = 0; k < nodes; ++k) {
-    const int u = order_[k];
-    last_succ_[u] = order_[k + succ_num_[u] - 1];
-  }
-  std::fill(state_.begin(), state_.end(), 1.0);
+
+  // Component roots hang from the artificial root; the thread starts as root, then the component roots.
+  // A residual above zero leaves the component as its net supply (row) or demand (column).
+  int tail = root;
+  pi_[root] = 0;
+  pred_dir_[root] = 0;
+  parent_[root] = -1;
   for (int u = 0; u < node_num_; ++u) {
-    if (pred_[u] < arc_num_) state_[pred_[u]] = 0;
+    if (parent[u] != root) continue;
+    const double sub = u < n_ ? residual[u] : -residual[u];
+    pred_dir_[u] = sub > 0 ? kUp : kDown;
+    pred_cost_[u] = sub > 0 ? 0.0 : big_m;
+    flow_[u] = std::fabs(sub);
+    pi_[u] = sub > 0 ? 0.0 : big_m;
+    thread_[tail] = u;
+    tail = u;
   }
-  recompute_potentials();
+  thread_[tail] = root;
+  // Backwards: parents before children.
+  for (int k = count - 1; k >= 0; --k) {
+    const int u = child[k];
+    const int p = parent[u];
+    const bool up = u < n_;  // real arcs point supply -> demand
+    const double c = up ? cost[static_cast<size_t>(u) * m_ + (p - n_)] : cost[static_cast<size_t>(p) * m_ + (u - n_)];
+    pred_dir_[u] = up ? kUp : kDown;
+    pred_cost_[u] = c;
+    flow_[u] = gflow[k];
+    pi_[u] = up ? pi_[p] - c : pi_[p] + c;
+    thread_[u] = thread_[p];
+    thread_[p] = u;
+  }
+  for (int u = 0; u <= node_num_; ++u) {
+    succ_num_[u] = 1;
+    last_succ_[u] = u;
+  }
+  // Forwards: children before parents. Among siblings the latest arc was linked in first, so it is the last
+  // in thread order and its subtree ends the parent's.
+  for (int k = 0; k < count; ++k) {
+    const int u = child[k];
+    const int p = parent[u];
+    succ_num_[p] += succ_num_[u];
+    last_succ_[p] = last_succ_[u];
+  }
+  succ_num_[root] = node_num_ + 1;
+  for (int u = 0; u <= node_num_; ++u) rev_thread_[thread_[u]] = u;
+  last_succ_[root] = rev_thread_[root];
+  std::fill(state_.begin(), state_.end(), 1.0);
+  for (int k = 0; k < count; ++k) {
+    const int u = child[k];
+    const int p = parent[u];
+    state_[u < n_ ? static_cast<size_t>(u) * m_ + (p - n_) : static_cast<size_t>(p) * m_ + (u - n_)] = 0;
+  }
 }
 
 // Block search pivot rule (LEMON): scan arcs cyclically in blocks of block_size_ and take the most negative
@@ -525,15 +510,15 @@ void EmdSolver::pivot(int in_arc) {
   while (u != v) {
     if (succ_num_[u] < succ_num_[v]) {
       source_path[source_len++] = u;
-      if (pred_dir_[u] == kUp && flow_[pred_[u]] < source_delta) {
-        source_delta = flow_[pred_[u]];
+      if (pred_dir_[u] == kUp && flow_[u] < source_delta) {
+        source_delta = flow_[u];
         source_out = u;
       }
       u = parent_[u];
     } else {
       target_path[target_len++] = v;
-      if (pred_dir_[v] == kDown && flow_[pred_[v]] <= target_delta) {
-        target_delta = flow_[pred_[v]];
+      if (pred_dir_[v] == kDown && flow_[v] <= target_delta) {
+        target_delta = flow_[v];
         target_out = v;
       }
       v = parent_[v];
@@ -556,27 +541,32 @@ void EmdSolver::pivot(int in_arc) {
     fail(ErrorCode::kInternal, "emd: unbounded pivot cycle");
   }
 
-  // Augment along the cycle. Rounding is monotone, so flow >= delta keeps flow - delta >= 0.
-  const int out_arc = pred_[u_out_];
+  // Augment along the cycle (flows are kept per node, on the arc to the parent). Rounding is monotone, so
+  // flow >= delta keeps flow - delta >= 0.
   if (delta > 0) {
-    flow_[in_arc] += delta;
     for (int k = 0; k < source_len; ++k) {
       const int w = source_path[k];
-      flow_[pred_[w]] += pred_dir_[w] == kUp ? -delta : delta;
+      flow_[w] += pred_dir_[w] == kUp ? -delta : delta;
     }
     for (int k = 0; k < target_len; ++k) {
       const int w = target_path[k];
-      flow_[pred_[w]] += pred_dir_[w] == kUp ? delta : -delta;
+      flow_[w] += pred_dir_[w] == kUp ? delta : -delta;
     }
   }
-  flow_[out_arc] = 0;
+  in_flow_ = delta;
+  in_cost_ = cost_[in_arc];
   state_[in_arc] = 0;
-  if (out_arc < arc_num_) state_[out_arc] = 1;  // artificial arcs never re-enter
+  // The leaving arc joins u_out and its parent; artificial arcs (parent: the root) never re-enter.
+  const int out_parent = parent_[u_out_];
+  if (out_parent != node_num_) {
+    state_[u_out_ < n_ ? static_cast<size_t>(u_out_) * m_ + (out_parent - n_)
+                       : static_cast<size_t>(out_parent) * m_ + (u_out_ - n_)] = 1;
+  }
 
   update_tree_structure();
 
   // Shift the potentials of the re-hung subtree so that in_arc has zero reduced cost.
-  const double sigma = pi_[v_in_] - pi_[u_in_] - pred_dir_[u_in_] * cost_[in_arc];
+  const double sigma = pi_[v_in_] - pi_[u_in_] - pred_dir_[u_in_] * in_cost_;
   // Potentials matter only up to a common shift, so the smaller side of the cut moves: the subtree is the
   // thread segment u_in .. last_succ[u_in], the rest of the tree the remainder of the cyclic thread.
   const int last = last_succ_[u_in_];
@@ -600,7 +590,8 @@ void EmdSolver::update_tree_structure() {
 
   if (u_in_ == u_out_) {
     parent_[u_in_] = v_in_;
-    pred_[u_in_] = in_arc_;
+    flow_[u_in_] = in_flow_;
+    pred_cost_[u_in_] = in_cost_;
     pred_dir_[u_in_] = in_dir;
     // Move the subtree's thread segment right after v_in.
     if (thread_[v_in_] != u_out_) {
@@ -656,13 +647,15 @@ void EmdSolver::update_tree_structure() {
     int sizes = 0;
     const int stem_last = last_succ_[u_out_];
     for (int w = u_out_, p = parent_[w]; w != u_in_; w = p, p = parent_[w]) {
-      pred_[w] = pred_[p];
+      flow_[w] = flow_[p];
+      pred_cost_[w] = pred_cost_[p];
       pred_dir_[w] = -pred_dir_[p];
       sizes += succ_num_[w] - succ_num_[p];
       succ_num_[w] = sizes;
       last_succ_[p] = stem_last;
     }
-    pred_[u_in_] = in_arc_;
+    flow_[u_in_] = in_flow_;
+    pred_cost_[u_in_] = in_cost_;
     pred_dir_[u_in_] = in_dir;
     succ_num_[u_in_] = old_succ_num;
   }
@@ -693,7 +686,7 @@ void EmdSolver::recompute_potentials() {
   const int root = node_num_;
   pi_[root] = 0;
   for (int u = thread_[root]; u != root; u = thread_[u]) {
-    const double c = cost_[pred_[u]];
+    const double c = pred_cost_[u];
     pi_[u] = pred_dir_[u] == kUp ? pi_[parent_[u]] - c : pi_[parent_[u]] + c;
   }
 }

@@ -67,27 +67,28 @@ class EmdSolver {
   uint32_t iterations_ = 0, max_iterations_ = 0;
   double eps_ = 0;  // reduced-cost tolerance, relative to the cost scale
 
-  std::vector<double> cost_;   // real arcs then artificial arcs
-  std::vector<double> flow_;   // real arcs then artificial arcs
+  std::vector<double> cost_;   // real arcs, row-major
   std::vector<double> state_;  // real arcs: 1 at the lower bound, 0 in the spanning tree
   std::vector<double> pi_;     // node potentials; reduced cost of (u, v) is cost + pi[u] - pi[v]
 
-  // Spanning tree, rooted at the artificial node: parent, arc to the parent and its direction
-  // (+1: the arc points to the parent), preorder thread with its reverse, subtree sizes and the last
-  // node of each subtree in thread order.
-  std::vector<int> parent_, pred_, pred_dir_, thread_, rev_thread_, succ_num_, last_succ_, dirty_revs_;
+  // Spanning tree, rooted at the artificial node: parent, direction of the arc to the parent (+1: the
+  // arc points to the parent), preorder thread with its reverse, subtree sizes and the last node of each
+  // subtree in thread order. Only tree arcs carry flow, so flow and cost are kept per node, for the arc
+  // to its parent: no arc index to chase on the pivot path.
+  std::vector<int> parent_, pred_dir_, thread_, rev_thread_, succ_num_, last_succ_, dirty_revs_;
+  std::vector<double> flow_, pred_cost_;
 
-  // Initial basis construction.
-  std::vector<double> residual_;
-  // greedy_arcs_ holds (row, column) pairs; row_best_cost_ is +inf on exhausted rows, col_dead_ on
-  // exhausted columns.
-  std::vector<int> row_best_, greedy_arcs_, adj_start_, adj_, order_, stack_;
+  // Initial basis construction: the node each greedy arc exhausted (its child) and the arc's flow;
+  // row_best_cost_ is +inf on exhausted rows, col_dead_ on exhausted columns.
+  std::vector<double> residual_, greedy_flow_;
+  std::vector<int> row_best_, greedy_child_;
   std::vector<double> row_best_cost_, col_dead_;
 
   // Current pivot.
   std::vector<int> path_;        // the pivot cycle's two sides, source and target to the join node
   int in_row_ = 0, in_col_ = 0;  // endpoints of the arc find_entering_arc returned
   int in_arc_ = 0, join_ = 0, u_in_ = 0, v_in_ = 0, u_out_ = 0, v_out_ = 0;
+  double in_flow_ = 0, in_cost_ = 0;  // the entering arc's flow after the augmentation, and its cost
 };
 
 }  // namespace topomatch
