@@ -48,6 +48,49 @@ void validate_masses(const double* w, uint32_t count, const char* name, double* 
   *total = sum;
 }
 
+// Index of the lowest set bit of a non-zero word.
+inline int lowest_bit(uint64_t mask) {
+#if defined(__GNUC__) || defined(__clang__)
+  return __builtin_ctzll(mask);
+#else
+  int k = 0;
+  while ((mask & 1) == 0) {
+    mask >>= 1;
+    ++k;
+  }
+  return k;
+#endif
+}
+
+// First k < len with x[k] + add[k] == target (add == nullptr: x[k] == target), which must exist. The
+// equality bits of up to 64 entries are gathered into one word before anything branches on them: the
+// position of a minimum is random, and an exit test per pair costs a branch miss nearly every call.
+inline int first_equal(const double* x, const double* add, int len, double target) {
+  for (int base = 0;; base += 64) {
+    const int end = std::min(len, base + 64);
+    uint64_t mask = 0;
+    int k = base;
+#if defined(__SSE2__)
+    const __m128d vt = _mm_set1_pd(target);
+    if (add != nullptr) {
+      for (; k + 2 <= end; k += 2) {
+        const __m128d v = _mm_add_pd(_mm_loadu_pd(x + k), _mm_loadu_pd(add + k));
+        mask |= static_cast<uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(v, vt))) << (k - base);
+      }
+    } else {
+      for (; k + 2 <= end; k += 2) {
+        mask |= static_cast<uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(x + k), vt))) << (k - base);
+      }
+    }
+#endif
+    for (; k < end; ++k) {
+      const double v = add != nullptr ? x[k] + add[k] : x[k];
+      mask |= static_cast<uint64_t>(v == target) << (k - base);
+    }
+    if (mask != 0 || end == len) return mask != 0 ? base + lowest_bit(mask) : len - 1;
+  }
+}
+
 // Position of the first minimum of x[k] + add[k] over k < len (len >= 1), its value in *value: the minimum
 // vectorised, then its first position. Used on the greedy start's row minima (add: +inf on dead columns).
 inline int first_min_sum(const double* x, const double* add, int len, double* value) {
@@ -65,17 +108,7 @@ inline int first_min_sum(const double* x, const double* add, int len, double* va
 #endif
   for (; k < len; ++k) best = std::min(best, x[k] + add[k]);
   *value = best;
-  k = 0;
-#if defined(__SSE2__)
-  // The first position two lanes at a time: a compare and a mask instead of a branch per entry.
-  const __m128d vb = _mm_set1_pd(best);
-  for (; k + 2 <= len; k += 2) {
-    const int hit = _mm_movemask_pd(_mm_cmpeq_pd(_mm_add_pd(_mm_loadu_pd(x + k), _mm_loadu_pd(add + k)), vb));
-    if (hit != 0) return k + ((hit & 1) ? 0 : 1);
-  }
-#endif
-  while (k + 1 < len && !(x[k] + add[k] == best)) ++k;
-  return k;
+  return first_equal(x, add, len, best);
 }
 
 // Position of the first minimum of x[k] over k < len (len >= 1): the minimum vectorised, then its position.
@@ -93,16 +126,7 @@ inline int first_min(const double* x, int len) {
   best = _mm_cvtsd_f64(m0);
 #endif
   for (; k < len; ++k) best = std::min(best, x[k]);
-  k = 0;
-#if defined(__SSE2__)
-  const __m128d vb = _mm_set1_pd(best);
-  for (; k + 2 <= len; k += 2) {
-    const int hit = _mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(x + k), vb));
-    if (hit != 0) return k + ((hit & 1) ? 0 : 1);
-  }
-#endif
-  while (k + 1 < len && !(x[k] == best)) ++k;
-  return k;
+  return first_equal(x, nullptr, len, best);
 }
 
 // True when every x[k] is finite: x - x is 0 for a finite x and NaN otherwise, summed vectorised.
@@ -456,11 +480,9 @@ int EmdSolver::find_entering_arc() {
     const double ps = pi_s[i];
     const double segment_best = price_segment(c, st, pt, ps, len, reduced);
     if (segment_best < best_cost) {
-      int k = 0;
-      while (reduced[k] != segment_best) ++k;  // first position of the minimum (it is in reduced)
       best_cost = segment_best;
       best_i = i;
-      best_j = j + k;
+      best_j = j + first_equal(reduced, nullptr, len, segment_best);  // the first minimum (it is in reduced)
     }
     j += len;
     remaining -= len;
