@@ -270,6 +270,63 @@ TEST(Emd, emd_on_a_line_is_exact_for_rows_longer_than_a_pricing_segment) {
   }
 }
 
+// 1-D closed form (area between the cumulative distributions) for |x - y| cost.
+double line_emd(const std::vector<double>& x, const std::vector<double>& a, const std::vector<double>& y,
+                const std::vector<double>& b) {
+  std::vector<std::pair<double, double>> events;  // position, signed mass
+  for (size_t i = 0; i < x.size(); ++i) events.push_back({x[i], a[i]});
+  for (size_t j = 0; j < y.size(); ++j) events.push_back({y[j], -b[j]});
+  std::sort(events.begin(), events.end());
+  double cdf = 0, area = 0;
+  for (size_t e = 0; e + 1 < events.size(); ++e) {
+    cdf += events[e].second;
+    area += std::fabs(cdf) * (events[e + 1].first - events[e].first);
+  }
+  return area;
+}
+
+TEST(Emd, emd_is_exact_on_both_sides_of_the_greedy_row_set_limit) {
+  // The initial basis tracks, per column, the set of rows holding their minimum there as a 64-bit word when
+  // at most 64 rows have mass, and falls back to refreshing stale row minima lazily above that. Sizes 63 to
+  // 66 (after dropping zero masses) in both orientations: the 1-D closed form, the transposed problem
+  // (which takes the other path when only one side fits), a feasible flow, and degenerate ties.
+  Rng rng(21);
+  for (int k = 0; k < 64; ++k) {
+    const uint32_t n = 63 + static_cast<uint32_t>(k % 4), m = static_cast<uint32_t>(uniform_int(rng, 2, 130));
+    const bool zeros = k % 8 >= 4;  // pad with zero masses: the compacted row count is still n
+    const uint32_t pad = zeros ? 5 : 0;
+    Problem p;
+    p.n = n + pad;
+    p.m = m;
+    std::vector<double> x = random_points(rng, p.n, 1), y = random_points(rng, m, 1);
+    p.a = random_masses(rng, n, 0.0);
+    for (uint32_t z = 0; z < pad; ++z) p.a.insert(p.a.begin() + uniform_int(rng, 0, static_cast<int>(p.a.size())), 0.0);
+    p.b = random_masses(rng, m, 0.0);
+    if (k % 3 == 0) {
+      // Points on a coarse lattice: many equal costs and equal masses, so greedy and pivots tie.
+      for (double& v : x) v = std::round(v * 4) / 4;
+      for (double& v : y) v = std::round(v * 4) / 4;
+      std::fill(p.a.begin(), p.a.end(), 0.0);
+      for (uint32_t i = 0; i < p.n; i += (zeros ? 2 : 1)) p.a[i] = 1.0;
+      double total = 0;
+      for (double v : p.a) total += v;
+      for (double& v : p.a) v /= total;
+      std::fill(p.b.begin(), p.b.end(), 1.0 / m);
+    }
+    p.cost = point_distances(x, y, 1, true);
+    const EmdResult r = solve(p);
+    const double area = line_emd(x, p.a, y, p.b);
+    ASSERT_NEAR(r.distance, area, 1e-12 + 1e-10 * area) << "problem " << k << " (" << p.n << " x " << m << ")";
+    expect_feasible(p, r);
+    std::vector<double> transposed(p.cost.size());
+    for (uint32_t i = 0; i < p.n; ++i) {
+      for (uint32_t j = 0; j < m; ++j) transposed[static_cast<size_t>(j) * p.n + i] = p.cost[i * m + j];
+    }
+    const double ba = earth_movers_distance(p.b.data(), m, p.a.data(), p.n, transposed.data()).distance;
+    ASSERT_NEAR(ba, area, 1e-12 + 1e-10 * area) << "transposed problem " << k;
+  }
+}
+
 TEST(Emd, emd_of_a_histogram_with_itself_is_zero) {
   Rng rng(3);
   for (int k = 0; k < 200; ++k) {

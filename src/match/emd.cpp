@@ -368,9 +368,48 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
   std::fill(parent_.begin(), parent_.end(), root);  // root: not hung below a greedy arc (yet)
   int count = 0;
   int rows_left = n_, cols_left = m_;
+  // Up to 64 rows, each column keeps the set of rows whose minimum it holds, so that its exhaustion
+  // refreshes exactly those rows at once; the loop then never meets a stale minimum, which it would have
+  // to test for with a branch that goes either way.
+  const bool row_sets = n_ <= 64;
+  uint64_t* holders = nullptr;
+  if (row_sets) {
+    col_rows_.assign(m_, 0);
+    holders = col_rows_.data();
+    for (int i = 0; i < n_; ++i) holders[best_col[i]] |= uint64_t{1} << i;
+  }
   while (rows_left > 0 && cols_left > 0) {
     const int i = first_min(best_cost, n_);
     const int j = best_col[i];
+    if (row_sets) {
+      const double ra = residual[i], rb = residual[n_ + j];
+      const bool row_done = ra <= rb;
+      const bool col_done = rb <= ra;  // both on a tie: the column stays a component root, with no flow left
+      const double x = row_done ? ra : rb;
+      residual[i] = ra - x;
+      residual[n_ + j] = rb - x;
+      gflow[count] = x;
+      const int u = row_done ? i : n_ + j;
+      child[count] = u;
+      parent[u] = row_done ? n_ + j : i;
+      ++count;
+      if (row_done) {
+        holders[j] &= ~(uint64_t{1} << i);
+        best_cost[i] = std::numeric_limits<double>::infinity();
+        --rows_left;
+      }
+      if (col_done) {
+        col_dead[j] = std::numeric_limits<double>::infinity();
+        if (--cols_left == 0) break;
+        for (uint64_t rows = holders[j]; rows != 0; rows &= rows - 1) {
+          const int r = lowest_bit(rows);
+          best_col[r] = first_min_sum(cost + static_cast<size_t>(r) * m_, dead, m_, &best_cost[r]);
+          holders[best_col[r]] |= uint64_t{1} << r;
+        }
+        holders[j] = 0;
+      }
+      continue;
+    }
     if (col_dead[j] != 0) {
       // The row minimum sat on a column exhausted since: a lower bound only, so recompute it. Rows are
       // refreshed lazily, when they come up, which picks the same arcs as refreshing them all at once

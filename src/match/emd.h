@@ -83,6 +83,7 @@ class EmdSolver {
   std::vector<double> residual_, greedy_flow_;
   std::vector<int> row_best_, greedy_child_;
   std::vector<double> row_best_cost_, col_dead_;
+  std::vector<uint64_t> col_rows_;  // per column, the rows (< 64) whose minimum it holds
 
   // Current pivot.
   std::vector<int> path_;        // the pivot cycle's two sides, source and target to the join node
