@@ -573,30 +573,40 @@ void EmdSolver::pivot(int in_arc) {
       source_path[source_len++] = u;
       if (pred_dir_[u] == kUp && flow_[u] < source_delta) {
         source_delta = flow_[u];
-        source_out = u;
+        source_out = source_len - 1;
       }
       u = parent_[u];
     } else {
       target_path[target_len++] = v;
       if (pred_dir_[v] == kDown && flow_[v] <= target_delta) {
         target_delta = flow_[v];
-        target_out = v;
+        target_out = target_len - 1;
       }
       v = parent_[v];
     }
   }
   join_ = u;
   double delta = 0;
+  // The paths (positions of u_out in them) also give the nodes whose subtree sizes change: v_in .. join
+  // and v_out .. join, without climbing the tree again.
   if (target_out >= 0 && target_delta <= source_delta) {
     delta = target_delta;
-    u_out_ = target_out;
+    u_out_ = target_path[target_out];
     u_in_ = target;
     v_in_ = source;
+    in_side_ = source_path;
+    in_side_len_ = source_len;
+    out_side_ = target_path + target_out + 1;
+    out_side_len_ = target_len - target_out - 1;
   } else if (source_out >= 0) {
     delta = source_delta;
-    u_out_ = source_out;
+    u_out_ = source_path[source_out];
     u_in_ = source;
     v_in_ = target;
+    in_side_ = target_path;
+    in_side_len_ = target_len;
+    out_side_ = source_path + source_out + 1;
+    out_side_len_ = source_len - source_out - 1;
   } else {
     // The transportation graph is acyclic, so every cycle has a blocking arc.
     fail(ErrorCode::kInternal, "emd: unbounded pivot cycle");
@@ -737,8 +747,10 @@ void EmdSolver::update_tree_structure() {
     }
   }
 
-  for (int w = v_in_; w != join_; w = parent_[w]) succ_num_[w] += old_succ_num;
-  for (int w = v_out_; w != join_; w = parent_[w]) succ_num_[w] -= old_succ_num;
+  // Subtree sizes: up the v_in side they grow by the moved subtree, from v_out up they shrink by it (the
+  // recorded paths, whose parent links the update left alone: the stem lies below v_out).
+  for (int k = 0; k < in_side_len_; ++k) succ_num_[in_side_[k]] += old_succ_num;
+  for (int k = 0; k < out_side_len_; ++k) succ_num_[out_side_[k]] -= old_succ_num;
 }
 
 // Potentials from scratch along the thread (a preorder, so parents come first): zero reduced cost on

@@ -89,7 +89,11 @@ class EmdSolver {
   std::vector<int> path_;        // the pivot cycle's two sides, source and target to the join node
   int in_row_ = 0, in_col_ = 0;  // endpoints of the arc find_entering_arc returned
   int in_arc_ = 0, join_ = 0, u_in_ = 0, v_in_ = 0, u_out_ = 0, v_out_ = 0;
-  double in_flow_ = 0, in_cost_ = 0;  // the entering arc's flow after the augmentation, and its cost
+  double in_flow_ = 0, in_cost_ = 0;
+  // Tree paths of the pivot cycle: v_in up to the join node, and v_out up to it (both exclusive of join).
+  const int* in_side_ = nullptr;
+  const int* out_side_ = nullptr;
+  int in_side_len_ = 0, out_side_len_ = 0;  // the entering arc's flow after the augmentation, and its cost
 };
 
 }  // namespace topomatch
