@@ -168,32 +168,48 @@ inline double max_abs(const double* x, size_t count) {
 // Longest row segment priced in one go (the reduced costs are kept on the stack).
 constexpr int kSegment = 64;
 
-// Reduced costs state * (cost + pi_s - pi_t) of one row segment (len <= kSegment) into r; returns the smallest.
-inline double price_segment(const double* c, const double* st, const double* pt, double ps, int len, double* r) {
+// Smallest reduced cost state * (cost + pi_s - pi_t) over one row segment (len <= kSegment). Nothing is
+// stored: only the winning row of a block is priced again, by segment_position.
+inline double price_segment(const double* c, const double* st, const double* pt, double ps, int len) {
   int k = 0;
   double best = std::numeric_limits<double>::infinity();
 #if defined(__SSE2__)
   const __m128d vps = _mm_set1_pd(ps);
   __m128d m0 = _mm_set1_pd(best), m1 = m0;
   for (; k + 4 <= len; k += 4) {
-    const __m128d r0 =
-        _mm_mul_pd(_mm_loadu_pd(st + k), _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k)));
-    const __m128d r1 = _mm_mul_pd(_mm_loadu_pd(st + k + 2),
-                                  _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k + 2), vps), _mm_loadu_pd(pt + k + 2)));
-    _mm_storeu_pd(r + k, r0);
-    _mm_storeu_pd(r + k + 2, r1);
-    m0 = _mm_min_pd(m0, r0);
-    m1 = _mm_min_pd(m1, r1);
+    m0 = _mm_min_pd(m0, _mm_mul_pd(_mm_loadu_pd(st + k),
+                                   _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k))));
+    m1 = _mm_min_pd(m1, _mm_mul_pd(_mm_loadu_pd(st + k + 2),
+                                   _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k + 2), vps), _mm_loadu_pd(pt + k + 2))));
+  }
+  if (k + 2 <= len) {
+    m0 = _mm_min_pd(m0, _mm_mul_pd(_mm_loadu_pd(st + k),
+                                   _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k))));
+    k += 2;
   }
   m0 = _mm_min_pd(m0, m1);
   m0 = _mm_min_sd(m0, _mm_unpackhi_pd(m0, m0));
   best = _mm_cvtsd_f64(m0);
 #endif
-  for (; k < len; ++k) {
-    r[k] = st[k] * (c[k] + ps - pt[k]);
-    if (r[k] < best) best = r[k];
-  }
+  for (; k < len; ++k) best = std::min(best, st[k] * (c[k] + ps - pt[k]));
   return best;
+}
+
+// First position in a segment (len <= kSegment <= 64) whose reduced cost, computed exactly as in
+// price_segment, equals target (which must occur); the equality bits are gathered into one word.
+inline int segment_position(const double* c, const double* st, const double* pt, double ps, int len, double target) {
+  uint64_t mask = 0;
+  int k = 0;
+#if defined(__SSE2__)
+  const __m128d vps = _mm_set1_pd(ps), vt = _mm_set1_pd(target);
+  for (; k + 2 <= len; k += 2) {
+    const __m128d r =
+        _mm_mul_pd(_mm_loadu_pd(st + k), _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k)));
+    mask |= static_cast<uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(r, vt))) << k;
+  }
+#endif
+  for (; k < len; ++k) mask |= static_cast<uint64_t>(st[k] * (c[k] + ps - pt[k]) == target) << k;
+  return mask != 0 ? lowest_bit(mask) : 0;
 }
 
 }  // namespace
@@ -250,8 +266,10 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
   m_ = static_cast<int>(cols_.size());
   node_num_ = n_ + m_;
   arc_num_ = n_ * m_;
-  block_size_ = std::max(10, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(arc_num_)))));
-  next_row_ = next_col_ = 0;
+  // LEMON's block of about sqrt(arcs) arcs, rounded to whole rows.
+  const int block_size = std::max(10, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(arc_num_)))));
+  block_rows_ = std::max(1, (block_size + m_ / 2) / m_);
+  next_row_ = 0;
   iterations_ = 0;
   // Automatic bound: typical runs need a few pivots per node; this is orders of magnitude above that.
   const uint64_t automatic = std::max<uint64_t>(100000, 50 * (static_cast<uint64_t>(arc_num_) + node_num_));
@@ -495,51 +513,47 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
   }
 }
 
-// Block search pivot rule (LEMON): scan arcs cyclically in blocks of block_size_ and take the most negative
-// reduced cost of the first block that has one. Returns -1 when no arc prices out.
+// Block search pivot rule (LEMON), with blocks of whole rows: scan rows cyclically, block_rows_ at a time,
+// and take the most negative reduced cost of the first block that has one. Whole rows give every segment
+// the same length and every block the same shape, so the loop branches are predictable. Returns -1 when no
+// arc prices out.
 int EmdSolver::find_entering_arc() {
   double best_cost = -eps_;
-  int best_i = -1, best_j = -1;
-  int count = block_size_;
+  int best_i = -1, best_j = 0, best_len = 0;
   int i = next_row_;
-  int j = next_col_;
   const double* cost = cost_.data();
   const double* state = state_.data();
   const double* pi_s = pi_.data();
   const double* pi_t = pi_.data() + n_;
-  double reduced[kSegment];
-  // Row segments keep the inner loop free of index wrap-around; a segment's minimum is found vectorised and
-  // its position (the first, as a scalar scan would pick) only when it beats the best so far.
-  for (int remaining = arc_num_; remaining > 0;) {
-    const int len = std::min(std::min(std::min(m_ - j, count), remaining), kSegment);
-    const size_t e = static_cast<size_t>(i) * m_ + j;
-    const double* c = cost + e;
-    const double* st = state + e;
-    const double* pt = pi_t + j;
+  int in_block = block_rows_;
+  for (int rows = 0; rows < n_; ++rows) {
+    const size_t row = static_cast<size_t>(i) * m_;
     const double ps = pi_s[i];
-    const double segment_best = price_segment(c, st, pt, ps, len, reduced);
-    if (segment_best < best_cost) {
-      best_cost = segment_best;
-      best_i = i;
-      best_j = j + first_equal(reduced, nullptr, len, segment_best);  // the first minimum (it is in reduced)
+    // Row segments of at most kSegment arcs; the segment minimum is found vectorised and its position (the
+    // first, as a scalar scan would pick) only for the winner, after the search. Selects, not branches:
+    // whether a segment beats the best so far is unpredictable.
+    for (int j = 0; j < m_; j += kSegment) {
+      const int len = std::min(kSegment, m_ - j);
+      const double v = price_segment(cost + row + j, state + row + j, pi_t + j, ps, len);
+      const bool better = v < best_cost;
+      best_cost = better ? v : best_cost;
+      best_i = better ? i : best_i;
+      best_j = better ? j : best_j;
+      best_len = better ? len : best_len;
     }
-    j += len;
-    remaining -= len;
-    count -= len;
-    if (j == m_) {
-      j = 0;
-      if (++i == n_) i = 0;
-    }
-    if (count == 0) {
+    if (++i == n_) i = 0;
+    if (--in_block == 0) {
       if (best_i >= 0) break;
-      count = block_size_;
+      in_block = block_rows_;
     }
   }
   next_row_ = i;
-  next_col_ = j;
+  if (best_i < 0) return -1;
+  const size_t e = static_cast<size_t>(best_i) * m_ + best_j;
+  best_j += segment_position(cost + e, state + e, pi_t + best_j, pi_s[best_i], best_len, best_cost);
   in_row_ = best_i;
   in_col_ = best_j;
-  return best_i < 0 ? -1 : best_i * m_ + best_j;
+  return best_i * m_ + best_j;
 }
 
 void EmdSolver::check_iteration_limit() const {

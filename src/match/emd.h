@@ -62,8 +62,8 @@ class EmdSolver {
   int n_ = 0, m_ = 0;                // supply and demand node counts; demand node j is n_ + j
   int node_num_ = 0;                 // n_ + m_; the artificial root is node node_num_
   int arc_num_ = 0;                  // n_ * m_ real arcs; artificial arc of node u is arc_num_ + u
-  int block_size_ = 0;               // block-search pivot rule block length
-  int next_row_ = 0, next_col_ = 0;  // where the next block search starts
+  int block_rows_ = 0;  // block-search pivot rule block length, in rows
+  int next_row_ = 0;    // where the next block search starts
   uint32_t iterations_ = 0, max_iterations_ = 0;
   double eps_ = 0;  // reduced-cost tolerance, relative to the cost scale
 
