@@ -165,6 +165,9 @@ inline double max_abs(const double* x, size_t count) {
   return best;
 }
 
+// Block-search block length as a multiple of sqrt(arcs).
+constexpr double kBlockFactor = 3.0;
+
 // Longest row segment priced in one go (the reduced costs are kept on the stack).
 constexpr int kSegment = 64;
 
@@ -266,8 +269,11 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
   m_ = static_cast<int>(cols_.size());
   node_num_ = n_ + m_;
   arc_num_ = n_ * m_;
-  // LEMON's block of about sqrt(arcs) arcs, rounded to whole rows.
-  const int block_size = std::max(10, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(arc_num_)))));
+  // Blocks of about 3 sqrt(arcs) arcs (LEMON uses sqrt(arcs)), rounded to whole rows: measured on the bench
+  // sets, 3 rows of a 30 x 30 problem take 56 pivots instead of 65 for 1 row and are the fastest of 1 to 6
+  // rows (6 rows: 50 pivots, slower pricing); also faster at 60 x 60, 2% slower at 120 x 120.
+  const int block_size =
+      std::max(10, static_cast<int>(std::ceil(kBlockFactor * std::sqrt(static_cast<double>(arc_num_)))));
   block_rows_ = std::max(1, (block_size + m_ / 2) / m_);
   next_row_ = 0;
   iterations_ = 0;
