@@ -379,7 +379,10 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
   const double* cost = cost_.data();
   const double* dead = col_dead_.data();  // +inf on exhausted columns, so they never win a row minimum
   for (int i = 0; i < n_; ++i) {
-    row_best_[i] = first_min_sum(cost + static_cast<size_t>(i) * m_, dead, m_, &row_best_cost_[i]);
+    // No column is dead yet: the plain row minimum.
+    const double* row = cost + static_cast<size_t>(i) * m_;
+    row_best_[i] = first_min(row, m_);
+    row_best_cost_[i] = row[row_best_[i]];
   }
   // Local pointers: nothing in the loop can reallocate, so they stay in registers.
   int* best_col = row_best_.data();
