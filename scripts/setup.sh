@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(build-essential cmake pkg-config libeigen3-dev libtinyobjloader-dev libassimp-dev libgtest-dev
           libgmock-dev libbenchmark-dev python3 python3-numpy python3-pot python3-scipy xz-utils python3-pytest
           python3-distributed
-          clang-14 libclang-rt-14-dev)
+          clang-14 libclang-rt-14-dev libflann-dev liblz4-dev)
 # The Rust binding's tests need cargo: Debian's, unless a toolchain is already there (rustup's).
 command -v cargo >/dev/null || [ -x "$HOME/.cargo/bin/cargo" ] || packages+=(cargo)
 missing=()

@@ -2,10 +2,10 @@
 # Every test, in order: a Release build with the whole GoogleTest suite; the installed package,
 # the Python and Rust bindings (scripts/test_bindings.sh); the public header compiled as C99; the
 # shared library's exported symbols; an AddressSanitizer + UndefinedBehaviorSanitizer build with
-# the whole suite again; a ThreadSanitizer build with the concurrency tests; a bounded libFuzzer
-# run of every fuzz target plus the kept reproducers (scripts/fuzz_smoke.sh). Real meshes from
-# ../shared/data are unpacked for the tests that use them (they skip with a message when the
-# archives are absent).
+# the whole suite again, FLANN's prefilter compiled in so that its tests run too; a ThreadSanitizer
+# build with the concurrency tests; a bounded libFuzzer run of every fuzz target plus the kept
+# reproducers (scripts/fuzz_smoke.sh). Real meshes from ../shared/data are unpacked for the tests
+# that use them (they skip with a message when the archives are absent).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -35,7 +35,8 @@ if [ -n "$bad" ]; then echo "symbols other than tm_* are exported:"; echo "$bad"
 echo "only tm_* exported: $(nm -D --defined-only build/release/libtopomatch.so | awk '$2 ~ /T/' | wc -l) functions"
 
 echo "== AddressSanitizer + UndefinedBehaviorSanitizer build"
-bash scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=ON -DTOPOMATCH_BUILD_BENCH=OFF
+bash scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=ON -DTOPOMATCH_BUILD_BENCH=OFF \
+   -DTOPOMATCH_WITH_FLANN=ON
 (cd build/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
    ctest --output-on-failure -j2)
 
