@@ -10,6 +10,7 @@
 #include "mesh/repair.h"
 #include "signature/describe.h"
 #include "signature/signature_io.h"
+#include "support/c_creature.h"
 #include "support/invariance.h"
 #include "synth/articulated.h"
 #include "topomatch.h"
@@ -265,10 +266,7 @@ TEST(Fused, the_index_refuses_it) {
 TEST(Fused, kind_through_the_c_abi) {
   tm_context* ctx = nullptr;
   ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
-  tm_creature_options co;
-  tm_creature_options_init(&co, sizeof co);
-  co.creature = TM_CREATURE_QUADRUPED;
-  co.resolution = 40;
+  tm_creature_options co = testing::c_creature_options(TM_CREATURE_QUADRUPED);
   std::vector<tm_signature*> sig;
   for (uint64_t seed : {1, 2}) {
     co.seed = seed;

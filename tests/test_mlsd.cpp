@@ -10,6 +10,7 @@
 #include "signature/describe.h"
 #include "signature/mlsd_features.h"
 #include "signature/signature_io.h"
+#include "support/c_creature.h"
 #include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
@@ -263,10 +264,7 @@ TEST(Mlsd, rejects_bad_input_and_mixed_kinds) {
 TEST(Mlsd, kinds_through_the_c_abi) {
   tm_context* ctx = nullptr;
   ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
-  tm_creature_options co;
-  tm_creature_options_init(&co, sizeof co);
-  co.creature = TM_CREATURE_QUADRUPED;
-  co.resolution = 40;
+  tm_creature_options co = testing::c_creature_options(TM_CREATURE_QUADRUPED);
   tm_mesh* mesh = nullptr;
   ASSERT_EQ(tm_mesh_create_creature(ctx, &co, nullptr, &mesh), TM_OK) << tm_context_last_error(ctx);
   tm_signature* sig[3] = {nullptr, nullptr, nullptr};

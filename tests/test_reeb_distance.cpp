@@ -11,6 +11,7 @@
 #include "signature/describe.h"
 #include "signature/mrg_features.h"
 #include "signature/signature_io.h"
+#include "support/c_creature.h"
 #include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
@@ -330,10 +331,7 @@ TEST(ReebDistance, match_lists_finest_pairs_whose_masses_make_the_similarity) {
 TEST(ReebDistance, kind_through_the_c_abi) {
   tm_context* ctx = nullptr;
   ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
-  tm_creature_options co;
-  tm_creature_options_init(&co, sizeof co);
-  co.creature = TM_CREATURE_HAND;
-  co.resolution = 40;
+  tm_creature_options co = testing::c_creature_options(TM_CREATURE_HAND);
   tm_mesh* mesh = nullptr;
   ASSERT_EQ(tm_mesh_create_creature(ctx, &co, nullptr, &mesh), TM_OK) << tm_context_last_error(ctx);
   tm_describe_options o;

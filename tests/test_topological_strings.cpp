@@ -14,6 +14,7 @@
 #include "signature/describe.h"
 #include "signature/signature_io.h"
 #include "signature/topological_strings.h"
+#include "support/c_creature.h"
 #include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
@@ -375,10 +376,7 @@ TEST(TopologicalStrings, cancellation_stops_the_description) {
 TEST(TopologicalStrings, kind_through_the_c_abi) {
   tm_context* ctx = nullptr;
   ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
-  tm_creature_options co;
-  tm_creature_options_init(&co, sizeof co);
-  co.creature = TM_CREATURE_QUADRUPED;
-  co.resolution = 40;
+  tm_creature_options co = testing::c_creature_options(TM_CREATURE_QUADRUPED);
   tm_mesh* mesh = nullptr;
   ASSERT_EQ(tm_mesh_create_creature(ctx, &co, nullptr, &mesh), TM_OK) << tm_context_last_error(ctx);
   tm_describe_options o;
