@@ -573,5 +573,30 @@ TEST(Emd, emd_solver_reuse_is_deterministic) {
   }
 }
 
+TEST(Emd, state_free_pricing_takes_the_same_pivots_as_pricing_with_states) {
+  // The block search prices without the arc states and falls back to the states only if a tree arc wins;
+  // both rules must choose the same entering arcs, so the iterations and the flow are identical, on every
+  // kind of problem (ties and non-metric costs included) and on signature-sized ones past a row segment.
+  Rng rng(41);
+  EmdSolver fast, with_states;
+  EmdOptions f, s;
+  f.compute_flow = s.compute_flow = true;
+  s.price_with_states = true;
+  for (int k = 0; k < 600; ++k) {
+    const Problem p = random_problem(rng, k % 5, k < 500 ? 60 : 150);
+    const EmdResult a = fast.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data(), f);
+    const EmdResult b = with_states.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data(), s);
+    ASSERT_EQ(a.iterations, b.iterations) << "problem " << k << " (" << p.n << " x " << p.m << ")";
+    ASSERT_EQ(a.distance, b.distance) << "problem " << k;
+    ASSERT_EQ(a.flow.size(), b.flow.size()) << "problem " << k;
+    for (size_t e = 0; e < a.flow.size(); ++e) {
+      ASSERT_EQ(a.flow[e].from, b.flow[e].from);
+      ASSERT_EQ(a.flow[e].to, b.flow[e].to);
+      ASSERT_EQ(a.flow[e].mass, b.flow[e].mass);
+    }
+    expect_feasible(p, b);
+  }
+}
+
 }  // namespace
 }  // namespace topomatch

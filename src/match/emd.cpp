@@ -171,8 +171,27 @@ constexpr double kBlockFactor = 3.0;
 // Longest row segment priced in one go (the reduced costs are kept on the stack).
 constexpr int kSegment = 64;
 
-// Smallest reduced cost state * (cost + pi_s - pi_t) over one row segment (len <= kSegment). Nothing is
-// stored: only the winning row of a block is priced again, by segment_position.
+// A real arc's reduced cost cost + pi_s - pi_t, or with kState its product with the arc's state (1 at the
+// lower bound, 0 in the tree), which makes a tree arc's exactly 0. The same expression in every lane and in
+// the scalar tail, so a value found by one function is found again by the other.
+#if defined(__SSE2__)
+template <bool kState>
+inline __m128d reduced_pair(const double* c, const double* st, const double* pt, __m128d vps, int k) {
+  const __m128d r = _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k));
+  if constexpr (kState) return _mm_mul_pd(_mm_loadu_pd(st + k), r);
+  return r;
+}
+#endif
+
+template <bool kState>
+inline double reduced_one(const double* c, const double* st, const double* pt, double ps, int k) {
+  if constexpr (kState) return st[k] * (c[k] + ps - pt[k]);
+  return c[k] + ps - pt[k];
+}
+
+// Smallest reduced cost over one row segment (len <= kSegment). Nothing is stored: only the winning row of a
+// block is priced again, by segment_position.
+template <bool kState>
 inline double price_segment(const double* c, const double* st, const double* pt, double ps, int len) {
   int k = 0;
   double best = std::numeric_limits<double>::infinity();
@@ -180,38 +199,34 @@ inline double price_segment(const double* c, const double* st, const double* pt,
   const __m128d vps = _mm_set1_pd(ps);
   __m128d m0 = _mm_set1_pd(best), m1 = m0;
   for (; k + 4 <= len; k += 4) {
-    m0 = _mm_min_pd(m0, _mm_mul_pd(_mm_loadu_pd(st + k),
-                                   _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k))));
-    m1 = _mm_min_pd(m1, _mm_mul_pd(_mm_loadu_pd(st + k + 2),
-                                   _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k + 2), vps), _mm_loadu_pd(pt + k + 2))));
+    m0 = _mm_min_pd(m0, reduced_pair<kState>(c, st, pt, vps, k));
+    m1 = _mm_min_pd(m1, reduced_pair<kState>(c, st, pt, vps, k + 2));
   }
   if (k + 2 <= len) {
-    m0 = _mm_min_pd(m0, _mm_mul_pd(_mm_loadu_pd(st + k),
-                                   _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k))));
+    m0 = _mm_min_pd(m0, reduced_pair<kState>(c, st, pt, vps, k));
     k += 2;
   }
   m0 = _mm_min_pd(m0, m1);
   m0 = _mm_min_sd(m0, _mm_unpackhi_pd(m0, m0));
   best = _mm_cvtsd_f64(m0);
 #endif
-  for (; k < len; ++k) best = std::min(best, st[k] * (c[k] + ps - pt[k]));
+  for (; k < len; ++k) best = std::min(best, reduced_one<kState>(c, st, pt, ps, k));
   return best;
 }
 
 // First position in a segment (len <= kSegment <= 64) whose reduced cost, computed exactly as in
 // price_segment, equals target (which must occur); the equality bits are gathered into one word.
+template <bool kState>
 inline int segment_position(const double* c, const double* st, const double* pt, double ps, int len, double target) {
   uint64_t mask = 0;
   int k = 0;
 #if defined(__SSE2__)
   const __m128d vps = _mm_set1_pd(ps), vt = _mm_set1_pd(target);
   for (; k + 2 <= len; k += 2) {
-    const __m128d r =
-        _mm_mul_pd(_mm_loadu_pd(st + k), _mm_sub_pd(_mm_add_pd(_mm_loadu_pd(c + k), vps), _mm_loadu_pd(pt + k)));
-    mask |= static_cast<uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(r, vt))) << k;
+    mask |= static_cast<uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(reduced_pair<kState>(c, st, pt, vps, k), vt))) << k;
   }
 #endif
-  for (; k < len; ++k) mask |= static_cast<uint64_t>(st[k] * (c[k] + ps - pt[k]) == target) << k;
+  for (; k < len; ++k) mask |= static_cast<uint64_t>(reduced_one<kState>(c, st, pt, ps, k) == target) << k;
   return mask != 0 ? lowest_bit(mask) : 0;
 }
 
@@ -279,6 +294,7 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
   iterations_ = 0;
   // Automatic bound: typical runs need a few pivots per node; this is orders of magnitude above that.
   const uint64_t automatic = std::max<uint64_t>(100000, 50 * (static_cast<uint64_t>(arc_num_) + node_num_));
+  price_with_states_ = options.price_with_states;
   max_iterations_ = options.max_iterations != 0
                         ? options.max_iterations
                         : static_cast<uint32_t>(std::min<uint64_t>(automatic, std::numeric_limits<uint32_t>::max()));
@@ -526,7 +542,22 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
 // and take the most negative reduced cost of the first block that has one. Whole rows give every segment
 // the same length and every block the same shape, so the loop branches are predictable. Returns -1 when no
 // arc prices out.
+//
+// The search first prices without the arc states: a tree arc's reduced cost is zero up to the rounding of
+// the potentials, far inside the tolerance, so it cannot win, and a load and a multiply per arc are saved.
+// Should drifted potentials ever let a tree arc win, the block search is repeated with the states, which
+// is exactly the rule with states throughout: the same arcs enter, the same pivots follow.
 int EmdSolver::find_entering_arc() {
+  if (price_with_states_) return search_blocks<true>();
+  const int start = next_row_;
+  const int e = search_blocks<false>();
+  if (e < 0 || (parent_[in_row_] != n_ + in_col_ && parent_[n_ + in_col_] != in_row_)) return e;
+  next_row_ = start;
+  return search_blocks<true>();
+}
+
+template <bool kState>
+int EmdSolver::search_blocks() {
   double best_cost = -eps_;
   int best_i = -1, best_j = 0, best_len = 0;
   int i = next_row_;
@@ -543,7 +574,7 @@ int EmdSolver::find_entering_arc() {
     // whether a segment beats the best so far is unpredictable.
     for (int j = 0; j < m_; j += kSegment) {
       const int len = std::min(kSegment, m_ - j);
-      const double v = price_segment(cost + row + j, state + row + j, pi_t + j, ps, len);
+      const double v = price_segment<kState>(cost + row + j, state + row + j, pi_t + j, ps, len);
       const bool better = v < best_cost;
       best_cost = better ? v : best_cost;
       best_i = better ? i : best_i;
@@ -559,7 +590,7 @@ int EmdSolver::find_entering_arc() {
   next_row_ = i;
   if (best_i < 0) return -1;
   const size_t e = static_cast<size_t>(best_i) * m_ + best_j;
-  best_j += segment_position(cost + e, state + e, pi_t + best_j, pi_s[best_i], best_len, best_cost);
+  best_j += segment_position<kState>(cost + e, state + e, pi_t + best_j, pi_s[best_i], best_len, best_cost);
   in_row_ = best_i;
   in_col_ = best_j;
   return best_i * m_ + best_j;

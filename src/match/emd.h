@@ -16,6 +16,9 @@ struct EmdOptions {
   uint32_t max_iterations = 0;
   // Also return the optimal flow (the non-zero entries of the transport plan).
   bool compute_flow = false;
+  // Price every search with the arc states, the rule the state-free search falls back to (see
+  // find_entering_arc): the same pivots either way, which a test checks. Slower; for tests.
+  bool price_with_states = false;
 };
 
 struct EmdFlow {
@@ -52,6 +55,8 @@ class EmdSolver {
   void init_tree(const double* a, const double* b, const double* cost, uint32_t m_full);
   void build_initial_tree(const double* a, const double* b, double big_m);
   int find_entering_arc();
+  template <bool kState>
+  int search_blocks();
   void pivot(int in_arc);
   void update_tree_structure();
   void recompute_potentials();
@@ -65,6 +70,7 @@ class EmdSolver {
   int block_rows_ = 0;  // block-search pivot rule block length, in rows
   int next_row_ = 0;    // where the next block search starts
   uint32_t iterations_ = 0, max_iterations_ = 0;
+  bool price_with_states_ = false;
   double eps_ = 0;  // reduced-cost tolerance, relative to the cost scale
 
   std::vector<double> cost_;   // real arcs, row-major
