@@ -19,8 +19,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace topomatch;
@@ -34,6 +36,15 @@ struct Set {
 [[noreturn]] void usage(const char* why) {
   std::fprintf(stderr, "tune_weights: %s (see the comment at the top of bench/tune_weights.cpp)\n", why);
   std::exit(1);
+}
+
+// The value of a named choice (--distances fmm, ...); anything else is a usage error.
+template <class T>
+T pick(const std::string& value, std::initializer_list<std::pair<const char*, T>> choices, const char* why) {
+  for (const auto& [name, v] : choices) {
+    if (value == name) return v;
+  }
+  usage(why);
 }
 
 int main(int argc, char** argv) {
@@ -65,30 +76,22 @@ int main(int argc, char** argv) {
         describe.features.min_component_fraction = x;
       else if (flag == "--kind-penalty")
         fixed.kind_penalty = x;
-      else if (flag == "--distances") {
-        if (value == "dijkstra")
-          describe.features.distances = GeodesicSolver::kDijkstra;
-        else if (value == "fmm")
-          describe.features.distances = GeodesicSolver::kFastMarching;
-        else if (value == "heat")
-          describe.features.distances = GeodesicSolver::kHeatMethod;
-        else
-          usage("--distances takes dijkstra, fmm or heat");
-      } else if (flag == "--weighting") {
-        if (value == "uniform")
-          describe.features.component_weighting = ComponentWeighting::kUniform;
-        else if (value == "area")
-          describe.features.component_weighting = ComponentWeighting::kArea;
-        else
-          usage("--weighting takes uniform or area");
-      } else if (flag == "--curvature") {
-        if (value == "mean")
-          describe.features.curvature = CurvatureAveraging::kNormalizeMean;
-        else if (value == "normalized")
-          describe.features.curvature = CurvatureAveraging::kMeanOfNormalized;
-        else
-          usage("--curvature takes mean or normalized");
-      } else if (flag == "--weights") {
+      else if (flag == "--distances")
+        describe.features.distances = pick<GeodesicSolver>(value,
+                                                           {{"dijkstra", GeodesicSolver::kDijkstra},
+                                                            {"fmm", GeodesicSolver::kFastMarching},
+                                                            {"heat", GeodesicSolver::kHeatMethod}},
+                                                           "--distances takes dijkstra, fmm or heat");
+      else if (flag == "--weighting")
+        describe.features.component_weighting = pick<ComponentWeighting>(
+            value, {{"uniform", ComponentWeighting::kUniform}, {"area", ComponentWeighting::kArea}},
+            "--weighting takes uniform or area");
+      else if (flag == "--curvature")
+        describe.features.curvature = pick<CurvatureAveraging>(
+            value,
+            {{"mean", CurvatureAveraging::kNormalizeMean}, {"normalized", CurvatureAveraging::kMeanOfNormalized}},
+            "--curvature takes mean or normalized");
+      else if (flag == "--weights") {
         if (std::sscanf(value.c_str(), "%lf,%lf,%lf,%lf", &fixed.w_geodesic, &fixed.w_curvature, &fixed.w_area,
                         &fixed.w_distance) != 4)
           usage("--weights takes W1,W2,W3,W4");

@@ -26,6 +26,13 @@ void check_same_kind(const Signature& a, const Signature& b) {
                                           with_article(b.kind) + " signature");
 }
 
+// The fused kind's term beside the EMD of its BDLA part: the weighted string distance; 0 for other kinds.
+double fused_strings_term(const Signature& a, const Signature& b, const DistanceOptions& options) {
+  if (a.kind != SignatureKind::kFused) return 0;
+  check_fused_distance_options(options.fused);
+  return options.fused.strings_weight * string_distance(a, b, options.strings);
+}
+
 }  // namespace
 
 const char* signature_kind_name(SignatureKind kind) {
@@ -65,11 +72,7 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
   if (a.kind == SignatureKind::kD2) return d2_distance(a.histogram, b.histogram);
   if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, options.mlsd);
   if (a.kind == SignatureKind::kStrings) return string_distance(a, b, options.strings);
-  double strings_term = 0;
-  if (a.kind == SignatureKind::kFused) {
-    check_fused_distance_options(options.fused);
-    strings_term = options.fused.strings_weight * string_distance(a, b, options.strings);
-  }
+  const double strings_term = fused_strings_term(a, b, options);
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
   const std::vector<double> cost = ground_distance_matrix(a, b, options.bdla);
   std::vector<double> wa, wb;
@@ -143,11 +146,7 @@ SignatureMatch signature_match(const Signature& a, const Signature& b, const Dis
   const uint32_t m = static_cast<uint32_t>(wb.size());
   EmdResult r = earth_movers_distance(wa.data(), static_cast<uint32_t>(wa.size()), wb.data(), m, cost.data(), o);
   SignatureMatch match;
-  match.distance = r.distance;
-  if (a.kind == SignatureKind::kFused) {
-    check_fused_distance_options(options.fused);
-    match.distance += options.fused.strings_weight * string_distance(a, b, options.strings);
-  }
+  match.distance = r.distance + fused_strings_term(a, b, options);
   match.flow = std::move(r.flow);
   std::stable_sort(match.flow.begin(), match.flow.end(), [](const EmdFlow& x, const EmdFlow& y) {
     return x.mass != y.mass ? x.mass > y.mass : (x.from != y.from ? x.from < y.from : x.to < y.to);

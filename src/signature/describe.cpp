@@ -6,6 +6,7 @@
 #include "signature/signature_io.h"
 
 #include <algorithm>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <string>
@@ -113,7 +114,7 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
       const auto part_progress = [&](double begin, double end, bool last) -> std::function<bool(double, const char*)> {
         if (!options.progress) return nullptr;
         return [&options, begin, end, last](double f, const char* name) {
-          if (!last && std::string(name) == "done") return true;
+          if (!last && std::strcmp(name, "done") == 0) return true;
           return options.progress(begin + (end - begin) * f, name);
         };
       };
