@@ -598,5 +598,58 @@ TEST(Emd, state_free_pricing_takes_the_same_pivots_as_pricing_with_states) {
   }
 }
 
+TEST(Emd, centred_start_takes_fewer_pivots_to_the_same_optimum) {
+  // The greedy start ranks arcs by cost less the row and column means. The optimum must not depend on the
+  // start (any kind of problem, ties and negative costs included), and on signature-like problems (points
+  // of R^3, Euclidean costs, 30 x 30, as bench_emd) the pivots must drop: measured 38 against 56.
+  Rng rng(43);
+  EmdSolver centred, raw;
+  EmdOptions c, r;
+  c.compute_flow = r.compute_flow = true;
+  r.centred_start = false;
+  for (int k = 0; k < 500; ++k) {
+    const Problem p = random_problem(rng, k % 5, k < 400 ? 60 : 150);
+    const EmdResult a = centred.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data(), c);
+    const EmdResult b = raw.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data(), r);
+    expect_feasible(p, a);
+    ASSERT_NEAR(a.distance, b.distance, 1e-12 * (1 + max_abs(p.cost))) << "problem " << k;
+  }
+  uint64_t centred_pivots = 0, raw_pivots = 0;
+  for (int k = 0; k < 200; ++k) {
+    Problem p;
+    p.n = p.m = 30;
+    p.a = random_masses(rng, 30, 0.0);
+    p.b = random_masses(rng, 30, 0.0);
+    p.cost = point_distances(random_points(rng, 30, 3), random_points(rng, 30, 3), 3, false);
+    const EmdResult a = centred.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data(), c);
+    const EmdResult b = raw.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data(), r);
+    ASSERT_NEAR(a.distance, b.distance, 1e-12) << "problem " << k;
+    centred_pivots += a.iterations;
+    raw_pivots += b.iterations;
+  }
+  EXPECT_LT(static_cast<double>(centred_pivots), 0.8 * static_cast<double>(raw_pivots))
+      << centred_pivots / 200.0 << " pivots per problem centred, " << raw_pivots / 200.0 << " raw";
+}
+
+TEST(Emd, emd_is_exact_for_costs_near_the_largest_double) {
+  // Centred costs could overflow (up to 3 max |cost|), and big-M is twice the largest cost: the solver must
+  // stay exact, or refuse, up to the largest finite double.
+  Rng rng(47);
+  for (int k = 0; k < 100; ++k) {
+    const Problem p = random_problem(rng, k % 5, 40);
+    const double scale_of_one = max_abs(p.cost);
+    if (scale_of_one == 0) continue;
+    const double base = solve(p, false).distance / scale_of_one;
+    for (const double top : {1e300, std::numeric_limits<double>::max() / 5, std::numeric_limits<double>::max() / 3,
+                             std::numeric_limits<double>::max() * 0.9}) {
+      Problem q = p;
+      for (double& x : q.cost) x = x / scale_of_one * top;
+      const EmdResult r = solve(q);
+      expect_feasible(q, r);
+      ASSERT_NEAR(r.distance / top, base, 1e-9) << "problem " << k << " largest cost " << top;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace topomatch

@@ -4,7 +4,8 @@
 // cost M > max |cost|), the entering arc comes from block search and the leaving arc is the first blocking
 // arc on the source side, the last on the target side, which keeps the tree strongly feasible and rules
 // out cycling on the many degenerate pivots of a transportation basis. Unlike LEMON the start is a
-// greedy (matrix-minimum) basis, which halves the pivots on dense 30 x 30 problems. The hot loops (pricing,
+// greedy basis: the matrix-minimum rule on the costs less their row and column means (on the bench's
+// 30 x 30 problems 38 pivots follow it, 56 the rule on raw costs). The hot loops (pricing,
 // row minima) are SSE2-vectorised with a scalar fallback and no integer division is left on the pivot path;
 // arcs are addressed by (row, column) where it matters.
 #include "match/emd.h"
@@ -165,6 +166,46 @@ inline double max_abs(const double* x, size_t count) {
   return best;
 }
 
+// Mean of x[0 .. len) (len >= 1), summed vectorised; each term is scaled first, so the sum cannot
+// overflow when the entries do not.
+inline double row_mean(const double* x, int len) {
+  const double scale = 1.0 / len;
+  int k = 0;
+  double sum = 0;
+#if defined(__SSE2__)
+  const __m128d vs = _mm_set1_pd(scale);
+  __m128d s0 = _mm_setzero_pd(), s1 = s0;
+  for (; k + 4 <= len; k += 4) {
+    s0 = _mm_add_pd(s0, _mm_mul_pd(_mm_loadu_pd(x + k), vs));
+    s1 = _mm_add_pd(s1, _mm_mul_pd(_mm_loadu_pd(x + k + 2), vs));
+  }
+  s0 = _mm_add_pd(s0, s1);
+  sum = _mm_cvtsd_f64(_mm_add_sd(s0, _mm_unpackhi_pd(s0, s0)));
+#endif
+  for (; k < len; ++k) sum += x[k] * scale;
+  return sum;
+}
+
+// Column means of a row-major n x m matrix into out[m], accumulated row by row (scaled terms, as above).
+inline void column_means(const double* x, int n, int m, double* out) {
+  const double scale = 1.0 / n;
+  std::fill(out, out + m, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double* row = x + static_cast<size_t>(i) * m;
+    int k = 0;
+#if defined(__SSE2__)
+    const __m128d vs = _mm_set1_pd(scale);
+    for (; k + 2 <= m; k += 2) {
+      _mm_storeu_pd(out + k, _mm_add_pd(_mm_loadu_pd(out + k), _mm_mul_pd(_mm_loadu_pd(row + k), vs)));
+    }
+#endif
+    for (; k < m; ++k) out[k] += row[k] * scale;
+  }
+}
+
+// Largest cost solved unscaled (2^900): potentials stay below (nodes + 2) times this, far from overflow.
+const double kLargeCost = std::ldexp(1.0, 900);
+
 // Block-search block length as a multiple of sqrt(arcs).
 constexpr double kBlockFactor = 3.0;
 
@@ -295,6 +336,7 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
   // Automatic bound: typical runs need a few pivots per node; this is orders of magnitude above that.
   const uint64_t automatic = std::max<uint64_t>(100000, 50 * (static_cast<uint64_t>(arc_num_) + node_num_));
   price_with_states_ = options.price_with_states;
+  centred_start_ = options.centred_start;
   max_iterations_ = options.max_iterations != 0
                         ? options.max_iterations
                         : static_cast<uint32_t>(std::min<uint64_t>(automatic, std::numeric_limits<uint32_t>::max()));
@@ -324,6 +366,7 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
       result.flow.push_back({rows_[i], cols_[j], flow_[u]});
     }
   }
+  result.distance = std::ldexp(result.distance, cost_exponent_);  // undo init_tree's scaling (exact)
   if (options.compute_flow) {
     std::sort(result.flow.begin(), result.flow.end(),
               [](const EmdFlow& x, const EmdFlow& y) { return x.from != y.from ? x.from < y.from : x.to < y.to; });
@@ -350,7 +393,8 @@ void EmdSolver::init_tree(const double* a, const double* b, const double* cost, 
 
   // The cost scale is taken over the kept entries only, so zero-mass entries cannot change the result.
   double max_abs_cost = 0;
-  if (static_cast<uint32_t>(m_) == m_full && static_cast<size_t>(n_) == rows_.size() && rows_.back() + 1 == rows_.size()) {
+  if (static_cast<uint32_t>(m_) == m_full && static_cast<size_t>(n_) == rows_.size() &&
+      rows_.back() + 1 == rows_.size()) {
     // No zero-mass entry dropped (the usual case): one contiguous copy.
     const size_t count = static_cast<size_t>(n_) * m_;
     std::copy(cost, cost + count, cost_.data());
@@ -363,6 +407,16 @@ void EmdSolver::init_tree(const double* a, const double* b, const double* cost, 
       max_abs_cost = std::max(max_abs_cost, max_abs(out, static_cast<size_t>(m_)));
     }
   }
+  // Potentials reach up to about (nodes + 2) max |cost|, so very large costs are scaled down by a power of
+  // two, which is exact (entries below 2^-1022 of the new scale aside, and they are far below the
+  // tolerance); the distance is scaled back at the end. Without it, big-M would overflow near the largest
+  // double and the search would stop at once on a wrong answer.
+  cost_exponent_ = 0;
+  if (max_abs_cost > kLargeCost) {
+    std::frexp(max_abs_cost, &cost_exponent_);
+    for (double& c : cost_) c = std::ldexp(c, -cost_exponent_);
+    max_abs_cost = std::ldexp(max_abs_cost, -cost_exponent_);
+  }
   // Big-M: any flow routed u -> root -> v costs M and is beaten by the real arc u -> v.
   const double big_m = max_abs_cost > 0 ? 2 * max_abs_cost : 1.0;
   eps_ = kReducedCostTolerance * big_m;
@@ -370,9 +424,9 @@ void EmdSolver::init_tree(const double* a, const double* b, const double* cost, 
   build_initial_tree(a, b, big_m);
 }
 
-// Initial basis by the matrix-minimum rule (repeatedly saturate the cheapest arc between a row and a
-// column with mass left): far fewer pivots than LEMON's all-artificial start. Each greedy arc exhausts a
-// row or a column (the row on a tie), and an exhausted node gets no later arc, so hanging every exhausted
+// Initial basis by the matrix-minimum rule (repeatedly saturate the cheapest arc, by centred cost, between
+// a row and a column with mass left): far fewer pivots than LEMON's all-artificial start. Each greedy arc
+// exhausts a row or a column (the row on a tie), and an exhausted node gets no later arc, so hanging every exhausted
 // node below the other end of the arc that exhausted it gives a forest in which a parent's arc always
 // comes later than its children's. Nodes never exhausted (and the column of a tie) are the component
 // roots and hang from the artificial root by an arc carrying their residual: the excess when the totals
@@ -387,24 +441,40 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
   residual_.resize(node_num_);
   row_best_.resize(n_);
   row_best_cost_.resize(n_);
-  col_dead_.assign(m_, 0.0);
+  row_mean_.resize(n_);
+  col_shift_.resize(m_);
   greedy_child_.resize(node_num_);
   greedy_flow_.resize(node_num_);
   for (int i = 0; i < n_; ++i) residual_[i] = a[rows_[i]];
   for (int j = 0; j < m_; ++j) residual_[n_ + j] = b[cols_[j]];
   const double* cost = cost_.data();
-  const double* dead = col_dead_.data();  // +inf on exhausted columns, so they never win a row minimum
-  for (int i = 0; i < n_; ++i) {
-    // No column is dead yet: the plain row minimum.
-    const double* row = cost + static_cast<size_t>(i) * m_;
-    row_best_[i] = first_min(row, m_);
-    row_best_cost_[i] = row[row_best_[i]];
+  // The greedy ranks arcs by their cost less its row's and its column's mean: on raw costs it would
+  // saturate first the rows and columns whose costs are all small (features near everything) and leave
+  // the rest to expensive leftovers; centred costs rank each arc against its own row and column. Measured
+  // on the bench's 30 x 30 problems: 38 pivots instead of 56. The column shift is -mean on live columns
+  // and +inf on exhausted ones, so they never win a row minimum. (|cost - means| <= 3 max |cost|, which
+  // init_tree keeps far from overflow.)
+  const bool centre = centred_start_;
+  if (centre) {
+    column_means(cost, n_, m_, col_shift_.data());
+    for (int j = 0; j < m_; ++j) col_shift_[j] = -col_shift_[j];
+  } else {
+    std::fill(col_shift_.begin(), col_shift_.end(), 0.0);
   }
+  const double* shift = col_shift_.data();
+  for (int i = 0; i < n_; ++i) {
+    const double* row = cost + static_cast<size_t>(i) * m_;
+    row_mean_[i] = centre ? row_mean(row, m_) : 0.0;
+    double value = 0;
+    row_best_[i] = first_min_sum(row, shift, m_, &value);
+    row_best_cost_[i] = value - row_mean_[i];
+  }
+  const double* mean = row_mean_.data();
   // Local pointers: nothing in the loop can reallocate, so they stay in registers.
   int* best_col = row_best_.data();
   double* best_cost = row_best_cost_.data();
   double* residual = residual_.data();
-  double* col_dead = col_dead_.data();
+  double* col_shift = col_shift_.data();
   int* child = greedy_child_.data();
   double* gflow = greedy_flow_.data();
   int* parent = parent_.data();
@@ -442,22 +512,26 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
         --rows_left;
       }
       if (col_done) {
-        col_dead[j] = std::numeric_limits<double>::infinity();
+        col_shift[j] = std::numeric_limits<double>::infinity();
         if (--cols_left == 0) break;
         for (uint64_t rows = holders[j]; rows != 0; rows &= rows - 1) {
           const int r = lowest_bit(rows);
-          best_col[r] = first_min_sum(cost + static_cast<size_t>(r) * m_, dead, m_, &best_cost[r]);
+          double value = 0;
+          best_col[r] = first_min_sum(cost + static_cast<size_t>(r) * m_, shift, m_, &value);
+          best_cost[r] = value - mean[r];
           holders[best_col[r]] |= uint64_t{1} << r;
         }
         holders[j] = 0;
       }
       continue;
     }
-    if (col_dead[j] != 0) {
+    if (col_shift[j] == std::numeric_limits<double>::infinity()) {
       // The row minimum sat on a column exhausted since: a lower bound only, so recompute it. Rows are
       // refreshed lazily, when they come up, which picks the same arcs as refreshing them all at once
       // (a stale minimum is never above the true one).
-      best_col[i] = first_min_sum(cost + static_cast<size_t>(i) * m_, dead, m_, &best_cost[i]);
+      double value = 0;
+      best_col[i] = first_min_sum(cost + static_cast<size_t>(i) * m_, shift, m_, &value);
+      best_cost[i] = value - mean[i];
       continue;
     }
     double& ra = residual[i];
@@ -473,13 +547,13 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
       best_cost[i] = std::numeric_limits<double>::infinity();
       --rows_left;
       if (rb == 0) {  // both exhausted: the column stays a component root, with no flow left
-        col_dead[j] = std::numeric_limits<double>::infinity();
+        col_shift[j] = std::numeric_limits<double>::infinity();
         --cols_left;
       }
     } else {
       child[count] = n_ + j;
       parent[n_ + j] = i;
-      col_dead[j] = std::numeric_limits<double>::infinity();
+      col_shift[j] = std::numeric_limits<double>::infinity();
       --cols_left;
     }
     ++count;

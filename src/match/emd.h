@@ -19,6 +19,10 @@ struct EmdOptions {
   // Price every search with the arc states, the rule the state-free search falls back to (see
   // find_entering_arc): the same pivots either way, which a test checks. Slower; for tests.
   bool price_with_states = false;
+  // Rank the greedy start's arcs by their cost less its row's and its column's mean (the default), or
+  // by the raw cost. Only the start and the pivot count change, not the optimum; false is for tests
+  // and measurements.
+  bool centred_start = true;
 };
 
 struct EmdFlow {
@@ -64,14 +68,16 @@ class EmdSolver {
 
   // Problem after dropping zero-mass entries: rows_/cols_ map compact indices back to the input.
   std::vector<uint32_t> rows_, cols_;
-  int n_ = 0, m_ = 0;                // supply and demand node counts; demand node j is n_ + j
-  int node_num_ = 0;                 // n_ + m_; the artificial root is node node_num_
-  int arc_num_ = 0;                  // n_ * m_ real arcs; artificial arc of node u is arc_num_ + u
+  int n_ = 0, m_ = 0;   // supply and demand node counts; demand node j is n_ + j
+  int node_num_ = 0;    // n_ + m_; the artificial root is node node_num_
+  int arc_num_ = 0;     // n_ * m_ real arcs; artificial arc of node u is arc_num_ + u
   int block_rows_ = 0;  // block-search pivot rule block length, in rows
   int next_row_ = 0;    // where the next block search starts
   uint32_t iterations_ = 0, max_iterations_ = 0;
   bool price_with_states_ = false;
-  double eps_ = 0;  // reduced-cost tolerance, relative to the cost scale
+  bool centred_start_ = true;
+  double eps_ = 0;         // reduced-cost tolerance, relative to the cost scale
+  int cost_exponent_ = 0;  // cost_ holds the costs times 2^-cost_exponent_ (0 unless they are huge)
 
   std::vector<double> cost_;   // real arcs, row-major
   std::vector<double> state_;  // real arcs: 1 at the lower bound, 0 in the spanning tree
@@ -85,10 +91,11 @@ class EmdSolver {
   std::vector<double> flow_, pred_cost_;
 
   // Initial basis construction: the node each greedy arc exhausted (its child) and the arc's flow;
-  // row_best_cost_ is +inf on exhausted rows, col_dead_ on exhausted columns.
+  // the greedy ranks arcs by cost less row_mean_ and column mean; row_best_cost_ is +inf on exhausted
+  // rows, col_shift_ (minus the column mean) on exhausted columns.
   std::vector<double> residual_, greedy_flow_;
   std::vector<int> row_best_, greedy_child_;
-  std::vector<double> row_best_cost_, col_dead_;
+  std::vector<double> row_best_cost_, row_mean_, col_shift_;
   std::vector<uint64_t> col_rows_;  // per column, the rows (< 64) whose minimum it holds
 
   // Current pivot.
