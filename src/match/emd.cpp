@@ -326,8 +326,8 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
   node_num_ = n_ + m_;
   arc_num_ = n_ * m_;
   // Blocks of about 3 sqrt(arcs) arcs (LEMON uses sqrt(arcs)), rounded to whole rows: measured on the bench
-  // sets, 3 rows of a 30 x 30 problem take 56 pivots instead of 65 for 1 row and are the fastest of 1 to 6
-  // rows (6 rows: 50 pivots, slower pricing); also faster at 60 x 60, 2% slower at 120 x 120.
+  // set with the centred start, 3 rows of a 30 x 30 problem take 38 pivots (1 row: 43, 6 rows: 34), and
+  // 1 to 4 rows execute about the same number of instructions, 5 or more rows 3-7% more.
   const int block_size =
       std::max(10, static_cast<int>(std::ceil(kBlockFactor * std::sqrt(static_cast<double>(arc_num_)))));
   block_rows_ = std::max(1, (block_size + m_ / 2) / m_);
