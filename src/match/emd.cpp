@@ -72,15 +72,29 @@ inline int first_equal(const double* x, const double* add, int len, double targe
     uint64_t mask = 0;
     int k = base;
 #if defined(__SSE2__)
+    // Four entries a step: the low halves of the two comparisons' lanes, gathered by one shuffle, give
+    // four mask bits in one movemask.
     const __m128d vt = _mm_set1_pd(target);
+    const auto bits4 = [&vt](__m128d v0, __m128d v1) {
+      return static_cast<uint64_t>(_mm_movemask_ps(_mm_shuffle_ps(
+          _mm_castpd_ps(_mm_cmpeq_pd(v0, vt)), _mm_castpd_ps(_mm_cmpeq_pd(v1, vt)), _MM_SHUFFLE(2, 0, 2, 0))));
+    };
     if (add != nullptr) {
-      for (; k + 2 <= end; k += 2) {
+      for (; k + 4 <= end; k += 4) {
+        const __m128d v0 = _mm_add_pd(_mm_loadu_pd(x + k), _mm_loadu_pd(add + k));
+        const __m128d v1 = _mm_add_pd(_mm_loadu_pd(x + k + 2), _mm_loadu_pd(add + k + 2));
+        mask |= bits4(v0, v1) << (k - base);
+      }
+      if (k + 2 <= end) {
         const __m128d v = _mm_add_pd(_mm_loadu_pd(x + k), _mm_loadu_pd(add + k));
         mask |= static_cast<uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(v, vt))) << (k - base);
+        k += 2;
       }
     } else {
-      for (; k + 2 <= end; k += 2) {
+      for (; k + 4 <= end; k += 4) mask |= bits4(_mm_loadu_pd(x + k), _mm_loadu_pd(x + k + 2)) << (k - base);
+      if (k + 2 <= end) {
         mask |= static_cast<uint64_t>(_mm_movemask_pd(_mm_cmpeq_pd(_mm_loadu_pd(x + k), vt))) << (k - base);
+        k += 2;
       }
     }
 #endif
@@ -347,7 +361,14 @@ EmdResult EmdSolver::solve(const double* a, uint32_t n, const double* b, uint32_
     int in_arc = find_entering_arc();
     if (in_arc < 0) {
       // Incremental potential updates drift; confirm optimality against potentials rebuilt from the tree.
-      recompute_potentials();
+      // The search that found nothing priced every arc, lowest_reduced_ the least it saw; a potential that
+      // moved by at most `drift` moves a reduced cost by at most 2 drift (plus the rounding of evaluating
+      // it, `slack`), so when that cannot reach below the tolerance the search again would find nothing
+      // either, and is skipped.
+      double scale = 0;
+      const double drift = recompute_potentials(&scale);
+      const double slack = 8 * std::numeric_limits<double>::epsilon() * (scale + max_cost_);
+      if (lowest_reduced_ - 2 * drift - slack >= -eps_) break;
       in_arc = find_entering_arc();
       if (in_arc < 0) break;
     }
@@ -420,6 +441,7 @@ void EmdSolver::init_tree(const double* a, const double* b, const double* cost, 
   // Big-M: any flow routed u -> root -> v costs M and is beaten by the real arc u -> v.
   const double big_m = max_abs_cost > 0 ? 2 * max_abs_cost : 1.0;
   eps_ = kReducedCostTolerance * big_m;
+  max_cost_ = max_abs_cost;
 
   build_initial_tree(a, b, big_m);
 }
@@ -640,6 +662,7 @@ int EmdSolver::search_blocks() {
   const double* pi_s = pi_.data();
   const double* pi_t = pi_.data() + n_;
   int in_block = block_rows_;
+  double lowest = std::numeric_limits<double>::infinity();  // over all segments priced
   for (int rows = 0; rows < n_; ++rows) {
     const size_t row = static_cast<size_t>(i) * m_;
     const double ps = pi_s[i];
@@ -649,6 +672,7 @@ int EmdSolver::search_blocks() {
     for (int j = 0; j < m_; j += kSegment) {
       const int len = std::min(kSegment, m_ - j);
       const double v = price_segment<kState>(cost + row + j, state + row + j, pi_t + j, ps, len);
+      lowest = std::min(lowest, v);
       const bool better = v < best_cost;
       best_cost = better ? v : best_cost;
       best_i = better ? i : best_i;
@@ -662,6 +686,7 @@ int EmdSolver::search_blocks() {
     }
   }
   next_row_ = i;
+  lowest_reduced_ = lowest;
   if (best_i < 0) return -1;
   const size_t e = static_cast<size_t>(best_i) * m_ + best_j;
   best_j += segment_position<kState>(cost + e, state + e, pi_t + best_j, pi_s[best_i], best_len, best_cost);
@@ -882,14 +907,22 @@ void EmdSolver::update_tree_structure() {
 }
 
 // Potentials from scratch along the thread (a preorder, so parents come first): zero reduced cost on
-// every tree arc, pi[root] = 0.
-void EmdSolver::recompute_potentials() {
+// every tree arc, pi[root] = 0. Returns the largest change of a potential beyond the common shift that
+// takes the old pi[root] to 0 (pivots shift the root's side of a cut too), *scale the largest |pi|.
+double EmdSolver::recompute_potentials(double* scale) {
   const int root = node_num_;
+  const double shift = pi_[root];
   pi_[root] = 0;
+  double drift = 0, largest = 0;
   for (int u = thread_[root]; u != root; u = thread_[u]) {
     const double c = pred_cost_[u];
-    pi_[u] = pred_dir_[u] == kUp ? pi_[parent_[u]] - c : pi_[parent_[u]] + c;
+    const double fresh = pred_dir_[u] == kUp ? pi_[parent_[u]] - c : pi_[parent_[u]] + c;
+    drift = std::max(drift, std::fabs(fresh - (pi_[u] - shift)));
+    largest = std::max(largest, std::fabs(fresh));
+    pi_[u] = fresh;
   }
+  *scale = largest;
+  return drift;
 }
 
 }  // namespace topomatch

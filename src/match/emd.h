@@ -63,7 +63,7 @@ class EmdSolver {
   int search_blocks();
   void pivot(int in_arc);
   void update_tree_structure();
-  void recompute_potentials();
+  double recompute_potentials(double* scale);
   void check_iteration_limit() const;
 
   // Problem after dropping zero-mass entries: rows_/cols_ map compact indices back to the input.
@@ -76,8 +76,10 @@ class EmdSolver {
   uint32_t iterations_ = 0, max_iterations_ = 0;
   bool price_with_states_ = false;
   bool centred_start_ = true;
-  double eps_ = 0;         // reduced-cost tolerance, relative to the cost scale
-  int cost_exponent_ = 0;  // cost_ holds the costs times 2^-cost_exponent_ (0 unless they are huge)
+  double eps_ = 0;             // reduced-cost tolerance, relative to the cost scale
+  double max_cost_ = 0;        // largest |cost_|
+  double lowest_reduced_ = 0;  // least reduced cost the last block search met
+  int cost_exponent_ = 0;      // cost_ holds the costs times 2^-cost_exponent_ (0 unless they are huge)
 
   std::vector<double> cost_;   // real arcs, row-major
   std::vector<double> state_;  // real arcs: 1 at the lower bound, 0 in the spanning tree
