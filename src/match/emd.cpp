@@ -908,7 +908,8 @@ void EmdSolver::update_tree_structure() {
 
 // Potentials from scratch along the thread (a preorder, so parents come first): zero reduced cost on
 // every tree arc, pi[root] = 0. Returns the largest change of a potential beyond the common shift that
-// takes the old pi[root] to 0 (pivots shift the root's side of a cut too), *scale the largest |pi|.
+// takes the old pi[root] to 0 (pivots shift the root's side of a cut too), *scale a bound on |pi|, old or
+// new.
 double EmdSolver::recompute_potentials(double* scale) {
   const int root = node_num_;
   const double shift = pi_[root];
@@ -921,7 +922,7 @@ double EmdSolver::recompute_potentials(double* scale) {
     largest = std::max(largest, std::fabs(fresh));
     pi_[u] = fresh;
   }
-  *scale = largest;
+  *scale = largest + std::fabs(shift) + drift;  // bounds the old potentials' magnitude too
   return drift;
 }
 
