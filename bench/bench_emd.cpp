@@ -7,7 +7,14 @@
 //
 //   build/release/bench/bench_emd --benchmark_min_time=0.5
 //   (TOPOMATCH_EMD_BENCH_FILE overrides the problem file, default /tmp/topomatch_emd_bench_30x30.bin)
+//
+// With TOPOMATCH_EMD_SIGNATURES=DIR it also times the EMDs of real signatures: every pair of the BDLA
+// signature files DIR/*.tms (`topomatch describe MESHES -o DIR`), with the default ground distance, by
+// our solver and by POT's core, in the same run.
+#include "core/error.h"
 #include "match/emd.h"
+#include "match/ground_distance.h"
+#include "signature/signature_io.h"
 
 #include <benchmark/benchmark.h>
 
@@ -21,6 +28,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <random>
 #include <string>
@@ -272,6 +280,68 @@ void compare_with_pot() {
               std::fabs(ours_sum - pot["distance_sum"]) / std::fabs(pot["distance_sum"]));
 }
 
+// Every pair of the BDLA signatures in dir/*.tms as an EMD problem (files of other kinds are skipped).
+std::vector<Problem> signature_problems(const std::string& dir, size_t* signatures) {
+  glob_t g{};
+  std::vector<Signature> set;
+  if (glob((dir + "/*.tms").c_str(), 0, nullptr, &g) == 0) {
+    for (size_t k = 0; k < g.gl_pathc; ++k) {
+      std::ifstream f(g.gl_pathv[k], std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+      try {
+        Signature sig = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+        if (sig.kind == SignatureKind::kBdla) set.push_back(std::move(sig));
+      } catch (const Error& e) {
+        std::printf("  %s: skipped (%s)\n", g.gl_pathv[k], e.what());
+      }
+    }
+  }
+  globfree(&g);
+  *signatures = set.size();
+  std::vector<Problem> problems;
+  for (size_t x = 0; x < set.size(); ++x) {
+    for (size_t y = x + 1; y < set.size(); ++y) {
+      Problem p;
+      p.n = static_cast<uint32_t>(set[x].features.size());
+      p.m = static_cast<uint32_t>(set[y].features.size());
+      for (const BdlaFeature& f : set[x].features) p.a.push_back(f.weight);
+      for (const BdlaFeature& f : set[y].features) p.b.push_back(f.weight);
+      p.cost = ground_distance_matrix(set[x], set[y]);
+      problems.push_back(std::move(p));
+    }
+  }
+  return problems;
+}
+
+void compare_on_signatures(const std::string& dir) {
+  size_t signatures = 0;
+  const std::vector<Problem> set = signature_problems(dir, &signatures);
+  if (set.empty()) {
+    std::printf("\nEMD on signatures: no pair of BDLA signatures in %s/*.tms\n", dir.c_str());
+    return;
+  }
+  std::vector<size_t> arcs;
+  uint64_t pivots = 0;
+  EmdSolver solver;
+  for (const Problem& p : set) {
+    arcs.push_back(static_cast<size_t>(p.n) * p.m);
+    pivots += solver.solve(p.a.data(), p.n, p.b.data(), p.m, p.cost.data()).iterations;
+  }
+  std::nth_element(arcs.begin(), arcs.begin() + arcs.size() / 2, arcs.end());
+  double ours_sum = 0;
+  const double ours = our_us_per_call(set, &ours_sum);
+  std::printf("\nEMD on %zu pairs of %zu BDLA signatures (%s, median %zu arcs)\n", set.size(), signatures, dir.c_str(),
+              arcs[arcs.size() / 2]);
+  std::printf("  topomatch EmdSolver: %.3f us/call, %.2f pivots\n", ours,
+              static_cast<double>(pivots) / static_cast<double>(set.size()));
+  double core_sum = 0;
+  const double core = pot_core_us_per_call(set, &core_sum);
+  if (core > 0) {
+    std::printf("  POT C++ core (EMD_wrap, no Python): %.3f us/call   ratio ours/POT = %.3f   (distance sums differ by %.2e)\n",
+                core, ours / core, std::fabs(ours_sum - core_sum) / std::fabs(core_sum));
+  }
+}
+
 }  // namespace
 }  // namespace topomatch
 
@@ -281,5 +351,6 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   topomatch::compare_with_pot();
+  if (const char* dir = std::getenv("TOPOMATCH_EMD_SIGNATURES")) topomatch::compare_on_signatures(dir);
   return 0;
 }
