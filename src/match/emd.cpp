@@ -200,9 +200,10 @@ inline double row_mean(const double* x, int len) {
   return sum;
 }
 
-// Column means of a row-major n x m matrix into out[m], accumulated row by row (scaled terms, as above).
-inline void column_means(const double* x, int n, int m, double* out) {
-  const double scale = 1.0 / n;
+// Minus the column means of a row-major n x m matrix into out[m], accumulated row by row (scaled terms,
+// as above; the greedy adds them to the costs).
+inline void negated_column_means(const double* x, int n, int m, double* out) {
+  const double scale = -1.0 / n;
   std::fill(out, out + m, 0.0);
   for (int i = 0; i < n; ++i) {
     const double* row = x + static_cast<size_t>(i) * m;
@@ -218,7 +219,7 @@ inline void column_means(const double* x, int n, int m, double* out) {
 }
 
 // Largest cost solved unscaled (2^900): potentials stay below (nodes + 2) times this, far from overflow.
-const double kLargeCost = std::ldexp(1.0, 900);
+constexpr double kLargeCost = 0x1p900;
 
 // Block-search block length as a multiple of sqrt(arcs).
 constexpr double kBlockFactor = 3.0;
@@ -476,17 +477,15 @@ void EmdSolver::build_initial_tree(const double* a, const double* b, double big_
   // on the bench's 30 x 30 problems: 38 pivots instead of 56. The column shift is -mean on live columns
   // and +inf on exhausted ones, so they never win a row minimum. (|cost - means| <= 3 max |cost|, which
   // init_tree keeps far from overflow.)
-  const bool centre = centred_start_;
-  if (centre) {
-    column_means(cost, n_, m_, col_shift_.data());
-    for (int j = 0; j < m_; ++j) col_shift_[j] = -col_shift_[j];
+  if (centred_start_) {
+    negated_column_means(cost, n_, m_, col_shift_.data());
   } else {
     std::fill(col_shift_.begin(), col_shift_.end(), 0.0);
   }
   const double* shift = col_shift_.data();
   for (int i = 0; i < n_; ++i) {
     const double* row = cost + static_cast<size_t>(i) * m_;
-    row_mean_[i] = centre ? row_mean(row, m_) : 0.0;
+    row_mean_[i] = centred_start_ ? row_mean(row, m_) : 0.0;
     double value = 0;
     row_best_[i] = first_min_sum(row, shift, m_, &value);
     row_best_cost_[i] = value - row_mean_[i];
