@@ -46,6 +46,7 @@ const Method kMethods[] = {
     {"strings", SignatureKind::kStrings},
     {"mrg", SignatureKind::kReeb},
     {"fused", SignatureKind::kFused},
+    {"heat", SignatureKind::kHeat},
 };
 
 double now() {

@@ -6,7 +6,7 @@
 //   topomatch describe MESH... -o OUT
 //   topomatch distance A B        topomatch match A B
 //   topomatch export-features MESH -o OUT.ply
-//   topomatch eval DATASET_DIR [--matrix FILE] [--classes a,b] [--method bdla|d2|mlsd|strings|mrg|fused] [--out DIR]
+//   topomatch eval DATASET_DIR [--matrix FILE] [--classes a,b] [--method bdla|d2|mlsd|strings|mrg|fused|heat] [--out DIR]
 //   topomatch index build|add|info ...   topomatch query LIBRARY.tmi INPUT [-k K]  (cli_index.cpp)
 //   topomatch demo [MESH...]
 // Every command takes --json (cli_common.h: JSON on stdout, errors as JSON on stderr).
@@ -342,7 +342,7 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
 // ---- signatures ---------------------------------------------------------------------------
 
 const char* kDescribeUsage =
-    "usage: topomatch describe MESH... -o OUT [--method bdla|d2|mlsd|strings|mrg|fused] [--seeds N]\n"
+    "usage: topomatch describe MESH... -o OUT [--method bdla|d2|mlsd|strings|mrg|fused|heat] [--seeds N]\n"
     "                          [--exact-integral] [--mrg-resolution R] [--json]\n"
     "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
     "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
@@ -352,7 +352,8 @@ const char* kDescribeUsage =
     "              Diameter Function values + Hungarian matching; mrg: Hilaga 2001\n"
     "              multiresolution Reeb graph of the integral geodesic (64 intervals, 128 base\n"
     "              vertices) + topology matching; fused: the bdla and strings signatures of\n"
-    "              the mesh together, compared by EMD + 0.4 x strings distance\n"
+    "              the mesh together, compared by EMD + 0.4 x strings distance; heat: heat\n"
+    "              kernel signature (Sun 2009) quantiles from 60 Laplacian eigenpairs, L1\n"
     "  --seeds N   Modified LSD seeds (bdla; default 4: the farthest pair and two more)\n"
     "  --exact-integral  strings: the exact integral geodesic (one field per vertex, slow)\n"
     "                    instead of Hilaga's approximation from 128 base vertices\n"
@@ -376,7 +377,7 @@ const char* kExportUsage =
     "          \"features\": [{\"kind\", \"vertex\", \"region\", \"position\", \"weight\"}]}\n";
 const char* kEvalUsage =
     "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...]\n"
-    "                      [--method bdla|d2|mlsd|strings|mrg|fused]\n"
+    "                      [--method bdla|d2|mlsd|strings|mrg|fused|heat]\n"
     "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
     "                      [--mrg-resolution R]\n"
     "  Reads DATASET_DIR/labels.csv (path,class), describes every model, ranks every model\n"
@@ -388,7 +389,8 @@ const char* kEvalUsage =
     "  --curves F     add the curves of an earlier eval's pr.csv to the plot (repeatable)\n"
     "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n"
     "  --method M     bdla (default), d2 (Osada 2001), mlsd (thesis ch. 4), strings (Hong & Kim)\n"
-    "                 mrg (Hilaga 2001) or fused (bdla + strings); see describe --help\n"
+    "                 mrg (Hilaga 2001), fused (bdla + strings) or heat (heat kernel\n"
+    "                 signature, Sun 2009); see describe --help\n"
     "  --seeds N      Modified LSD seeds (bdla; default 4)\n"
     "  --exact-integral  strings: the exact integral geodesic instead of the sampled one\n"
     "  --alpha A      strings: Eq. 4 penalty slope (default 0.2)\n"
@@ -413,6 +415,7 @@ bool parse_method(const std::string& name, tm_signature_kind* kind) {
   else if (name == "strings") *kind = TM_SIGNATURE_STRINGS;
   else if (name == "mrg") *kind = TM_SIGNATURE_MRG;
   else if (name == "fused") *kind = TM_SIGNATURE_FUSED;
+  else if (name == "heat") *kind = TM_SIGNATURE_HEAT;
   else return false;
   return true;
 }
@@ -454,7 +457,7 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
     } else if (a == "--method" && i + 1 < argc) {
       method = argv[++i];
       if (!parse_method(method, &o.kind))
-        return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg or fused)", kDescribeUsage);
+        return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg, fused or heat)", kDescribeUsage);
     } else if (a == "--json") {
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + a, kDescribeUsage);
@@ -826,7 +829,7 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   }
   if (dir.empty()) return usage_error("", kEvalUsage);
   if (!parse_method(method, &describe.kind))
-    return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg or fused)", kEvalUsage);
+    return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg, fused or heat)", kEvalUsage);
   std::ifstream labels_file(dir + "/labels.csv");
   if (!labels_file) return fail("cannot read " + dir + "/labels.csv");
   std::vector<std::string> paths, labels;

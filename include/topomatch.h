@@ -302,14 +302,20 @@ typedef int32_t tm_signature_kind;
  *   FUSED: the BDLA features and the STRINGS strings of the same mesh (each part as its own kind
  *         computes it); distance = BDLA's EMD + fused_strings_weight x the STRINGS distance,
  *         symmetric, 0 for identical signatures, not a metric (the index takes BDLA only). Its
- *         features (tm_signature_get_features) and flow (tm_signature_match) are BDLA's. */
+ *         features (tm_signature_get_features) and flow (tm_signature_match) are BDLA's.
+ *   HEAT: the heat kernel signature (Sun, Ovsjanikov & Guibas 2009; the autodiffusion function
+ *         of TreeSha): from the 60 smallest eigenpairs of the cotangent Laplacian of the
+ *         unit-area mesh, the area-weighted 5%..95% quantiles of log HKS at 7 times in
+ *         [10^-2.2, 10^0.2]; distance = their mean absolute difference, a metric; isometry- and
+ *         scale-invariant; no features and no correspondence. */
 enum {
   TM_SIGNATURE_BDLA = 1,
   TM_SIGNATURE_D2 = 2,
   TM_SIGNATURE_MLSD = 3,
   TM_SIGNATURE_STRINGS = 4,
   TM_SIGNATURE_MRG = 5,
-  TM_SIGNATURE_FUSED = 6
+  TM_SIGNATURE_FUSED = 6,
+  TM_SIGNATURE_HEAT = 7
 };
 
 /* Progress of a long call: fraction in [0, 1] and the stage about to run (a static string).

@@ -796,9 +796,10 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   TM_REQUIRE(context, read_options(options, o, kDescribeOptionsV1), "tm_describe_options.struct_size is too small");
   TM_REQUIRE(context,
              o.kind == TM_SIGNATURE_BDLA || o.kind == TM_SIGNATURE_D2 || o.kind == TM_SIGNATURE_MLSD ||
-                 o.kind == TM_SIGNATURE_STRINGS || o.kind == TM_SIGNATURE_MRG || o.kind == TM_SIGNATURE_FUSED,
+                 o.kind == TM_SIGNATURE_STRINGS || o.kind == TM_SIGNATURE_MRG || o.kind == TM_SIGNATURE_FUSED ||
+                 o.kind == TM_SIGNATURE_HEAT,
              "unknown tm_signature_kind (TM_SIGNATURE_BDLA, TM_SIGNATURE_D2, TM_SIGNATURE_MLSD, "
-             "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG or TM_SIGNATURE_FUSED)");
+             "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG, TM_SIGNATURE_FUSED or TM_SIGNATURE_HEAT)");
   TM_REQUIRE(context, o.strings_sdf_rays >= 1 && o.strings_sdf_rays <= 1024, "strings_sdf_rays must be in [1, 1024]");
   TM_REQUIRE(context, o.strings_exact_integral == 0 || o.strings_exact_integral == 1,
              "strings_exact_integral must be 0 or 1");

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "signature/d2_distribution.h"
+#include "signature/heat_kernel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -49,6 +50,8 @@ const char* signature_kind_name(SignatureKind kind) {
       return "MRG";
     case SignatureKind::kFused:
       return "BDLA+strings";
+    case SignatureKind::kHeat:
+      return "heat";
   }
   return "unknown";
 }
@@ -70,6 +73,7 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
   check_same_kind(a, b);
   if (a.kind == SignatureKind::kReeb) return reeb_distance(a.reeb, b.reeb, options.reeb);
   if (a.kind == SignatureKind::kD2) return d2_distance(a.histogram, b.histogram);
+  if (a.kind == SignatureKind::kHeat) return heat_kernel_distance(a, b);
   if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, options.mlsd);
   if (a.kind == SignatureKind::kStrings) return string_distance(a, b, options.strings);
   const double strings_term = fused_strings_term(a, b, options);
@@ -114,8 +118,9 @@ SignatureMatch signature_match(const Signature& a, const Signature& b, const Dis
     }
     return sorted;
   }
-  if (a.kind == SignatureKind::kD2)
-    fail(ErrorCode::kInvalidArgument, "a D2 signature has no correspondence to match (only a distance)");
+  if (a.kind == SignatureKind::kD2 || a.kind == SignatureKind::kHeat)
+    fail(ErrorCode::kInvalidArgument, std::string(a.kind == SignatureKind::kD2 ? "a D2" : "a heat") +
+                                          " signature has no correspondence to match (only a distance)");
   if (a.kind == SignatureKind::kMlsd) {
     const MlsdMatch m = mlsd_match(a, b, options.mlsd);
     SignatureMatch match;

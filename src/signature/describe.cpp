@@ -67,6 +67,8 @@ uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions
   if (options.kind == SignatureKind::kReeb)
     return static_cast<uint64_t>(mesh.n_vertices()) *
            (kDescribeBytesPerVertex + 4ull * static_cast<uint64_t>(options.mrg.integral.base_vertices));
+  // kHeat: the Krylov basis of the Laplace spectrum dominates (geometry/laplace_spectrum.h).
+  if (options.kind == SignatureKind::kHeat) return heat_kernel_memory_estimate(mesh.n_vertices(), options.heat);
   const uint64_t seeds = options.kind == SignatureKind::kBdla ? options.topology.seed_count : 2;
   if (options.kind == SignatureKind::kStrings)
     return static_cast<uint64_t>(mesh.n_vertices()) *
@@ -91,6 +93,8 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
     return s;
   };
   switch (options.kind) {
+    case SignatureKind::kHeat:
+      return one_stage("heat", [&](const std::function<void()>&) { return heat_kernel_signature(mesh, options.heat); });
     case SignatureKind::kD2:
       return one_stage("d2", [&](const std::function<void()>&) { return d2_signature(mesh, options.d2); });
     case SignatureKind::kMlsd:

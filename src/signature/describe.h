@@ -9,6 +9,7 @@
 #include "mesh/surface_mesh.h"
 #include "signature/bdla_features.h"
 #include "signature/d2_distribution.h"
+#include "signature/heat_kernel.h"
 #include "signature/mlsd_features.h"
 #include "signature/mrg_features.h"
 #include "signature/signature.h"
@@ -44,6 +45,7 @@ struct DescribeOptions {
   MlsdFeatureOptions mlsd;      // kMlsd: thesis chapter 4
   TopologicalStringOptions strings;  // kStrings: Hong & Kim (seed 001); strings.check is describe's
   MrgFeatureOptions mrg;        // kReeb: Hilaga 2001
+  HeatKernelOptions heat;       // kHeat: Sun et al. 2009 heat kernel signature
   // Resource limits, checked before anything is computed (kLimitExceeded); 0 means none.
   // max_memory_bytes bounds the estimated peak, describe_memory_estimate().
   uint64_t max_vertices = 0;
@@ -68,7 +70,7 @@ uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions
 // kBdla (thesis chapter 5): Bi-Directional LSD Analysis, then per-point and per-ring features.
 // When regions_out is given it receives the partition the features came from (for
 // visualisation); for the other kinds it is reset to an empty BdlaResult. kD2: d2_signature;
-// kMlsd: mlsd_signature; kStrings: strings_signature; kReeb: mrg_signature; kFused: the kBdla
+// kMlsd: mlsd_signature; kStrings: strings_signature; kReeb: mrg_signature; kHeat: heat_kernel_signature; kFused: the kBdla
 // signature (regions_out as for kBdla) with the kStrings signature's strings, each part equal to
 // what its own kind gives. Throws Error(kInvalidArgument) for an unknown kind.
 Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options = {}, BdlaResult* regions_out = nullptr);

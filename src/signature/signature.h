@@ -4,7 +4,8 @@
 // and a feature vector: the normalised geodesic sum and the K, A, H 20-band histograms
 // (Sec. 5.3). The other kinds keep their own payload beside it: D2 a histogram (Osada 2001),
 // MLSD a list of topological points (thesis chapter 4), strings the topological strings of Hong &
-// Kim (seed 001), MRG a multiresolution Reeb graph (Hilaga 2001); `features` stays empty for them.
+// Kim (seed 001), MRG a multiresolution Reeb graph (Hilaga 2001), heat the quantiles of the heat
+// kernel signature (signature/heat_kernel.h); `features` stays empty for them.
 // The fused kind holds both a BDLA feature set (`features`) and topological strings (`strings`)
 // of the same mesh, compared by the sum of the two distances (match/signature_distance.h).
 #pragma once
@@ -24,6 +25,7 @@ enum class SignatureKind : uint32_t {
   kStrings = 4,  // Hong & Kim (seed 001): topological strings of SDF values + Hungarian matching
   kReeb = 5,  // Hilaga et al. 2001: multiresolution Reeb graph + coarse-to-fine topology matching
   kFused = 6,  // kBdla's features and kStrings' strings of one mesh: EMD + w * string distance
+  kHeat = 7,   // Sun et al. 2009 / TreeSha (seed 004): quantiles of the heat kernel signature, L1
 };
 
 enum class FeatureKind : uint8_t {
@@ -75,6 +77,8 @@ struct Signature {
   std::vector<MlsdPoint> points;      // kMlsd only: maxima first, then saddles, each in LSD order
   std::vector<TopologicalString> strings;  // kStrings and kFused: by decreasing integral geodesic of the tip
   ReebGraph reeb;                     // kReeb only: levels 0..R
+  std::vector<double> heat_times;     // kHeat only: the diffusion times, ascending (unit-area mesh)
+  std::vector<double> heat;           // kHeat only: log HKS quantiles, heat_times.size() x quantiles, time-major
 };
 
 }  // namespace topomatch

@@ -4,6 +4,7 @@
 #include "core/checksum.h"
 #include "core/error.h"
 #include "signature/d2_distribution.h"
+#include "signature/heat_kernel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -73,6 +74,7 @@ void quantize_signature(Signature& s) {
     t.geodesic_sum = std::min(1.0, std::max(0.0, t.geodesic_sum));
   }
   if (s.kind == SignatureKind::kReeb) quantize_reeb(s);
+  for (double& x : s.heat) x = to_float_precision(x);
   for (MlsdPoint& p : s.points) {
     for (double& x : p.position) x = to_float_precision(x);
     for (double& x : p.curvature) x = dequantize_unit(quantize_unit(x));
@@ -214,6 +216,44 @@ Signature deserialize_d2(ByteReader& r, const uint8_t* data, uint32_t bins, uint
   }
   if (std::abs(total - 1.0) > 1e-9)
     fail(ErrorCode::kMalformed, "D2 histogram sums to " + std::to_string(total) + ", not 1");
+  return s;
+}
+
+std::string serialize_heat(const Signature& s) {
+  const size_t times = s.heat_times.size();
+  if (times == 0 || times > kMaxHeatTimes || s.heat.empty() || s.heat.size() % times != 0 ||
+      s.heat.size() / times > kMaxHeatQuantiles)
+    fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(times) + " times and " +
+                                          std::to_string(s.heat.size()) + " values");
+  ByteWriter w;
+  write_header(w, s.kind, static_cast<uint32_t>(s.heat.size() / times), static_cast<uint32_t>(times));
+  for (double t : s.heat_times) w.f64(t);
+  for (double x : s.heat) w.f32(static_cast<float>(x));
+  return finish(w);
+}
+
+Signature deserialize_heat(ByteReader& r, const uint8_t* data, uint32_t quantiles, uint32_t times) {
+  if (quantiles == 0 || quantiles > kMaxHeatQuantiles)
+    fail(ErrorCode::kMalformed, "signature byte 12: heat quantile count " + std::to_string(quantiles) + " outside [1, 64]");
+  if (times == 0 || times > kMaxHeatTimes)
+    fail(ErrorCode::kMalformed, "signature byte 16: heat time count " + std::to_string(times) + " outside [1, 64]");
+  check_body(r, data, static_cast<uint64_t>(times) * 8 + static_cast<uint64_t>(times) * quantiles * 4);
+  Signature s;
+  s.kind = SignatureKind::kHeat;
+  s.heat_times.resize(times);
+  for (size_t i = 0; i < times; ++i) {
+    const size_t at = r.offset();
+    const double t = r.f64();
+    if (!std::isfinite(t) || !(t > 0) || (i > 0 && !(t > s.heat_times[i - 1])))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": heat times must be finite, positive, ascending");
+    s.heat_times[i] = t;
+  }
+  s.heat.resize(static_cast<size_t>(times) * quantiles);
+  for (double& x : s.heat) {
+    const size_t at = r.offset();
+    x = r.f32();
+    if (!std::isfinite(x)) fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite heat value");
+  }
   return s;
 }
 
@@ -389,6 +429,7 @@ Signature deserialize_fused(ByteReader& r, const uint8_t* data, uint32_t bands, 
 std::string serialize_signature(const Signature& s) {
   if (s.kind == SignatureKind::kReeb) return serialize_reeb(s);
   if (s.kind == SignatureKind::kD2) return serialize_d2(s);
+  if (s.kind == SignatureKind::kHeat) return serialize_heat(s);
   if (s.kind == SignatureKind::kStrings) return serialize_strings(s);
   if (s.kind == SignatureKind::kMlsd) return serialize_mlsd(s);
   if (s.kind == SignatureKind::kFused) return serialize_fused(s);
@@ -438,13 +479,15 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
   const uint32_t kind = r.u32();
   if (kind != static_cast<uint32_t>(SignatureKind::kBdla) && kind != static_cast<uint32_t>(SignatureKind::kD2) &&
       kind != static_cast<uint32_t>(SignatureKind::kMlsd) && kind != static_cast<uint32_t>(SignatureKind::kStrings) &&
-      kind != static_cast<uint32_t>(SignatureKind::kReeb) && kind != static_cast<uint32_t>(SignatureKind::kFused))
+      kind != static_cast<uint32_t>(SignatureKind::kReeb) && kind != static_cast<uint32_t>(SignatureKind::kFused) &&
+      kind != static_cast<uint32_t>(SignatureKind::kHeat))
     fail(ErrorCode::kVersionMismatch, "unknown signature kind " + std::to_string(kind));
   const uint32_t bands = r.u32();
   if (kind != static_cast<uint32_t>(SignatureKind::kBdla)) {
     const uint32_t count = r.u32();
     if (r.u32() != 0) fail(ErrorCode::kMalformed, "signature byte 20: unknown flags");
     if (kind == static_cast<uint32_t>(SignatureKind::kD2)) return deserialize_d2(r, data, bands, count);
+    if (kind == static_cast<uint32_t>(SignatureKind::kHeat)) return deserialize_heat(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kStrings)) return deserialize_strings(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kReeb)) return deserialize_reeb(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kFused)) return deserialize_fused(r, data, bands, count);

@@ -34,6 +34,8 @@
 //   kind 6 (fused): bands = 0, count = 2 parts; the BDLA part and then the strings part, each as
 //                  u32 byte length L and L bytes holding a complete signature of kind 1 / kind 4
 //                  (its own header and CRC), so a part reads exactly as a file of its kind
+//   kind 7 (heat): bands = quantile count Q (1..64), count = time count T (1..64); T x f64 times
+//                  (finite, positive, ascending), then T x Q f32 log HKS quantiles, time-major
 // then the CRC-32C as for BDLA.
 #pragma once
 
@@ -57,7 +59,7 @@ constexpr uint32_t kMaxReebEdges = 1u << 20;
 
 // Rounds positions to float, histograms to multiples of 1/65535 and renormalises the weights to
 // sum to 1, the values the saved form holds (BDLA and MLSD; strings' positions and SDF values
-// to float; D2 is saved exactly; MRG as the format above says, its coarser levels rebuilt from
+// to float; heat values to float; D2 is saved exactly; MRG as the format above says, its coarser levels rebuilt from
 // the rounded finest). Idempotent.
 void quantize_signature(Signature& signature);
 

@@ -63,7 +63,7 @@ _METHODS = {"dijkstra": C.TM_GEODESIC_DIJKSTRA, "heat": C.TM_GEODESIC_HEAT,
             "fast_marching": C.TM_GEODESIC_FAST_MARCHING, "fast-marching": C.TM_GEODESIC_FAST_MARCHING}
 _KINDS = {"bdla": C.TM_SIGNATURE_BDLA, "d2": C.TM_SIGNATURE_D2, "mlsd": C.TM_SIGNATURE_MLSD,
           "strings": C.TM_SIGNATURE_STRINGS, "mrg": C.TM_SIGNATURE_MRG,
-          "fused": C.TM_SIGNATURE_FUSED}
+          "fused": C.TM_SIGNATURE_FUSED, "heat": C.TM_SIGNATURE_HEAT}
 CREATURES = ("biped", "quadruped", "hand", "octopus", "snake", "table")
 
 

@@ -1,0 +1,109 @@
+#include "signature/heat_kernel.h"
+
+#include "core/error.h"
+#include "geometry/laplace_spectrum.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+
+namespace topomatch {
+
+std::vector<double> heat_kernel_times(const HeatKernelOptions& options) {
+  check_heat_kernel_options(options);
+  std::vector<double> t(options.times);
+  const double lo = std::log(options.min_time), hi = std::log(options.max_time);
+  for (uint32_t i = 0; i < options.times; ++i)
+    t[i] = options.times == 1 ? options.min_time : std::exp(lo + (hi - lo) * i / (options.times - 1));
+  return t;
+}
+
+void check_heat_kernel_options(const HeatKernelOptions& o) {
+  if (o.eigenpairs == 0 || o.eigenpairs > kMaxHeatEigenpairs)
+    fail(ErrorCode::kInvalidArgument, "heat kernel: eigenpairs must be in [1, " + std::to_string(kMaxHeatEigenpairs) + "]");
+  if (o.times == 0 || o.times > kMaxHeatTimes)
+    fail(ErrorCode::kInvalidArgument, "heat kernel: times must be in [1, " + std::to_string(kMaxHeatTimes) + "]");
+  if (o.quantiles == 0 || o.quantiles > kMaxHeatQuantiles)
+    fail(ErrorCode::kInvalidArgument, "heat kernel: quantiles must be in [1, " + std::to_string(kMaxHeatQuantiles) + "]");
+  if (!(std::isfinite(o.min_time) && std::isfinite(o.max_time) && o.min_time > 0 && o.max_time >= o.min_time))
+    fail(ErrorCode::kInvalidArgument, "heat kernel: need 0 < min_time <= max_time, both finite");
+  if (o.times == 1 && o.max_time != o.min_time)
+    fail(ErrorCode::kInvalidArgument, "heat kernel: one time needs max_time == min_time");
+}
+
+Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions& options) {
+  const std::vector<double> times = heat_kernel_times(options);
+  LaplaceSpectrumOptions so;
+  so.count = options.eigenpairs;
+  const LaplaceSpectrum spectrum = laplace_spectrum(mesh, so);
+  const Eigen::Index n = spectrum.vectors.rows(), k = spectrum.vectors.cols();
+
+  // Vertices with mass, by the mass-weighted quantiles; vertices in no triangle take no part.
+  std::vector<uint32_t> used;
+  for (Eigen::Index v = 0; v < n; ++v)
+    if (spectrum.mass[v] > 0) used.push_back(static_cast<uint32_t>(v));
+  const Eigen::MatrixXd squares = spectrum.vectors.cwiseAbs2();
+
+  Signature s;
+  s.kind = SignatureKind::kHeat;
+  s.heat_times = times;
+  s.heat.reserve(static_cast<size_t>(options.times) * options.quantiles);
+  std::vector<double> value(used.size());
+  std::vector<uint32_t> order(used.size());
+  Eigen::VectorXd decay(k);
+  for (double t : times) {
+    for (Eigen::Index i = 0; i < k; ++i) decay[i] = std::exp(-spectrum.values[i] * t);
+    for (size_t j = 0; j < used.size(); ++j) value[j] = squares.row(used[j]).dot(decay);
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return value[a] < value[b]; });
+    // Quantile q of the mass distribution: linear between the sorted values placed at their
+    // cumulative masses (numpy.interp over the cumulative sum, as the measurement used).
+    double before = 0, cumulative = 0;
+    size_t j = 0;
+    for (uint32_t qi = 0; qi < options.quantiles; ++qi) {
+      const double q = (qi + 0.5) / options.quantiles;
+      while (j < order.size() && cumulative + spectrum.mass[used[order[j]]] < q) {
+        cumulative += spectrum.mass[used[order[j]]];
+        ++j;
+      }
+      double x;
+      if (j == 0) {
+        x = value[order[0]];
+      } else if (j == order.size()) {
+        x = value[order.back()];
+      } else {
+        before = cumulative;
+        const double after = cumulative + spectrum.mass[used[order[j]]];
+        const double f = (q - before) / (after - before);
+        x = value[order[j - 1]] + f * (value[order[j]] - value[order[j - 1]]);
+      }
+      // HKS >= phi_0^2 > 0 (the constant mode of each component); log of the float-rounded value.
+      s.heat.push_back(static_cast<double>(static_cast<float>(std::log(std::max(x, 1e-300)))));
+    }
+  }
+  return s;
+}
+
+double heat_kernel_distance(const Signature& a, const Signature& b) {
+  if (a.heat_times.empty() || a.heat.empty() || a.heat.size() % a.heat_times.size() != 0)
+    fail(ErrorCode::kInvalidArgument, "heat kernel distance: a signature has no descriptor");
+  if (a.heat_times != b.heat_times || a.heat.size() != b.heat.size())
+    fail(ErrorCode::kInvalidArgument, "heat kernel distance: the signatures have different times or quantile counts");
+  double sum = 0;
+  for (size_t i = 0; i < a.heat.size(); ++i) {
+    const double d = std::abs(a.heat[i] - b.heat[i]);
+    if (!std::isfinite(d)) fail(ErrorCode::kInvalidArgument, "heat kernel distance: a value is not finite");
+    sum += d;
+  }
+  return sum / static_cast<double>(a.heat.size());
+}
+
+uint64_t heat_kernel_memory_estimate(uint64_t n, const HeatKernelOptions& options) {
+  LaplaceSpectrumOptions so;
+  so.count = std::max<uint32_t>(1, options.eigenpairs);
+  // the spectrum, the squared eigenvectors, and the per-vertex values and order
+  return laplace_spectrum_memory_estimate(n, so) + 8 * n * so.count + 16 * n;
+}
+
+}  // namespace topomatch
