@@ -299,8 +299,11 @@ typedef int32_t tm_signature_kind;
  *   MRG:  Hilaga et al. 2001 multiresolution Reeb graph of the normalised integral geodesic (the
  *         thesis's chapter-6 comparison), coarse-to-fine topology matching; distance = 1 - SIM in
  *         [0, 1], symmetric, 0 for identical signatures, triangle inequality not guaranteed.
- *   FUSED: the BDLA features and the STRINGS strings of the same mesh (each part as its own kind
- *         computes it); distance = BDLA's EMD + fused_strings_weight x the STRINGS distance,
+ *   FUSED: the BDLA features, the STRINGS strings and the HEAT descriptor of the same mesh (each
+ *         part as its own kind computes it); distance = (BDLA's EMD + fused_strings_weight x the
+ *         STRINGS distance) x HEAT distance ^ fused_heat_exponent (files saved before format
+ *         version 2 have no heat part: two of them compare without the factor, one of them
+ *         against a newer one is TM_ERROR_INVALID_ARGUMENT),
  *         symmetric, 0 for identical signatures, not a metric (the index takes BDLA only). Its
  *         features (tm_signature_get_features) and flow (tm_signature_match) are BDLA's.
  *   HEAT: the heat kernel signature (Sun, Ovsjanikov & Guibas 2009; the autodiffusion function
@@ -375,6 +378,11 @@ typedef struct tm_distance_options {
   /* TM_SIGNATURE_FUSED only (it also uses W1..W4 and strings_alpha): the weight of the strings
    * distance added to the EMD, >= 0, default 0.4 (chosen by retrieval measurements, README) */
   double fused_strings_weight;
+  /* TM_SIGNATURE_FUSED with a heat part: (EMD + fused_strings_weight x strings distance) is
+   * multiplied by the heat distance to this power, >= 0, 0 leaves the heat part out, default 0.5
+   * (chosen by retrieval measurements, README). Added after fused_strings_weight: a caller whose
+   * struct_size ends before it gets the default. */
+  double fused_heat_exponent;
 } tm_distance_options;
 
 TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size);

@@ -268,6 +268,7 @@ tm_distance_options distance_defaults() {
   o.strings_alpha = tp::StringDistanceOptions{}.alpha;
   o.mrg_weight = tp::ReebDistanceOptions{}.weight;
   o.fused_strings_weight = tp::FusedDistanceOptions{}.strings_weight;
+  o.fused_heat_exponent = tp::FusedDistanceOptions{}.heat_exponent;
   return o;
 }
 
@@ -774,6 +775,7 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
   out.strings.alpha = o.strings_alpha;
   out.reeb.weight = o.mrg_weight;
   out.fused.strings_weight = o.fused_strings_weight;
+  out.fused.heat_exponent = o.fused_heat_exponent;
   try {
     tp::check_distance_options(out);
   } catch (const tp::Error& e) {

@@ -1,12 +1,15 @@
-// The fused kind: a mesh's BDLA features and topological strings in one signature, compared by
-// EMD + w x string distance. Each part must equal its own kind's signature, the distance must be
-// exactly that sum, the saved form must reject every corruption (also a part of the wrong kind and
-// a fused part nested in a fused signature), and the index must refuse it (not a metric).
+// The fused kind: a mesh's BDLA features, topological strings and heat kernel descriptor in one
+// signature, compared by (EMD + w x string distance) x heat distance ^ b. Each part must equal its
+// own kind's signature, the distance must be exactly that, files of format version 1 (no heat
+// part) must still load and compare among themselves, the saved form must reject every corruption
+// (also a part of the wrong kind and a fused part nested in a fused signature), and the index must
+// refuse it (not a metric).
 #include "core/checksum.h"
 #include "core/error.h"
 #include "index/signature_index.h"
 #include "match/signature_distance.h"
 #include "match/string_distance.h"
+#include "signature/heat_kernel.h"
 #include "mesh/repair.h"
 #include "signature/describe.h"
 #include "signature/signature_io.h"
@@ -17,6 +20,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <functional>
@@ -55,10 +59,21 @@ SurfaceMesh creature(CreatureClass c, uint64_t seed) {
 Signature part(const Signature& fused, SignatureKind kind) {
   Signature s;
   s.kind = kind;
-  if (kind == SignatureKind::kBdla)
+  if (kind == SignatureKind::kBdla) {
     s.features = fused.features;
-  else
+  } else if (kind == SignatureKind::kStrings) {
     s.strings = fused.strings;
+  } else {
+    s.heat_times = fused.heat_times;
+    s.heat = fused.heat;
+  }
+  return s;
+}
+
+// What a library before format version 2 described: the fused signature without its heat part.
+Signature without_heat(Signature s) {
+  s.heat.clear();
+  s.heat_times.clear();
   return s;
 }
 
@@ -66,8 +81,9 @@ void put_u32(std::string& bytes, size_t at, uint32_t v) {
   for (int i = 0; i < 4; ++i) bytes[at + i] = static_cast<char>((v >> (8 * i)) & 0xff);
 }
 
-// A fused file from two arbitrary part blobs, with a valid outer checksum (what a forger writes).
-std::string forge(const std::string& first, const std::string& second) {
+// A fused file from arbitrary part blobs under a given format version, with a valid outer
+// checksum (what a forger writes); version 2 with three parts is what the library writes.
+std::string forge(const std::vector<std::string>& parts, uint16_t version = 2) {
   std::string out = serialize_signature([] {
     Signature s;
     s.kind = SignatureKind::kD2;
@@ -77,11 +93,13 @@ std::string forge(const std::string& first, const std::string& second) {
   out.resize(kSignatureHeaderBytes);
   put_u32(out, 8, static_cast<uint32_t>(SignatureKind::kFused));
   put_u32(out, 12, 0);
-  put_u32(out, 16, 2);
-  for (const std::string* p : {&first, &second}) {
+  out[4] = static_cast<char>(version & 0xff);
+  out[5] = static_cast<char>(version >> 8);
+  put_u32(out, 16, static_cast<uint32_t>(parts.size()));
+  for (const std::string& p : parts) {
     std::string len(4, '\0');
-    put_u32(len, 0, static_cast<uint32_t>(p->size()));
-    out += len + *p;
+    put_u32(len, 0, static_cast<uint32_t>(p.size()));
+    out += len + p;
   }
   std::string crc(4, '\0');
   put_u32(crc, 0, crc32c(reinterpret_cast<const uint8_t*>(out.data()), out.size()));
@@ -92,45 +110,54 @@ ErrorCode load_code(const std::string& bytes) {
   return code_of([&] { deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()); });
 }
 
-TEST(Fused, parts_equal_the_bdla_and_strings_signatures) {
+TEST(Fused, parts_equal_the_bdla_strings_and_heat_signatures) {
   for (const CreatureClass c : {CreatureClass::kQuadruped, CreatureClass::kBiped, CreatureClass::kHand}) {
     const SurfaceMesh m = creature(c, 3);
     BdlaResult fused_regions, bdla_regions;
     const Signature fused = describe_mesh(m, of_kind(SignatureKind::kFused), &fused_regions);
     const Signature bdla = describe_mesh(m, of_kind(SignatureKind::kBdla), &bdla_regions);
     const Signature strings = describe_mesh(m, of_kind(SignatureKind::kStrings));
+    const Signature heat = describe_mesh(m, of_kind(SignatureKind::kHeat));
     ASSERT_EQ(fused.kind, SignatureKind::kFused);
     ASSERT_FALSE(fused.features.empty());
     ASSERT_FALSE(fused.strings.empty());
+    ASSERT_FALSE(fused.heat.empty());
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kBdla)), serialize_signature(bdla));
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kStrings)), serialize_signature(strings));
+    EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kHeat)), serialize_signature(heat));
     EXPECT_EQ(fused_regions.region_of_vertex, bdla_regions.region_of_vertex);
     // Deterministic to the byte, as every kind.
     EXPECT_EQ(serialize_signature(fused), serialize_signature(describe_mesh(m, of_kind(SignatureKind::kFused))));
   }
 }
 
-TEST(Fused, distance_is_the_emd_plus_the_weighted_string_distance) {
+TEST(Fused, distance_is_the_emd_plus_the_weighted_string_distance_times_the_heat_factor) {
   std::vector<Signature> s;
   for (const CreatureClass c : {CreatureClass::kQuadruped, CreatureClass::kBiped, CreatureClass::kOctopus})
     for (uint64_t seed : {1, 2}) s.push_back(describe_mesh(creature(c, seed), of_kind(SignatureKind::kFused)));
   DistanceOptions only_bdla;
   only_bdla.fused.strings_weight = 0;
+  only_bdla.fused.heat_exponent = 0;
   DistanceOptions heavier;
   heavier.fused.strings_weight = 1.5;
+  heavier.fused.heat_exponent = 1.0;
   heavier.strings.alpha = 0.5;
   for (size_t i = 0; i < s.size(); ++i) {
     EXPECT_EQ(signature_distance(s[i], s[i]), 0.0);
     for (size_t j = 0; j < s.size(); ++j) {
       const Signature bi = part(s[i], SignatureKind::kBdla), bj = part(s[j], SignatureKind::kBdla);
       const Signature si = part(s[i], SignatureKind::kStrings), sj = part(s[j], SignatureKind::kStrings);
+      const Signature hi = part(s[i], SignatureKind::kHeat), hj = part(s[j], SignatureKind::kHeat);
       const double d = signature_distance(s[i], s[j]);
-      EXPECT_EQ(d, signature_distance(bi, bj) + 0.4 * signature_distance(si, sj)) << i << " " << j;
+      const double sum = signature_distance(bi, bj) + 0.4 * signature_distance(si, sj);
+      EXPECT_EQ(d, sum * std::sqrt(signature_distance(hi, hj))) << i << " " << j;
       EXPECT_EQ(signature_distance(s[i], s[j], only_bdla), signature_distance(bi, bj));
       StringDistanceOptions alpha;
       alpha.alpha = 0.5;
       EXPECT_EQ(signature_distance(s[i], s[j], heavier),
-                signature_distance(bi, bj) + 1.5 * string_distance(si, sj, alpha));
+                (signature_distance(bi, bj) + 1.5 * string_distance(si, sj, alpha)) * signature_distance(hi, hj));
+      // Two signatures of format version 1 (no heat part) compare as before it: the plain sum.
+      EXPECT_EQ(signature_distance(without_heat(s[i]), without_heat(s[j])), sum);
       EXPECT_NEAR(d, signature_distance(s[j], s[i]), 1e-12) << "symmetric up to the EMD's rounding";
       if (i != j) {
         EXPECT_GT(d, 0.0);
@@ -151,6 +178,15 @@ TEST(Fused, distance_is_the_emd_plus_the_weighted_string_distance) {
   bad.fused.strings_weight = std::numeric_limits<double>::infinity();
   EXPECT_EQ(code_of([&] { signature_match(s[0], s[1], bad); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { check_distance_options(bad); }), ErrorCode::kInvalidArgument);
+  bad = DistanceOptions{};
+  bad.fused.heat_exponent = -0.5;
+  EXPECT_EQ(code_of([&] { signature_distance(s[0], s[1], bad); }), ErrorCode::kInvalidArgument);
+  bad.fused.heat_exponent = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(code_of([&] { check_distance_options(bad); }), ErrorCode::kInvalidArgument);
+  // A signature with a heat part against an older one without: refused, not compared on a
+  // different scale.
+  EXPECT_EQ(code_of([&] { signature_distance(s[0], without_heat(s[1])); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_match(without_heat(s[0]), s[1]); }), ErrorCode::kInvalidArgument);
   // A fused signature is compared with fused signatures only.
   EXPECT_EQ(code_of([&] { signature_distance(s[0], part(s[1], SignatureKind::kBdla)); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { signature_distance(part(s[1], SignatureKind::kStrings), s[0]); }),
@@ -162,13 +198,23 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   const std::string bytes = serialize_signature(s);
   const std::string bdla = serialize_signature(part(s, SignatureKind::kBdla));
   const std::string strings = serialize_signature(part(s, SignatureKind::kStrings));
-  EXPECT_EQ(bytes.size(), kSignatureHeaderBytes + 4 + bdla.size() + 4 + strings.size() + 4);
+  const std::string heat = serialize_signature(part(s, SignatureKind::kHeat));
+  EXPECT_EQ(bytes.size(), kSignatureHeaderBytes + 4 + bdla.size() + 4 + strings.size() + 4 + heat.size() + 4);
+  EXPECT_EQ(bytes[4], 2) << "a fused signature with a heat part is format version 2";
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
   EXPECT_EQ(back.kind, SignatureKind::kFused);
   EXPECT_EQ(serialize_signature(back), bytes);
   EXPECT_EQ(signature_distance(back, s), 0.0);
   // The forger's helper writes exactly what the library writes.
-  ASSERT_EQ(forge(bdla, strings), bytes);
+  ASSERT_EQ(forge({bdla, strings, heat}), bytes);
+  // A file of format version 1 (two parts) still loads, and is written back as it was.
+  const std::string v1 = forge({bdla, strings}, 1);
+  ASSERT_EQ(serialize_signature(without_heat(s)), v1);
+  const Signature old = deserialize_signature(reinterpret_cast<const uint8_t*>(v1.data()), v1.size());
+  EXPECT_TRUE(old.heat.empty());
+  EXPECT_EQ(serialize_signature(part(old, SignatureKind::kStrings)), strings);
+  // A version the library does not know is refused as such.
+  EXPECT_EQ(load_code(forge({bdla, strings, heat}, 3)), ErrorCode::kVersionMismatch);
   // Every flipped byte and every truncation is refused.
   for (size_t i = 0; i < bytes.size(); ++i) {
     std::string flipped = bytes;
@@ -180,12 +226,16 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   // Valid outer checksums around bad contents: parts swapped, a part of another kind, a fused
   // part nested inside (refused before it is read), a part length past the end, bytes after the
   // parts, a wrong part count.
-  EXPECT_EQ(load_code(forge(strings, bdla)), ErrorCode::kMalformed);
-  EXPECT_EQ(load_code(forge(bdla, bdla)), ErrorCode::kMalformed);
-  EXPECT_EQ(load_code(forge(bytes, strings)), ErrorCode::kMalformed);
-  EXPECT_EQ(load_code(forge(bdla, bytes)), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({strings, bdla, heat})), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({bdla, bdla, heat})), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({bdla, heat, strings})), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({bdla, strings, strings})), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({bytes, strings, heat})), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({bdla, strings, bytes})), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({bdla, strings})), ErrorCode::kMalformed) << "version 2 needs the heat part";
+  EXPECT_EQ(load_code(forge({bdla, strings, heat}, 1)), ErrorCode::kMalformed) << "version 1 has two parts";
   {
-    std::string past = forge(bdla, strings);
+    std::string past = forge({bdla, strings, heat});
     put_u32(past, kSignatureHeaderBytes, static_cast<uint32_t>(past.size()));
     past.resize(past.size() - 4);
     std::string crc(4, '\0');
@@ -193,12 +243,12 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
     EXPECT_EQ(load_code(past + crc), ErrorCode::kMalformed);
   }
   {
-    std::string extra = forge(bdla, strings + "zz");
+    std::string extra = forge({bdla, strings, heat + "zz"});
     EXPECT_NE(load_code(extra), kNoError);  // the strings part has trailing bytes
   }
   {
-    std::string count = forge(bdla, strings);
-    put_u32(count, 16, 3);
+    std::string count = forge({bdla, strings, heat});
+    put_u32(count, 16, 4);
     count.resize(count.size() - 4);
     std::string crc(4, '\0');
     put_u32(crc, 0, crc32c(reinterpret_cast<const uint8_t*>(count.data()), count.size()));
@@ -217,21 +267,25 @@ TEST(Fused, progress_rises_to_one_done_and_cancels) {
   describe_mesh(m, d);
   ASSERT_GE(seen.size(), 6u);
   int done = 0;
-  bool strings_stage = false;
+  bool strings_stage = false, heat_stage = false;
   for (size_t i = 0; i < seen.size(); ++i) {
     if (i > 0) {
       EXPECT_GE(seen[i].first, seen[i - 1].first) << seen[i].second;
     }
     done += seen[i].second == "done";
     strings_stage = strings_stage || seen[i].second == "strings";
+    heat_stage = heat_stage || seen[i].second == "heat";
   }
   EXPECT_EQ(done, 1);
   EXPECT_TRUE(strings_stage);
+  EXPECT_TRUE(heat_stage);
   EXPECT_EQ(seen.back().second, "done");
   EXPECT_EQ(seen.back().first, 1.0);
-  // Cancelled in the strings part, after the BDLA part finished.
-  d.progress = [&](double f, const char*) { return f < 0.5; };
-  EXPECT_EQ(code_of([&] { describe_mesh(m, d); }), ErrorCode::kCancelled);
+  // Cancelled in the strings part, after the BDLA part finished, and in the heat part.
+  for (const double at : {0.3, 0.6}) {
+    d.progress = [&](double f, const char*) { return f < at; };
+    EXPECT_EQ(code_of([&] { describe_mesh(m, d); }), ErrorCode::kCancelled) << at;
+  }
   // The limits apply to the whole description.
   DescribeOptions limited = of_kind(SignatureKind::kFused);
   limited.max_memory_bytes = describe_memory_estimate(m, limited) - 1;
@@ -293,13 +347,29 @@ TEST(Fused, kind_through_the_c_abi) {
   tm_distance_options d;
   ASSERT_EQ(tm_distance_options_init(&d, sizeof d), TM_OK);
   EXPECT_EQ(d.fused_strings_weight, 0.4);
-  double fused = -1, bdla = -1, only_bdla = -1;
+  EXPECT_EQ(d.fused_heat_exponent, 0.5);
+  double fused = -1, bdla = -1, only_bdla = -1, with_strings = -1;
   ASSERT_EQ(tm_signature_distance(ctx, sig[0], sig[2], &d, &fused), TM_OK) << tm_context_last_error(ctx);
   ASSERT_EQ(tm_signature_distance(ctx, sig[1], sig[3], &d, &bdla), TM_OK);
+  d.fused_heat_exponent = 0;
+  ASSERT_EQ(tm_signature_distance(ctx, sig[0], sig[2], &d, &with_strings), TM_OK);
+  EXPECT_GT(with_strings, bdla);
+  EXPECT_NE(with_strings, fused);
   d.fused_strings_weight = 0;
   ASSERT_EQ(tm_signature_distance(ctx, sig[0], sig[2], &d, &only_bdla), TM_OK);
   EXPECT_EQ(only_bdla, bdla);
-  EXPECT_GT(fused, bdla);
+  // The struct before fused_heat_exponent gets the default exponent.
+  tm_distance_options v2;
+  std::memset(&v2, 0xff, sizeof v2);
+  ASSERT_EQ(tm_distance_options_init(&v2, offsetof(tm_distance_options, fused_heat_exponent)), TM_OK);
+  double with_v2 = -1;
+  ASSERT_EQ(tm_signature_distance(ctx, sig[0], sig[2], &v2, &with_v2), TM_OK) << tm_context_last_error(ctx);
+  EXPECT_EQ(with_v2, fused);
+  d.fused_strings_weight = 0.4;
+  d.fused_heat_exponent = -1;
+  EXPECT_EQ(tm_signature_distance(ctx, sig[0], sig[2], &d, &with_v2), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(tm_context_last_error(ctx)).find("heat_exponent"), std::string::npos);
+  d.fused_heat_exponent = 0.5;
   // The first release's struct (without the fused weight) gets the default weight.
   tm_distance_options v1;
   std::memset(&v1, 0xff, sizeof v1);

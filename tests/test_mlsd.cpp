@@ -321,7 +321,7 @@ TEST(Mlsd, kinds_through_the_c_abi) {
   // Unknown kind and bad D2 options.
   tm_describe_options o;
   tm_describe_options_init(&o, sizeof o);
-  o.kind = 7;
+  o.kind = 99;
   tm_signature* none = nullptr;
   EXPECT_EQ(tm_signature_compute(ctx, mesh, &o, &none), TM_ERROR_INVALID_ARGUMENT);
   tm_describe_options_init(&o, sizeof o);

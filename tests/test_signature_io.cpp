@@ -105,7 +105,7 @@ TEST(SignatureIo, header_fields_map_to_their_statuses) {
     return s;
   };
   EXPECT_EQ(code_of(with(0, {'X'})), ErrorCode::kMalformed);
-  EXPECT_EQ(code_of(with(4, {2, 0})), ErrorCode::kVersionMismatch);      // newer version
+  EXPECT_EQ(code_of(with(4, {kSignatureFormatVersion + 1, 0})), ErrorCode::kVersionMismatch);  // newer version
   EXPECT_EQ(code_of(with(6, {0x01, 0x02})), ErrorCode::kVersionMismatch);  // big-endian writer
   EXPECT_EQ(code_of(with(8, {9, 0, 0, 0})), ErrorCode::kVersionMismatch);  // unknown kind
   EXPECT_EQ(code_of(with(16, {0xff, 0xff, 0xff, 0x7f})), ErrorCode::kLimitExceeded);

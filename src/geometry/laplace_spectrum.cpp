@@ -36,9 +36,9 @@ uint32_t dense_limit(uint32_t count) {
 }
 
 uint32_t basis_limit(uint32_t count, uint32_t max_basis, uint32_t n) {
-  uint32_t cap = max_basis ? max_basis : std::max(5 * count, count + 200);
-  cap = (cap + kBlock - 1) / kBlock * kBlock;  // whole blocks, so every coupling is kept
-  return std::min(cap, n);
+  uint64_t cap = max_basis ? max_basis : std::max<uint64_t>(5ull * count, count + 200ull);
+  cap = (cap + kBlock - 1) / kBlock * kBlock;  // whole blocks, so every coupling is kept (64 bits: no wrap)
+  return static_cast<uint32_t>(std::min<uint64_t>(cap, n));
 }
 
 // Orthonormalises x against Q's columns [from, to) (two passes of classical Gram-Schmidt, which
@@ -184,13 +184,17 @@ LaplaceSpectrum laplace_spectrum(const SurfaceMesh& mesh, const LaplaceSpectrumO
   if (mesh.n_faces() == 0) fail(ErrorCode::kEmptyMesh, "Laplace spectrum: the mesh has no faces");
 
   const uint32_t n = mesh.n_vertices();
-  const std::vector<double> mass = lumped_mass(mesh);
+  for (const Vec3& x : mesh.positions())
+    if (!x.allFinite()) fail(ErrorCode::kInvalidMesh, "Laplace spectrum: a vertex position is not finite");
+  // Degenerate triangles are left out of both operators: they have no area to carry heat, and
+  // their bounded cotangents would make L indefinite once their lone vertices are dropped.
+  const std::vector<double> mass = lumped_mass(mesh, true);
   double area = 0;
   for (double x : mass) area += x;
   if (!std::isfinite(area)) fail(ErrorCode::kInvalidMesh, "Laplace spectrum: the mesh area is not finite");
   if (!(area > 0)) fail(ErrorCode::kEmptyMesh, "Laplace spectrum: the mesh has zero area");
 
-  // Vertices in no triangle (or only in zero-area ones) have no mass and an empty row: left out.
+  // Vertices in no kept triangle have no mass and an empty row: left out.
   std::vector<int64_t> index(n, -1);
   std::vector<uint32_t> kept;
   for (uint32_t v = 0; v < n; ++v)
@@ -201,7 +205,7 @@ LaplaceSpectrum laplace_spectrum(const SurfaceMesh& mesh, const LaplaceSpectrumO
   const uint32_t nk = static_cast<uint32_t>(kept.size());
   Eigen::VectorXd m(nk);
   for (uint32_t i = 0; i < nk; ++i) m[i] = mass[kept[i]] / area;
-  const Eigen::SparseMatrix<double> full = cotangent_laplacian(mesh);
+  const Eigen::SparseMatrix<double> full = cotangent_laplacian(mesh, true);
   Eigen::SparseMatrix<double> L(nk, nk);
   {
     std::vector<Eigen::Triplet<double>> entries;

@@ -39,9 +39,11 @@ struct LaplaceSpectrum {
 };
 
 // Throws Error(kInvalidArgument) for count 0, tolerance not in (0, 1e-2] or max_basis below
-// count; Error(kEmptyMesh) for a mesh without faces or with zero area; Error(kInvalidMesh) when
-// the shifted Laplacian cannot be factorised (non-finite positions); Error(kInternal) when the
-// pairs have not converged within max_basis vectors.
+// count; Error(kEmptyMesh) for a mesh without faces or with zero area; Error(kInvalidMesh) for a
+// non-finite position or when the shifted Laplacian cannot be factorised; Error(kInternal) when
+// the pairs have not converged within max_basis vectors. Degenerate triangles (laplacian.h's
+// degenerate_triangle) are left out of L and M, so a vertex only in such triangles is one in no
+// triangle.
 LaplaceSpectrum laplace_spectrum(const SurfaceMesh& mesh, const LaplaceSpectrumOptions& options = {});
 
 // Estimated peak bytes laplace_spectrum allocates for a mesh of n vertices (the basis dominates).

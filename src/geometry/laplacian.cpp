@@ -14,12 +14,18 @@ double cotangent(const Vec3& u, const Vec3& v) {
   return std::clamp(cos_scaled / sin_scaled, -1e6, 1e6);
 }
 
-Eigen::SparseMatrix<double> cotangent_laplacian(const SurfaceMesh& mesh) {
+bool degenerate_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double longest = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  return !((b - a).cross(c - a).norm() > 1e-12 * longest);
+}
+
+Eigen::SparseMatrix<double> cotangent_laplacian(const SurfaceMesh& mesh, bool skip_degenerate) {
   const uint32_t n = mesh.n_vertices();
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(static_cast<size_t>(mesh.n_faces()) * 12);
   const auto& p = mesh.positions();
   for (const auto& t : mesh.triangles()) {
+    if (skip_degenerate && degenerate_triangle(p[t[0]], p[t[1]], p[t[2]])) continue;
     for (int i = 0; i < 3; ++i) {
       // The corner at t[i] is opposite the edge (t[j], t[k]).
       const uint32_t a = t[i], b = t[(i + 1) % 3], c = t[(i + 2) % 3];
@@ -36,10 +42,11 @@ Eigen::SparseMatrix<double> cotangent_laplacian(const SurfaceMesh& mesh) {
   return L;
 }
 
-std::vector<double> lumped_mass(const SurfaceMesh& mesh) {
+std::vector<double> lumped_mass(const SurfaceMesh& mesh, bool skip_degenerate) {
   std::vector<double> mass(mesh.n_vertices(), 0.0);
   const auto& p = mesh.positions();
   for (const auto& t : mesh.triangles()) {
+    if (skip_degenerate && degenerate_triangle(p[t[0]], p[t[1]], p[t[2]])) continue;
     const double third = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm() / 6.0;
     for (uint32_t v : t) mass[v] += third;
   }

@@ -34,6 +34,20 @@ double fused_strings_term(const Signature& a, const Signature& b, const Distance
   return options.fused.strings_weight * string_distance(a, b, options.strings);
 }
 
+// The fused kind's factor on EMD + strings term: heat distance ^ heat_exponent; 1 for other kinds
+// and for two fused signatures without heat parts (format version 1).
+double fused_heat_factor(const Signature& a, const Signature& b, const DistanceOptions& options) {
+  if (a.kind != SignatureKind::kFused) return 1;
+  const bool ha = !a.heat.empty(), hb = !b.heat.empty();
+  if (!ha && !hb) return 1;
+  if (ha != hb)
+    fail(ErrorCode::kInvalidArgument,
+         "cannot compare a fused signature with a heat part and one without (saved before format version 2): "
+         "describe the older mesh again");
+  if (options.fused.heat_exponent == 0) return 1;
+  return std::pow(heat_kernel_distance(a, b), options.fused.heat_exponent);
+}
+
 }  // namespace
 
 const char* signature_kind_name(SignatureKind kind) {
@@ -59,6 +73,8 @@ const char* signature_kind_name(SignatureKind kind) {
 void check_fused_distance_options(const FusedDistanceOptions& options) {
   if (!(options.strings_weight >= 0) || !std::isfinite(options.strings_weight))
     fail(ErrorCode::kInvalidArgument, "fused distance: strings_weight must be finite and non-negative");
+  if (!(options.heat_exponent >= 0) || !std::isfinite(options.heat_exponent))
+    fail(ErrorCode::kInvalidArgument, "fused distance: heat_exponent must be finite and non-negative");
 }
 
 void check_distance_options(const DistanceOptions& options) {
@@ -77,6 +93,7 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
   if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, options.mlsd);
   if (a.kind == SignatureKind::kStrings) return string_distance(a, b, options.strings);
   const double strings_term = fused_strings_term(a, b, options);
+  const double heat_factor = fused_heat_factor(a, b, options);
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
   const std::vector<double> cost = ground_distance_matrix(a, b, options.bdla);
   std::vector<double> wa, wb;
@@ -85,7 +102,7 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
   const auto n = static_cast<uint32_t>(wa.size()), m = static_cast<uint32_t>(wb.size());
   const double emd = solver ? solver->solve(wa.data(), n, wb.data(), m, cost.data()).distance
                             : earth_movers_distance(wa.data(), n, wb.data(), m, cost.data()).distance;
-  return emd + strings_term;
+  return (emd + strings_term) * heat_factor;
 }
 
 SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
@@ -151,7 +168,7 @@ SignatureMatch signature_match(const Signature& a, const Signature& b, const Dis
   const uint32_t m = static_cast<uint32_t>(wb.size());
   EmdResult r = earth_movers_distance(wa.data(), static_cast<uint32_t>(wa.size()), wb.data(), m, cost.data(), o);
   SignatureMatch match;
-  match.distance = r.distance + fused_strings_term(a, b, options);
+  match.distance = (r.distance + fused_strings_term(a, b, options)) * fused_heat_factor(a, b, options);
   match.flow = std::move(r.flow);
   std::stable_sort(match.flow.begin(), match.flow.end(), [](const EmdFlow& x, const EmdFlow& y) {
     return x.mass != y.mass ? x.mass > y.mass : (x.from != y.from ? x.from < y.from : x.to < y.to);

@@ -25,11 +25,22 @@ struct SignatureMatch {
 // + DCG summed over tosca5k, all of shrec07-watertight and its 11 articulated classes is 10.227 at
 // 0.4, 10.225 at 0.3, 10.199 at 0.5, 10.194 at 0.2 and 9.732 at 0 (BDLA alone); docs/RESULTS.md.
 // The string distance is not a metric, so neither is the sum: the index takes BDLA signatures only.
+//
+// With a heat part (signatures described since format version 2), the sum is multiplied by the
+// heat kernel distance (signature/heat_kernel.h) to the power heat_exponent: the topological
+// features say which parts match, the heat kernel how the whole diffuses, and the product ranks
+// a shape first only when both agree, whatever the two distances' scales. 0.5 by measurement
+// (the fused and heat eval matrices combined offline; NN + FT + ST + E + DCG summed over
+// tosca5k, shrec07-watertight and its 11 articulated classes): 12.369 at 0.5, 12.324 at 0.25,
+// 12.329 at 0.75, 12.19 at 1, against 12.281 for the best sum fused + w heat (w = 0.5) and
+// 11.67 for fused alone; README. A fused signature with a heat part and one without (an older
+// file) cannot be compared (Error(kInvalidArgument)): re-describe the older one.
 struct FusedDistanceOptions {
   double strings_weight = 0.4;  // finite, >= 0
+  double heat_exponent = 0.5;   // finite, >= 0; 0 leaves the heat part out
 };
 
-// Throws Error(kInvalidArgument) for a negative or non-finite strings_weight.
+// Throws Error(kInvalidArgument) for a negative or non-finite strings_weight or heat_exponent.
 void check_fused_distance_options(const FusedDistanceOptions& options);
 
 // The options of every kind's distance, so that one struct goes wherever a distance is taken
@@ -51,8 +62,10 @@ void check_distance_options(const DistanceOptions& options);
 // Dispatches on the kind: kBdla the EMD above (options.bdla; reuses solver's buffers when given,
 // one solver per thread), kD2 the L1 distance of the histograms (d2_distribution.h, a metric),
 // kMlsd 1 - Eq. 4.11 (mlsd_distance.h), kStrings Hong & Kim's Hungarian matching of the strings
-// (string_distance.h), kReeb 1 - Hilaga's SIM (reeb_distance.h), kFused the BDLA EMD plus
-// fused.strings_weight times the string distance, each with its field of options.
+// (string_distance.h), kReeb 1 - Hilaga's SIM (reeb_distance.h), kHeat the mean absolute
+// difference of the log HKS quantiles (heat_kernel.h, a metric), kFused the BDLA EMD plus
+// fused.strings_weight times the string distance, times the heat distance ^ fused.heat_exponent
+// when both have a heat part, each with its field of options.
 // Throws Error(kInvalidArgument) when the two kinds differ ("cannot compare a D2 signature with a
 // BDLA signature") or a signature is empty.
 double signature_distance(const Signature& a, const Signature& b, const DistanceOptions& options = {},
@@ -68,8 +81,8 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
 // finest-level nodes of the a-led matching (from/to index a.reeb.levels[R].nodes / b's, mass =
 // sim(m, n) / (R + 1), the pair's part of SIM(a, b), cost = w |a(m) - a(n)| + (1 - w) |l(m) - l(n)|),
 // largest masses first; the coarser levels' pairs are not listed. kFused: the BDLA features' EMD
-// flow and costs (their sum of mass * cost is the EMD term) with the fused distance; the strings'
-// pairs are signature_match of the two strings parts. kD2 has no correspondence:
+// flow and costs (their sum of mass * cost is the EMD term, before the heat factor) with the fused distance; the strings'
+// pairs are signature_match of the two strings parts. kD2 and kHeat have no correspondence:
 // Error(kInvalidArgument).
 SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options = {});
 

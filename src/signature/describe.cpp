@@ -53,13 +53,15 @@ std::function<void()> within(const DescribeOptions& o, double begin, double end,
 }  // namespace
 
 uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions& options) {
-  // kFused: the two parts run one after the other, so the peak is the larger part's.
+  // kFused: the three parts run one after the other, so the peak is the largest part's.
   if (options.kind == SignatureKind::kFused) {
     DescribeOptions part = options;
-    part.kind = SignatureKind::kBdla;
-    const uint64_t bdla = describe_memory_estimate(mesh, part);
-    part.kind = SignatureKind::kStrings;
-    return std::max(bdla, describe_memory_estimate(mesh, part));
+    uint64_t peak = 0;
+    for (const SignatureKind kind : {SignatureKind::kBdla, SignatureKind::kStrings, SignatureKind::kHeat}) {
+      part.kind = kind;
+      peak = std::max(peak, describe_memory_estimate(mesh, part));
+    }
+    return peak;
   }
   // kReeb: the sampled integral geodesic keeps one float field per base vertex until the cells are
   // known. Measured: `topomatch describe --method mrg` of a 27.8k-vertex SHREC mesh peaks at 32.8 MB
@@ -113,8 +115,8 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
       });
     case SignatureKind::kFused: {
       // Each part exactly as its own kind describes it (so it equals that signature byte for byte):
-      // BDLA in the first 30% of the progress range (its share of the time at 5k vertices, 50 of
-      // 160 ms), then the strings; the first part's "done" is not passed on.
+      // BDLA, strings and heat in 15%, 30% and 55% of the progress range (their shares of the
+      // time at 5k vertices, about 55, 110 and 210 ms); the earlier parts' "done" is not passed on.
       const auto part_progress = [&](double begin, double end, bool last) -> std::function<bool(double, const char*)> {
         if (!options.progress) return nullptr;
         return [&options, begin, end, last](double f, const char* name) {
@@ -125,11 +127,16 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
       DescribeOptions part = options;
       part.max_vertices = part.max_faces = part.max_memory_bytes = 0;  // checked above, for the whole
       part.kind = SignatureKind::kBdla;
-      part.progress = part_progress(0.0, 0.3, false);
+      part.progress = part_progress(0.0, 0.15, false);
       Signature s = describe_mesh(mesh, part, regions_out);
       part.kind = SignatureKind::kStrings;
-      part.progress = part_progress(0.3, 1.0, true);
+      part.progress = part_progress(0.15, 0.45, false);
       s.strings = describe_mesh(mesh, part).strings;
+      part.kind = SignatureKind::kHeat;
+      part.progress = part_progress(0.45, 1.0, true);
+      Signature heat = describe_mesh(mesh, part);
+      s.heat_times = std::move(heat.heat_times);
+      s.heat = std::move(heat.heat);
       s.kind = SignatureKind::kFused;
       return s;
     }

@@ -71,8 +71,8 @@ uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions
 // When regions_out is given it receives the partition the features came from (for
 // visualisation); for the other kinds it is reset to an empty BdlaResult. kD2: d2_signature;
 // kMlsd: mlsd_signature; kStrings: strings_signature; kReeb: mrg_signature; kHeat: heat_kernel_signature; kFused: the kBdla
-// signature (regions_out as for kBdla) with the kStrings signature's strings, each part equal to
-// what its own kind gives. Throws Error(kInvalidArgument) for an unknown kind.
+// signature (regions_out as for kBdla) with the kStrings signature's strings and the kHeat
+// signature's descriptor, each part equal to what its own kind gives. Throws Error(kInvalidArgument) for an unknown kind.
 Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options = {}, BdlaResult* regions_out = nullptr);
 
 }  // namespace topomatch

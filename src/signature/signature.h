@@ -6,8 +6,9 @@
 // MLSD a list of topological points (thesis chapter 4), strings the topological strings of Hong &
 // Kim (seed 001), MRG a multiresolution Reeb graph (Hilaga 2001), heat the quantiles of the heat
 // kernel signature (signature/heat_kernel.h); `features` stays empty for them.
-// The fused kind holds both a BDLA feature set (`features`) and topological strings (`strings`)
-// of the same mesh, compared by the sum of the two distances (match/signature_distance.h).
+// The fused kind holds a BDLA feature set (`features`), topological strings (`strings`) and a heat
+// kernel descriptor (`heat`, absent in files of format version 1) of the same mesh, compared as
+// match/signature_distance.h's FusedDistanceOptions says.
 #pragma once
 
 #include <array>
@@ -24,7 +25,7 @@ enum class SignatureKind : uint32_t {
   kMlsd = 3,  // thesis chapter 4: Modified LSD points + maximum-weight bipartite matching
   kStrings = 4,  // Hong & Kim (seed 001): topological strings of SDF values + Hungarian matching
   kReeb = 5,  // Hilaga et al. 2001: multiresolution Reeb graph + coarse-to-fine topology matching
-  kFused = 6,  // kBdla's features and kStrings' strings of one mesh: EMD + w * string distance
+  kFused = 6,  // kBdla's features, kStrings' strings and kHeat's descriptor of one mesh: (EMD + w S) H^b
   kHeat = 7,   // Sun et al. 2009 / TreeSha (seed 004): quantiles of the heat kernel signature, L1
 };
 
@@ -77,8 +78,8 @@ struct Signature {
   std::vector<MlsdPoint> points;      // kMlsd only: maxima first, then saddles, each in LSD order
   std::vector<TopologicalString> strings;  // kStrings and kFused: by decreasing integral geodesic of the tip
   ReebGraph reeb;                     // kReeb only: levels 0..R
-  std::vector<double> heat_times;     // kHeat only: the diffusion times, ascending (unit-area mesh)
-  std::vector<double> heat;           // kHeat only: log HKS quantiles, heat_times.size() x quantiles, time-major
+  std::vector<double> heat_times;     // kHeat and kFused: the diffusion times, ascending (unit-area mesh)
+  std::vector<double> heat;           // kHeat and kFused: log HKS quantiles, heat_times.size() x quantiles, time-major
 };
 
 }  // namespace topomatch

@@ -95,9 +95,9 @@ void quantize_signature(Signature& s) {
 
 namespace {
 
-void write_header(ByteWriter& w, SignatureKind kind, uint32_t bands, uint32_t count) {
+void write_header(ByteWriter& w, SignatureKind kind, uint32_t bands, uint32_t count, uint16_t version = 1) {
   w.bytes(kMagic, 4);
-  w.u16(kSignatureFormatVersion);
+  w.u16(version);
   w.u16(kByteOrderMark);
   w.u32(static_cast<uint32_t>(kind));
   w.u32(bands);
@@ -371,8 +371,10 @@ Signature deserialize_reeb(ByteReader& r, const uint8_t* data, uint32_t resoluti
   return s;
 }
 
-// kFused: the two parts as complete signatures of their own kinds (header, payload, checksum),
-// each behind its byte length, so a part is checked and read exactly as a file of that kind.
+// kFused: the parts as complete signatures of their own kinds (header, payload, checksum), each
+// behind its byte length, so a part is checked and read exactly as a file of that kind. Format
+// version 1 holds the BDLA and strings parts; version 2 adds the heat part (a reader of version 1
+// refuses it with kVersionMismatch rather than misreading it). Without heat, version 1 is written.
 std::string serialize_fused(const Signature& s) {
   Signature bdla;
   bdla.kind = SignatureKind::kBdla;
@@ -380,24 +382,36 @@ std::string serialize_fused(const Signature& s) {
   Signature strings;
   strings.kind = SignatureKind::kStrings;
   strings.strings = s.strings;
+  std::vector<std::string> parts = {serialize_signature(bdla), serialize_signature(strings)};
+  if (!s.heat.empty() || !s.heat_times.empty()) {
+    Signature heat;
+    heat.kind = SignatureKind::kHeat;
+    heat.heat_times = s.heat_times;
+    heat.heat = s.heat;
+    parts.push_back(serialize_signature(heat));
+  }
   ByteWriter w;
-  write_header(w, SignatureKind::kFused, 0, 2);
-  for (const std::string& part : {serialize_signature(bdla), serialize_signature(strings)}) {
+  write_header(w, SignatureKind::kFused, 0, static_cast<uint32_t>(parts.size()), parts.size() == 3 ? 2 : 1);
+  for (const std::string& part : parts) {
     w.u32(static_cast<uint32_t>(part.size()));
     w.bytes(part.data(), part.size());
   }
   return finish(w);
 }
 
-Signature deserialize_fused(ByteReader& r, const uint8_t* data, uint32_t bands, uint32_t count) {
+Signature deserialize_fused(ByteReader& r, const uint8_t* data, uint16_t version, uint32_t bands, uint32_t count) {
   if (bands != 0) fail(ErrorCode::kMalformed, "signature byte 12: a fused signature's band count is not 0");
-  if (count != 2)
-    fail(ErrorCode::kMalformed, "signature byte 16: a fused signature holds 2 parts, not " + std::to_string(count));
+  const uint32_t parts = version >= 2 ? 3 : 2;
+  if (count != parts)
+    fail(ErrorCode::kMalformed, "signature byte 16: a version " + std::to_string(version) + " fused signature holds " +
+                                    std::to_string(parts) + " parts, not " + std::to_string(count));
   r.need(4);
   check_body(r, data, r.remaining() - 4);  // the whole payload, whatever the parts' lengths say
   Signature s;
   s.kind = SignatureKind::kFused;
-  for (const SignatureKind kind : {SignatureKind::kBdla, SignatureKind::kStrings}) {
+  const SignatureKind kinds[3] = {SignatureKind::kBdla, SignatureKind::kStrings, SignatureKind::kHeat};
+  for (uint32_t p = 0; p < parts; ++p) {
+    const SignatureKind kind = kinds[p];
     const size_t at = r.offset();
     r.need(4);
     const uint32_t length = r.u32();
@@ -414,10 +428,14 @@ Signature deserialize_fused(ByteReader& r, const uint8_t* data, uint32_t bands, 
                                       std::to_string(part_kind) + ", not " +
                                       std::to_string(static_cast<uint32_t>(kind)));
     Signature part = deserialize_signature(bytes, length);
-    if (kind == SignatureKind::kBdla)
+    if (kind == SignatureKind::kBdla) {
       s.features = std::move(part.features);
-    else
+    } else if (kind == SignatureKind::kStrings) {
       s.strings = std::move(part.strings);
+    } else {
+      s.heat_times = std::move(part.heat_times);
+      s.heat = std::move(part.heat);
+    }
   }
   if (r.remaining() != 4)
     fail(ErrorCode::kMalformed, "signature has " + std::to_string(r.remaining() - 4) + " bytes after its parts");
@@ -439,7 +457,7 @@ std::string serialize_signature(const Signature& s) {
     fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " features");
   ByteWriter w;
   w.bytes(kMagic, 4);
-  w.u16(kSignatureFormatVersion);
+  w.u16(1);
   w.u16(kByteOrderMark);
   w.u32(static_cast<uint32_t>(s.kind));
   w.u32(kHistogramBands);
@@ -490,7 +508,7 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
     if (kind == static_cast<uint32_t>(SignatureKind::kHeat)) return deserialize_heat(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kStrings)) return deserialize_strings(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kReeb)) return deserialize_reeb(r, data, bands, count);
-    if (kind == static_cast<uint32_t>(SignatureKind::kFused)) return deserialize_fused(r, data, bands, count);
+    if (kind == static_cast<uint32_t>(SignatureKind::kFused)) return deserialize_fused(r, data, version, bands, count);
     return deserialize_mlsd(r, data, bands, count);
   }
   if (bands != kHistogramBands)

@@ -227,6 +227,7 @@ class tm_distance_options(Structure):
         ("strings_alpha", c_double),
         ("mrg_weight", c_double),
         ("fused_strings_weight", c_double),
+        ("fused_heat_exponent", c_double),
     ]
 
 

@@ -485,7 +485,8 @@ def _distance_struct(weights):
     names = ("w_geodesic", "w_curvature", "w_area", "w_distance")
     if isinstance(weights, dict):
         for k, v in weights.items():
-            if k not in names + ("mlsd_w_t", "mlsd_w_s", "strings_alpha", "mrg_weight", "fused_strings_weight"):
+            if k not in names + ("mlsd_w_t", "mlsd_w_s", "strings_alpha", "mrg_weight", "fused_strings_weight",
+                                 "fused_heat_exponent"):
                 raise TypeError("unknown weight %r; one of %s" % (k, ", ".join(names)))
             setattr(o, k, v)
     else:
@@ -525,7 +526,7 @@ class Signature(_Owned):
     def distance(self, other, weights=None):
         """The kind's distance (BDLA: EMD over the Eq. 5.18 ground distance). weights: the four BDLA
         weights as a tuple, or a dict of tm_distance_options fields (mlsd_w_t, mlsd_w_s,
-        strings_alpha, mrg_weight, fused_strings_weight too)."""
+        strings_alpha, mrg_weight, fused_strings_weight, fused_heat_exponent too)."""
         d = c_double()
         self._call("tm_signature_distance", self._other(other), _distance_options(weights), byref(d))
         return d.value
