@@ -159,9 +159,12 @@ int main(int argc, char** argv) {
     mrg.kind = tp::SignatureKind::kReeb;
     mrg.mrg.graph.resolution = 4;
     put("signature", name + "_mrg.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, mrg)));
-    tp::DescribeOptions fused = options;  // two complete signatures nested in one (kind 6)
+    tp::DescribeOptions fused = options;  // three complete signatures nested in one (kind 6, format version 2)
     fused.kind = tp::SignatureKind::kFused;
     put("signature", name + "_fused.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, fused)));
+    tp::DescribeOptions heat = options;  // kind 7; also the third part of the fused file above
+    heat.kind = tp::SignatureKind::kHeat;
+    put("signature", name + "_heat.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, heat)));
   }
   // Saved indexes: empty, one entry, and all of the signatures above with labels and a removal.
   tm_context* ctx = nullptr;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs `topomatch eval` for every signature kind (bdla, d2, mlsd, strings, mrg, fused) on tosca5k, all of
+# Runs `topomatch eval` for every signature kind (bdla, d2, mlsd, strings, mrg, heat, fused) on tosca5k, all of
 # shrec07-watertight and its 11 articulated classes, and writes docs/RESULTS.md (one table per
 # set with NN, FT, ST, E, DCG, median describe time per mesh and median time per comparison,
 # beside the reference D2 / ShapeDNA figures of ../shared/baselines) and docs/results_*.svg
@@ -8,6 +8,8 @@
 # Usage: bash scripts/compare_methods.sh [DATA_DIR] [TOPOMATCH_BINARY]
 #   DATA_DIR defaults to build/data (scripts/test.sh unpacks the sets there); the binary to
 #   build/release/examples/topomatch (built when missing).
+#   COMPARE_ONLY=heat,fused re-runs only those methods and reuses the other methods' results from
+#   an earlier run in build/compare (each must be there), for a change that touches only them.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 data="${1:-$root/build/data}"
@@ -23,7 +25,8 @@ done
 out="$root/build/compare"
 mkdir -p "$out" "$root/docs"
 articulated=human,glasses,ant,octopus,teddy,hand,plier,fish,bird,armadillo,fourleg
-methods=(bdla d2 mlsd strings mrg fused)
+methods=(bdla d2 mlsd strings mrg heat fused)
+only=",${COMPARE_ONLY:-},"
 
 run_set() {  # name dataset baseline.json [--classes list]
   local name=$1 dir=$2 base=$3
@@ -35,6 +38,12 @@ run_set() {  # name dataset baseline.json [--classes list]
     # The last run plots everything: its own curve, the baselines and the earlier runs' CSVs
     # (which hold only their own curve).
     if [ "$m" = "$last" ]; then extra=(--baseline "$base" "${curves[@]}"); fi
+    if [ "$only" != ",," ] && [[ "$only" != *",$m,"* ]]; then
+      [ -f "$out/$name-$m.json" ] || { echo "compare_methods: COMPARE_ONLY: $out/$name-$m.json is missing" >&2; exit 2; }
+      echo "compare_methods: $name / $m (kept from the earlier run)" >&2
+      curves+=(--curves "$out/$name-$m/pr.csv")
+      continue
+    fi
     echo "compare_methods: $name / $m" >&2
     "$tool" eval "$dir" "$@" --method "$m" --json --out "$out/$name-$m" "${extra[@]}" > "$out/$name-$m.json"
     curves+=(--curves "$out/$name-$m/pr.csv")
@@ -55,7 +64,8 @@ sets = [("tosca5k", "tosca5k", "base_tosca.json"),
 names = {"bdla": "topomatch BDLA (ch. 5, EMD)", "d2": "topomatch D2 (Osada 2001)", "mlsd": "topomatch MLSD (ch. 4, bipartite)",
          "strings": "topomatch strings (Hong & Kim, SDF + Hungarian)",
          "mrg": "topomatch MRG (Hilaga 2001, Reeb graph)",
-         "fused": "topomatch fused (BDLA EMD + 0.4 x strings)"}
+         "heat": "topomatch heat (heat kernel signature, Sun 2009)",
+         "fused": "topomatch fused ((BDLA EMD + 0.4 x strings) x heat^0.5)"}
 lines = ["# Retrieval results: every method on the same sets", "",
          "Written by `scripts/compare_methods.sh` (do not edit by hand). Every model queries all the",
          "others; NN, FT, ST, E, DCG as in `../shared/baselines/retrieval_metrics.py`. Times are the",
@@ -67,7 +77,7 @@ for key, title, base in sets:
     lines += ["## " + title, "", "| method | NN | FT | ST | E | DCG | describe ms / mesh | compare ms / pair |",
               "|---|---|---|---|---|---|---|---|"]
     n = None
-    for m in ("bdla", "d2", "mlsd", "strings", "mrg", "fused"):
+    for m in ("bdla", "d2", "mlsd", "strings", "mrg", "heat", "fused"):
         r = json.load(open(os.path.join(out, f"{key}-{m}.json")))
         n = r["models"]
         t = r["median_ms"]

@@ -377,18 +377,25 @@ def test_mrg_kind_describes_compares_and_lists_its_finest_nodes(ctx):
     assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT
 
 
-def test_fused_kind_is_the_emd_plus_the_weighted_strings_distance(ctx):
+def test_fused_kind_is_the_emd_plus_the_weighted_strings_distance_times_the_heat_factor(ctx):
     a, b = (ctx.creature("quadruped", seed=s, resolution=40) for s in (1, 2))
     fa, fb = a.describe("fused"), b.describe("fused")
     assert fa.kind == "fused"
     assert fa.distance(fa) == 0.0
     emd = a.describe("bdla").distance(b.describe("bdla"))
     strings = a.describe("strings").distance(b.describe("strings"))
-    assert fa.distance(fb) == pytest.approx(emd + 0.4 * strings, rel=1e-12)
-    assert fa.distance(fb, {"fused_strings_weight": 0.0}) == pytest.approx(emd, rel=1e-12)
+    ha, hb = a.describe("heat"), b.describe("heat")
+    assert ha.kind == "heat" and ha.distance(ha) == 0.0 and ha.distance(hb) > 0.0
+    heat = ha.distance(hb)
+    assert fa.distance(fb) == pytest.approx((emd + 0.4 * strings) * heat ** 0.5, rel=1e-12)
+    assert fa.distance(fb, {"fused_heat_exponent": 0.0}) == pytest.approx(emd + 0.4 * strings, rel=1e-12)
+    assert fa.distance(fb, {"fused_strings_weight": 0.0, "fused_heat_exponent": 0.0}) == pytest.approx(emd, rel=1e-12)
     assert len(fa.features) == len(a.describe("bdla").features)
     with ctx.signature_from_bytes(fa.serialize()) as c:
         assert c.kind == "fused" and c.distance(fa) == 0.0 and c.serialize() == fa.serialize()
     with pytest.raises(tm.Error) as e:
         fa.distance(fb, {"fused_strings_weight": -1.0})
+    assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT
+    with pytest.raises(tm.Error) as e:
+        fa.distance(fb, {"fused_heat_exponent": -1.0})
     assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT

@@ -231,6 +231,7 @@ pub const KIND_MLSD: i32 = sys::TM_SIGNATURE_MLSD;
 pub const KIND_STRINGS: i32 = sys::TM_SIGNATURE_STRINGS;
 pub const KIND_MRG: i32 = sys::TM_SIGNATURE_MRG;
 pub const KIND_FUSED: i32 = sys::TM_SIGNATURE_FUSED;
+pub const KIND_HEAT: i32 = sys::TM_SIGNATURE_HEAT;
 
 // ---------------------------------------------------------------------------------------------
 // Context

@@ -52,6 +52,7 @@ pub const TM_SIGNATURE_MLSD: i32 = 3;
 pub const TM_SIGNATURE_STRINGS: i32 = 4;
 pub const TM_SIGNATURE_MRG: i32 = 5;
 pub const TM_SIGNATURE_FUSED: i32 = 6;
+pub const TM_SIGNATURE_HEAT: i32 = 7;
 pub const TM_FEATURE_POINT: i32 = 0;
 pub const TM_FEATURE_RING: i32 = 1;
 
@@ -205,6 +206,7 @@ pub struct tm_distance_options {
     pub strings_alpha: f64,
     pub mrg_weight: f64,
     pub fused_strings_weight: f64,
+    pub fused_heat_exponent: f64,
 }
 
 #[repr(C)]
