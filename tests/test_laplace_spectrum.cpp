@@ -282,7 +282,8 @@ TEST(LaplaceSpectrum, rejects_bad_options_and_unusable_meshes) {
   EXPECT_EQ(error_code_of([&] { laplace_spectrum(mesh, with(10, 0.011, 0)); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(error_code_of([&] { laplace_spectrum(mesh, with(10, std::nan(""), 0)); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(error_code_of([&] { laplace_spectrum(mesh, with(10, 1e-6, 9)); }), ErrorCode::kInvalidArgument);
-  EXPECT_NO_THROW(laplace_spectrum(mesh, with(10, 1e-2, 10)));  // the limits themselves are allowed
+  EXPECT_EQ(error_code_of([&] { laplace_spectrum(mesh, with(10, 1e-6, 25)); }), ErrorCode::kInvalidArgument);
+  EXPECT_NO_THROW(laplace_spectrum(mesh, with(10, 1e-2, 26)));  // the limits themselves are allowed
 
   // No faces: an empty mesh and one with vertices only.
   EXPECT_EQ(error_code_of([&] { laplace_spectrum(SurfaceMesh()); }), ErrorCode::kEmptyMesh);
@@ -301,14 +302,37 @@ TEST(LaplaceSpectrum, rejects_bad_options_and_unusable_meshes) {
   EXPECT_EQ(error_code_of([&] { laplace_spectrum(make_mesh(bad)); }), ErrorCode::kInvalidMesh);
 }
 
-TEST(LaplaceSpectrum, too_small_a_basis_fails_with_internal_error) {
-  // 60 pairs need 216-240 basis vectors on meshes of this size; 64 cannot hold them.
+TEST(LaplaceSpectrum, a_small_basis_converges_by_thick_restarts_to_the_same_pairs) {
+  // 60 pairs take 216-240 basis vectors here without a restart; the smallest basis allowed,
+  // count + 16 = 76, must restart many times and still reach the same pairs.
   const SurfaceMesh mesh = make_mesh(capsule(0.6, 2.0, 48, 44, 10));
   ASSERT_GE(mesh.n_vertices(), 3000u);
-  LaplaceSpectrumOptions o;
-  o.count = 60;
-  o.max_basis = 64;
-  EXPECT_EQ(error_code_of([&] { laplace_spectrum(mesh, o); }), ErrorCode::kInternal);
+  const LaplaceSpectrum ref = laplace_spectrum(mesh);
+  const Eigen::SparseMatrix<double> L = cotangent_laplacian(mesh);
+  for (const uint32_t max_basis : {76u, 96u, 160u}) {
+    SCOPED_TRACE(max_basis);
+    LaplaceSpectrumOptions o;
+    o.max_basis = max_basis;
+    const LaplaceSpectrum s = laplace_spectrum(mesh, o);
+    EXPECT_LE(s.basis, max_basis);
+    ASSERT_EQ(s.values.size(), ref.values.size());
+    for (size_t i = 0; i < s.values.size(); ++i)
+      EXPECT_NEAR(s.values[i], ref.values[i], 1e-8 * std::max(ref.values[i], 1.0)) << i;
+    // Still eigenpairs of the unit-area problem, M-orthonormal.
+    const Eigen::VectorXd m = Eigen::Map<const Eigen::VectorXd>(s.mass.data(), s.mass.size());
+    const Eigen::MatrixXd gram = s.vectors.transpose() * m.asDiagonal() * s.vectors;
+    EXPECT_LT((gram - Eigen::MatrixXd::Identity(gram.rows(), gram.cols())).cwiseAbs().maxCoeff(), 1e-8);
+    const double area = s.area;
+    for (Eigen::Index i = 0; i < s.vectors.cols(); ++i) {
+      // L is of the mesh as given; on the unit-area mesh L is the same (cotangents do not scale).
+      // The tolerance (1e-6) bounds the residual of the shift-inverted operator; measured here,
+      // that makes |L phi - lambda M phi| up to 108 times 1e-6 of lambda |M phi| on the highest
+      // pairs (30-40 times without restarts), so the bound is 300 times.
+      const Eigen::VectorXd r = L * s.vectors.col(i) - s.values[i] * m.cwiseProduct(s.vectors.col(i));
+      EXPECT_LT(r.norm(), 3e-4 * std::max(1.0, s.values[i]) * (m.cwiseProduct(s.vectors.col(i))).norm() + 1e-10)
+          << i << " (area " << area << ")";
+    }
+  }
 }
 
 TEST(LaplaceSpectrum, is_deterministic) {

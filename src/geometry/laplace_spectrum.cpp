@@ -18,6 +18,7 @@ constexpr int kBlock = 8;
 // the shifted operator's eigenvalues 1 / (lambda + s) put the constant mode far ahead (1 / s) and
 // keep the factorisation positive definite with a condition number near lambda_max / s.
 constexpr double kShift = 1e-2;
+constexpr int kMaxRestarts = 200;
 
 uint64_t splitmix64(uint64_t& state) {
   uint64_t z = (state += 0x9e3779b97f4a7c15ull);
@@ -110,7 +111,12 @@ Pairs krylov_pairs(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd& 
   append(nullptr, std::min<Eigen::Index>(kBlock, cap));
 
   Eigen::Index done = 0;
-  const Eigen::Index first_check = std::min<Eigen::Index>(cap, 3 * static_cast<Eigen::Index>(want) + 2 * kBlock);
+  Eigen::Index first_check = std::min<Eigen::Index>(cap, 3 * static_cast<Eigen::Index>(want) + 2 * kBlock);
+  // A full basis is compressed to its `keep` best Ritz vectors and the iteration goes on from
+  // them (thick restart, as Krylov-Schur does): T Q' = Q' Theta + Q_next C S_last still holds,
+  // and the next block's explicit projection fills H's coupling rows, so nothing else changes.
+  const Eigen::Index keep = static_cast<Eigen::Index>(want) + (static_cast<Eigen::Index>(cap) - want - kBlock) / 2;
+  int restarts = 0;
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ritz;
   while (true) {
     const Eigen::Index b = filled - done;
@@ -125,20 +131,22 @@ Pairs krylov_pairs(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd& 
     done = filled;
 
     const bool exhausted = filled == n;
+    // No room for the next block (a basis as large as the mesh ends with a partial block instead).
+    const bool full = !exhausted && cap - filled < kBlock && cap < n;
     Eigen::MatrixXd C;
-    if (!exhausted && filled < cap) {
+    if (!exhausted && !full) {
       const Eigen::Index start = filled;
       append(&R, std::min<Eigen::Index>(kBlock, cap - filled));
       C = Q.middleCols(start, filled - start).transpose() * R;
     }
     // Rayleigh-Ritz costs O(basis^3), more than a block step, so it waits until the basis is
     // large enough to hold the pairs (measured: 216-240 vectors for 60 pairs on 5k-10k meshes).
-    if (done >= static_cast<Eigen::Index>(want) && (done >= first_check || exhausted || filled == done)) {
+    if (done >= static_cast<Eigen::Index>(want) && (done >= first_check || exhausted || full)) {
       ritz.compute(H.topLeftCorner(done, done));
       if (ritz.info() != Eigen::Success) fail(ErrorCode::kInternal, "Laplace spectrum: Rayleigh-Ritz failed");
       bool converged = true;
       if (!exhausted) {
-        const Eigen::MatrixXd Cr = C.size() ? C : R.transpose() * R;  // at the cap: |R y| via R^T R
+        const Eigen::MatrixXd Cr = C.size() ? C : R.transpose() * R;  // basis full: |R y| via R^T R
         for (Eigen::Index i = done - want; i < done && converged; ++i) {
           const Eigen::VectorXd yk = ritz.eigenvectors().col(i).segment(last, b);
           const double residual = C.size() ? (Cr * yk).norm() : std::sqrt(std::max(0.0, yk.dot(Cr * yk)));
@@ -147,9 +155,18 @@ Pairs krylov_pairs(const Eigen::SparseMatrix<double>& L, const Eigen::VectorXd& 
       }
       if (converged) break;
     }
-    if (filled == done) {  // nothing appended: the basis is at its limit
-      fail(ErrorCode::kInternal, "Laplace spectrum: " + std::to_string(want) + " eigenpairs did not converge within " +
-                                     std::to_string(cap) + " basis vectors (raise max_basis)");
+    if (full) {
+      if (++restarts > kMaxRestarts)
+        fail(ErrorCode::kInternal, "Laplace spectrum: " + std::to_string(want) + " eigenpairs did not converge in " +
+                                       std::to_string(kMaxRestarts) + " restarts of a " + std::to_string(cap) +
+                                       "-vector basis (raise max_basis)");
+      const Eigen::MatrixXd kept = Q.leftCols(done) * ritz.eigenvectors().rightCols(keep);
+      Q.leftCols(keep) = kept;
+      H.setZero();
+      H.topLeftCorner(keep, keep).diagonal() = ritz.eigenvalues().tail(keep);
+      filled = done = keep;
+      append(&R, kBlock);  // R is orthogonal to the old basis, so to its Ritz vectors
+      first_check = 0;     // from here on every block is checked
     }
   }
 
@@ -179,8 +196,8 @@ LaplaceSpectrum laplace_spectrum(const SurfaceMesh& mesh, const LaplaceSpectrumO
   if (options.count == 0) fail(ErrorCode::kInvalidArgument, "Laplace spectrum: count must be at least 1");
   if (!(options.tolerance > 0 && options.tolerance <= 1e-2))
     fail(ErrorCode::kInvalidArgument, "Laplace spectrum: tolerance must be in (0, 0.01]");
-  if (options.max_basis != 0 && options.max_basis < options.count)
-    fail(ErrorCode::kInvalidArgument, "Laplace spectrum: max_basis must be 0 or at least count");
+  if (options.max_basis != 0 && options.max_basis < static_cast<uint64_t>(options.count) + 2 * kBlock)
+    fail(ErrorCode::kInvalidArgument, "Laplace spectrum: max_basis must be 0 or at least count + 16");
   if (mesh.n_faces() == 0) fail(ErrorCode::kEmptyMesh, "Laplace spectrum: the mesh has no faces");
 
   const uint32_t n = mesh.n_vertices();

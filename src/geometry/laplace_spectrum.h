@@ -5,7 +5,8 @@
 //
 // Solver: block Krylov iteration on the shift-inverted operator M^1/2 (L + s M)^-1 M^1/2 (one
 // sparse LDLT factorisation, then a block of solves per step), with full reorthogonalisation and
-// Rayleigh-Ritz on the whole basis, as ARPACK's shift-invert mode does with a single vector. A
+// Rayleigh-Ritz on the whole basis and thick restarts when it is full, as ARPACK's shift-invert
+// mode does with a single vector. A
 // block of 8 vectors keeps eigenvalues of multiplicity up to 8 (a sphere's 3, 5, 7) from being
 // missed, which a single-vector Lanczos run can do on a symmetric mesh. Small meshes are solved
 // densely. Deterministic: the start block comes from a fixed seed.
@@ -23,7 +24,7 @@ namespace topomatch {
 struct LaplaceSpectrumOptions {
   uint32_t count = 60;       // eigenpairs wanted, smallest first (the constant mode included)
   double tolerance = 1e-6;   // residual of each Ritz pair of the shift-inverted operator, relative
-  uint32_t max_basis = 0;    // Krylov basis limit; 0: max(5 count, count + 200), at most the vertices
+  uint32_t max_basis = 0;    // Krylov basis size before a restart; 0: max(5 count, count + 200); >= count + 16
 };
 
 // Eigenvalues and M-orthonormal eigenvectors for the mesh scaled to unit area: the values are
@@ -38,10 +39,11 @@ struct LaplaceSpectrum {
   uint32_t basis = 0;          // Krylov basis size used (0 for the dense path)
 };
 
-// Throws Error(kInvalidArgument) for count 0, tolerance not in (0, 1e-2] or max_basis below
-// count; Error(kEmptyMesh) for a mesh without faces or with zero area; Error(kInvalidMesh) for a
+// Throws Error(kInvalidArgument) for count 0, tolerance not in (0, 1e-2] or max_basis not 0
+// and below count + 16; Error(kEmptyMesh) for a mesh without faces or with zero area; Error(kInvalidMesh) for a
 // non-finite position or when the shifted Laplacian cannot be factorised; Error(kInternal) when
-// the pairs have not converged within max_basis vectors. Degenerate triangles (laplacian.h's
+// the pairs have not converged after 200 restarts (not seen: a basis of count + 16 converges
+// in a few dozen). Degenerate triangles (laplacian.h's
 // degenerate_triangle) are left out of L and M, so a vertex only in such triangles is one in no
 // triangle.
 LaplaceSpectrum laplace_spectrum(const SurfaceMesh& mesh, const LaplaceSpectrumOptions& options = {});
