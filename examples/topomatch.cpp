@@ -395,6 +395,8 @@ const char* kEvalUsage =
     "  --seeds N      Modified LSD seeds (bdla; default 4)\n"
     "  --exact-integral  strings: the exact integral geodesic instead of the sampled one\n"
     "  --alpha A      strings: Eq. 4 penalty slope (default 0.2)\n"
+    "  --heat-exponent B  fused: the power of the heat distance that multiplies the rest\n"
+    "                 (default 0.5; 0 leaves the heat part out)\n"
     "  --mrg-resolution R  2^R mu intervals at the finest level (mrg; default 6)\n"
     "  --json         one object: the figures, the median times and the precision-recall curve\n";
 
@@ -820,6 +822,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
       describe.strings_exact_integral = 1;
     } else if (a == "--alpha" && value) {
       distance.strings_alpha = std::strtod(argv[++i], nullptr);
+    } else if (a == "--heat-exponent" && value) {
+      distance.fused_heat_exponent = std::strtod(argv[++i], nullptr);
     } else if (a == "--mrg-resolution" && value) {
       describe.mrg_resolution = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
     } else if (!a.empty() && a[0] == '-') {

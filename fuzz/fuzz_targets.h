@@ -154,9 +154,28 @@ inline const tm_signature* reference() {
   return sig;
 }
 
+inline const tm_signature* reference_heat() {
+  static tm_signature* sig = [] {
+    tm_creature_options c;
+    tm_creature_options_init(&c, sizeof c);
+    c.resolution = 40;
+    tm_mesh* mesh = nullptr;
+    tm_signature* s = nullptr;
+    tm_describe_options o = small_describe_options();
+    o.kind = TM_SIGNATURE_HEAT;
+    if (!check(tm_mesh_create_creature(context(), &c, nullptr, &mesh), "creature") ||
+        !check(tm_signature_compute(context(), mesh, &o, &s), "reference heat signature"))
+      bug("cannot make the reference heat signature", TM_OK);
+    tm_mesh_destroy(mesh);
+    return s;
+  }();
+  return sig;
+}
+
 // The whole pipeline: load with the format sniffed from the content, repair, describe with small
 // settings, match against a fixed signature (a described synthetic biped). The distance must be
 // finite and non-negative, the flow must carry unit mass, and the saved form must match alike.
+// Meshes of at most 600 vertices are also described by the heat kernel kind.
 inline void pipeline(const uint8_t* data, size_t size) {
   const tm_signature* ref = reference();
   tm_mesh_options mo = small_mesh_options();
@@ -192,6 +211,23 @@ inline void pipeline(const uint8_t* data, size_t size) {
     if (!check(tm_signature_distance(context(), back, ref, nullptr, &d2), "distance") || d2 != d)
       bug("a saved signature matches differently", TM_OK);
   }
+  // The heat kernel kind (the Laplace spectrum's solver) on small inputs only, to keep an input
+  // to milliseconds: a descriptor at distance 0 from itself and finite from the reference's.
+  tm_mesh_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  if (!check(tm_mesh_get_info(context(), mesh, &info), "info") || info.vertex_count > 600) return;
+  tm_describe_options h = small_describe_options();
+  h.kind = TM_SIGNATURE_HEAT;
+  SignaturePtr heat_owner;
+  tm_signature*& heat = heat_owner.p;
+  if (!check(tm_signature_compute(context(), mesh, &h, &heat), "heat signature")) return;
+  double self = -1, other = -1;
+  if (!check(tm_signature_distance(context(), heat, heat, nullptr, &self), "heat distance") || self != 0)
+    bug("a heat signature is not at distance 0 from itself", TM_OK);
+  if (!check(tm_signature_distance(context(), heat, reference_heat(), nullptr, &other), "heat distance") ||
+      !std::isfinite(other) || other < 0)
+    bug("heat distance is not finite and non-negative", TM_OK);
 }
 
 using IndexPtr = Owned<tm_index, tm_index_destroy>;

@@ -302,11 +302,11 @@ TEST(Fused, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_cl
     std::printf("  %-8s %zu features, %zu strings; moved+scaled %.5f, subdivided %.5f, nearest other class %.5f\n",
                 c.label.c_str(), c.original.features.size(), c.original.strings.size(), c.moved_distance,
                 c.subdivided_distance, c.nearest_other);
-    // Measured: moved+scaled 0 to 0.0008 (the BDLA part's seeds), subdivided 0.24 to 0.52 of the
-    // nearest other class (the BDLA part moves most under re-tessellation; SignatureMetric's
-    // bound for BDLA alone is 1.0).
+    // Measured with the heat factor: moved+scaled below 0.000005, subdivided 0.033 to 0.13 of the
+    // nearest other class (0.24 to 0.52 before it: the BDLA part moves most under
+    // re-tessellation, the heat part hardly at all, and the product keeps the smaller).
     EXPECT_LT(c.moved_distance, 0.05 * c.nearest_other);
-    EXPECT_LT(c.subdivided_distance, 0.75 * c.nearest_other);
+    EXPECT_LT(c.subdivided_distance, 0.3 * c.nearest_other);
   }
 }
 

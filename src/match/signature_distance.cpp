@@ -63,7 +63,7 @@ const char* signature_kind_name(SignatureKind kind) {
     case SignatureKind::kReeb:
       return "MRG";
     case SignatureKind::kFused:
-      return "BDLA+strings";
+      return "fused";
     case SignatureKind::kHeat:
       return "heat";
   }

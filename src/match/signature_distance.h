@@ -30,11 +30,14 @@ struct SignatureMatch {
 // heat kernel distance (signature/heat_kernel.h) to the power heat_exponent: the topological
 // features say which parts match, the heat kernel how the whole diffuses, and the product ranks
 // a shape first only when both agree, whatever the two distances' scales. 0.5 by measurement
-// (the fused and heat eval matrices combined offline; NN + FT + ST + E + DCG summed over
-// tosca5k, shrec07-watertight and its 11 articulated classes): 12.369 at 0.5, 12.324 at 0.25,
-// 12.329 at 0.75, 12.19 at 1, against 12.281 for the best sum fused + w heat (w = 0.5) and
-// 11.67 for fused alone; README. A fused signature with a heat part and one without (an older
-// file) cannot be compared (Error(kInvalidArgument)): re-describe the older one.
+// (scripts/tune_fused_heat.sh: the fused and heat eval matrices combined; NN + FT + ST + E + DCG
+// summed over tosca5k, shrec07-watertight and its 11 articulated classes): 12.369 at 0.5, 12.325
+// at 0.25, 12.330 at 0.75, 12.289 at 1, against 12.280 for the best sum fused + w heat (w = 0.5),
+// 11.834 for fused alone and 11.762 for heat alone; README. A fused signature with a heat part
+// and one without (an older file) cannot be compared (Error(kInvalidArgument)): re-describe the
+// older one. Two meshes with equal heat descriptors are at distance 0 whatever their features
+// (all 70 float values equal: on the real sets only between identical files, SHREC 2007's
+// 226/227 and 243/251).
 struct FusedDistanceOptions {
   double strings_weight = 0.4;  // finite, >= 0
   double heat_exponent = 0.5;   // finite, >= 0; 0 leaves the heat part out
@@ -86,7 +89,7 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
 // Error(kInvalidArgument).
 SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options = {});
 
-// "BDLA", "D2", "MLSD", "strings", "MRG" (or "unknown") for messages.
+// "BDLA", "D2", "MLSD", "strings", "MRG", "fused", "heat" (or "unknown") for messages.
 const char* signature_kind_name(SignatureKind kind);
 
 }  // namespace topomatch

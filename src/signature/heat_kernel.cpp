@@ -39,7 +39,7 @@ Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions
   const LaplaceSpectrum spectrum = laplace_spectrum(mesh, so);
   const Eigen::Index n = spectrum.vectors.rows(), k = spectrum.vectors.cols();
 
-  // Vertices with mass, by the mass-weighted quantiles; vertices in no triangle take no part.
+  // The quantiles are over the vertices with mass, weighted by it; vertices in no triangle take no part.
   std::vector<uint32_t> used;
   for (Eigen::Index v = 0; v < n; ++v)
     if (spectrum.mass[v] > 0) used.push_back(static_cast<uint32_t>(v));
@@ -59,7 +59,7 @@ Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions
     std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return value[a] < value[b]; });
     // Quantile q of the mass distribution: linear between the sorted values placed at their
     // cumulative masses (numpy.interp over the cumulative sum, as the measurement used).
-    double before = 0, cumulative = 0;
+    double cumulative = 0;  // mass of order[0 .. j)
     size_t j = 0;
     for (uint32_t qi = 0; qi < options.quantiles; ++qi) {
       const double q = (qi + 0.5) / options.quantiles;
@@ -73,12 +73,11 @@ Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions
       } else if (j == order.size()) {
         x = value[order.back()];
       } else {
-        before = cumulative;
         const double after = cumulative + spectrum.mass[used[order[j]]];
-        const double f = (q - before) / (after - before);
+        const double f = (q - cumulative) / (after - cumulative);  // as numpy.interp computes it
         x = value[order[j - 1]] + f * (value[order[j]] - value[order[j - 1]]);
       }
-      // HKS >= phi_0^2 > 0 (the constant mode of each component); log of the float-rounded value.
+      // HKS >= phi_0^2 > 0 (the constant mode of each component); the log, rounded to float as saved.
       s.heat.push_back(static_cast<double>(static_cast<float>(std::log(std::max(x, 1e-300)))));
     }
   }

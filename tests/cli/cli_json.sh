@@ -111,6 +111,13 @@ check "library rejects a value: exit 2" 2 "not out and err['status'] == 'TM_ERRO
 "$tm" describe "$dir/hand_1.off" -o "$dir/d2.tms" --method d2 >/dev/null
 check "match of D2 signatures: the library's message" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'D2' in err['error']" -- \
   match "$dir/d2.tms" "$dir/d2.tms" --json
+check "describe --method heat" 0 "$no_err and d['method'] == 'heat' and d['features'] == 0" -- \
+  describe "$dir/hand_1.off" -o "$dir/h1.heat.tms" --method heat --json
+"$tm" describe "$dir/hand_2.off" -o "$dir/h2.heat.tms" --method heat >/dev/null
+check "distance of heat signatures" 0 "$no_err and d['distance'] > 0" -- \
+  distance "$dir/h1.heat.tms" "$dir/h2.heat.tms" --json
+check "match of heat signatures: the library's message" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'heat' in err['error']" -- \
+  match "$dir/h1.heat.tms" "$dir/h2.heat.tms" --json
 # Several inputs, one bad: the good one is still described, exit 2, one error line.
 check "one bad input among several" 2 "len(lines) == 1 and lines[0]['input'] == D + '/hand_1.off' and err['status'] == 'TM_ERROR_IO'" -- \
   describe "$dir/hand_1.off" "$dir/none.off" -o "$dir/mixed" --json

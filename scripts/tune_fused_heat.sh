@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# How the fused kind's heat exponent (and the sum it was measured against) was chosen: writes the
+# distance matrices of the fused kind without its heat factor (--heat-exponent 0) and of the heat
+# kind on tosca5k and all of shrec07-watertight, then scores (fused x heat^b) and (fused + w x
+# heat) by NN + FT + ST + E + DCG summed over tosca5k, shrec07-watertight and its 11 articulated
+# classes, with ../shared/baselines/retrieval_metrics.py (the definitions every figure here uses).
+# In-sample: the sets scored are the sets reported.
+#
+# Usage: bash scripts/tune_fused_heat.sh [DATA_DIR] [TOPOMATCH_BINARY]  (defaults as compare_methods.sh)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+data="${1:-$root/build/data}"
+tool="${2:-$root/build/release/examples/topomatch}"
+baselines="$root/../shared/baselines"
+out="$root/build/tune_fused_heat"
+mkdir -p "$out"
+for set in tosca5k shrec07-watertight; do
+  [ -f "$data/$set/labels.csv" ] || { echo "tune_fused_heat: $data/$set/labels.csv not found" >&2; exit 2; }
+  echo "tune_fused_heat: $set / fused without heat" >&2
+  "$tool" eval "$data/$set" --method fused --heat-exponent 0 --matrix "$out/$set-fused.csv" --out "$out/$set-fused" >/dev/null
+  echo "tune_fused_heat: $set / heat" >&2
+  "$tool" eval "$data/$set" --method heat --matrix "$out/$set-heat.csv" --out "$out/$set-heat" >/dev/null
+done
+/usr/bin/python3 - "$data" "$out" "$baselines" <<'PY'
+import csv, os, sys
+import numpy as np
+data, out, baselines = sys.argv[1:4]
+sys.path.insert(0, baselines)
+from retrieval_metrics import evaluate
+articulated = {"human", "glasses", "ant", "octopus", "teddy", "hand", "plier", "fish", "bird", "armadillo", "fourleg"}
+sets = []
+for name in ("tosca5k", "shrec07-watertight"):
+    labels = [r["class"] for r in csv.DictReader(open(os.path.join(data, name, "labels.csv")))]
+    fused = np.loadtxt(os.path.join(out, name + "-fused.csv"), delimiter=",")
+    heat = np.loadtxt(os.path.join(out, name + "-heat.csv"), delimiter=",")
+    sets.append((name, labels, fused, heat, None))
+    if name == "shrec07-watertight":
+        sets.append((name + " articulated", labels, fused, heat, [i for i, c in enumerate(labels) if c in articulated]))
+def figures(d, labels, keep):
+    if keep is not None:
+        d, labels = d[np.ix_(keep, keep)], [labels[i] for i in keep]
+    r = evaluate(d, labels)
+    return [r[k] for k in ("NN", "FT", "ST", "E", "DCG")]
+def report(title, combine):
+    rows = [figures(combine(f, h), labels, keep) for _, labels, f, h, keep in sets]
+    total = sum(sum(r) for r in rows)
+    print(f"{title:24s} {total:.3f}   " + "   ".join("/".join(f"{x:.3f}" for x in r) for r in rows))
+print("combination              sum      " + "   ".join(s[0] + " NN/FT/ST/E/DCG" for s in sets))
+report("fused (no heat)", lambda f, h: f)
+report("heat", lambda f, h: h)
+for b in (0.25, 0.5, 0.75, 1, 1.5, 2, 3):
+    report(f"fused x heat^{b:g}", lambda f, h, b=b: f * h ** b)
+for w in (0.25, 0.5, 1, 2, 4):
+    report(f"fused + {w:g} x heat", lambda f, h, w=w: f + w * h)
+PY
