@@ -500,6 +500,11 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
       kind != static_cast<uint32_t>(SignatureKind::kReeb) && kind != static_cast<uint32_t>(SignatureKind::kFused) &&
       kind != static_cast<uint32_t>(SignatureKind::kHeat))
     fail(ErrorCode::kVersionMismatch, "unknown signature kind " + std::to_string(kind));
+  // Version 2 changed the fused kind only (its heat part); every other kind is written as version
+  // 1, so one claiming 2 was not written by this library (and would not re-serialise to itself).
+  if (version == 2 && kind != static_cast<uint32_t>(SignatureKind::kFused))
+    fail(ErrorCode::kMalformed, "signature byte 4: format version 2 is for fused signatures only, not kind " +
+                                    std::to_string(kind));
   const uint32_t bands = r.u32();
   if (kind != static_cast<uint32_t>(SignatureKind::kBdla)) {
     const uint32_t count = r.u32();
