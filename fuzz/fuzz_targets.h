@@ -137,38 +137,29 @@ inline tm_describe_options small_describe_options() {
   return o;
 }
 
+// A described synthetic biped of the given kind (small describe options); the callers keep one.
+inline tm_signature* described_biped(tm_signature_kind kind) {
+  tm_creature_options c;
+  tm_creature_options_init(&c, sizeof c);
+  c.resolution = 40;
+  tm_mesh* mesh = nullptr;
+  tm_signature* s = nullptr;
+  tm_describe_options o = small_describe_options();
+  o.kind = kind;
+  if (!check(tm_mesh_create_creature(context(), &c, nullptr, &mesh), "creature") ||
+      !check(tm_signature_compute(context(), mesh, &o, &s), "reference signature"))
+    bug("cannot make a reference signature", TM_OK);
+  tm_mesh_destroy(mesh);
+  return s;
+}
+
 inline const tm_signature* reference() {
-  static tm_signature* sig = [] {
-    tm_creature_options c;
-    tm_creature_options_init(&c, sizeof c);
-    c.resolution = 40;
-    tm_mesh* mesh = nullptr;
-    tm_signature* s = nullptr;
-    const tm_describe_options o = small_describe_options();
-    if (!check(tm_mesh_create_creature(context(), &c, nullptr, &mesh), "creature") ||
-        !check(tm_signature_compute(context(), mesh, &o, &s), "reference signature"))
-      bug("cannot make the reference signature", TM_OK);
-    tm_mesh_destroy(mesh);
-    return s;
-  }();
+  static tm_signature* sig = described_biped(TM_SIGNATURE_BDLA);
   return sig;
 }
 
 inline const tm_signature* reference_heat() {
-  static tm_signature* sig = [] {
-    tm_creature_options c;
-    tm_creature_options_init(&c, sizeof c);
-    c.resolution = 40;
-    tm_mesh* mesh = nullptr;
-    tm_signature* s = nullptr;
-    tm_describe_options o = small_describe_options();
-    o.kind = TM_SIGNATURE_HEAT;
-    if (!check(tm_mesh_create_creature(context(), &c, nullptr, &mesh), "creature") ||
-        !check(tm_signature_compute(context(), mesh, &o, &s), "reference heat signature"))
-      bug("cannot make the reference heat signature", TM_OK);
-    tm_mesh_destroy(mesh);
-    return s;
-  }();
+  static tm_signature* sig = described_biped(TM_SIGNATURE_HEAT);
   return sig;
 }
 
