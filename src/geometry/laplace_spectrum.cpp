@@ -1,6 +1,7 @@
 #include "geometry/laplace_spectrum.h"
 
 #include "core/error.h"
+#include "core/random.h"
 #include "geometry/laplacian.h"
 
 #include <Eigen/Dense>
@@ -20,16 +21,9 @@ constexpr int kBlock = 8;
 constexpr double kShift = 1e-2;
 constexpr int kMaxRestarts = 200;
 
-uint64_t splitmix64(uint64_t& state) {
-  uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return z ^ (z >> 31);
-}
-
 void fill_random(Eigen::Ref<Eigen::VectorXd> x, uint64_t& state) {
   for (Eigen::Index i = 0; i < x.size(); ++i)
-    x[i] = static_cast<double>(splitmix64(state) >> 11) * 0x1p-52 - 1.0;  // uniform in [-1, 1)
+    x[i] = static_cast<double>(splitmix64_next(state) >> 11) * 0x1p-52 - 1.0;  // uniform in [-1, 1)
 }
 
 uint32_t dense_limit(uint32_t count) {

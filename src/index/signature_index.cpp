@@ -1,6 +1,7 @@
 #include "index/signature_index.h"
 
 #include "core/error.h"
+#include "core/random.h"
 #include "index/centroid_prefilter.h"
 
 #include <algorithm>
@@ -13,18 +14,10 @@
 namespace topomatch {
 namespace {
 
-uint64_t mix(uint64_t x) {  // splitmix64 finaliser: the id table's hash
-  x ^= x >> 30;
-  x *= 0xbf58476d1ce4e5b9ull;
-  x ^= x >> 27;
-  x *= 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 // Bucket of an id in a table of cap buckets (Lemire's multiply-shift: any cap, no modulo).
 __extension__ typedef unsigned __int128 Uint128;
 size_t bucket(uint64_t id, size_t cap) {
-  return static_cast<size_t>((static_cast<Uint128>(mix(id)) * cap) >> 64);
+  return static_cast<size_t>((static_cast<Uint128>(splitmix64_mix(id)) * cap) >> 64);
 }
 
 bool hit_less(const IndexHit& a, const IndexHit& b) {

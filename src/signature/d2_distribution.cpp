@@ -1,6 +1,7 @@
 #include "signature/d2_distribution.h"
 
 #include "core/error.h"
+#include "core/random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,13 +15,7 @@ namespace {
 class Xoshiro256 {
  public:
   explicit Xoshiro256(uint64_t seed) {
-    for (uint64_t& s : s_) {
-      seed += 0x9e3779b97f4a7c15ull;
-      uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-      s = z ^ (z >> 31);
-    }
+    for (uint64_t& s : s_) s = splitmix64_next(seed);
   }
   uint64_t next() {
     const uint64_t result = rotl(s_[1] * 5, 7) * 9;

@@ -1,6 +1,7 @@
 #include "synth/articulated.h"
 
 #include "core/error.h"
+#include "core/random.h"
 #include "synth/iso_surface.h"
 
 #include <algorithm>
@@ -94,13 +95,6 @@ class Rng {
  private:
   std::mt19937_64 engine_;
 };
-
-uint64_t splitmix64(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 // ---------------------------------------------------------------------------------------------
 // Skeletons
@@ -604,7 +598,7 @@ void displace_along_normals(TriangleSoup& soup, double noise, uint64_t seed) {
     }
   }
   const double mean_edge = edge_sum / (3.0 * static_cast<double>(soup.triangles.size()));
-  Rng rng(splitmix64(seed ^ 0x6E6F697365ull));  // a stream apart from the pose's
+  Rng rng(splitmix64_hash(seed ^ 0x6E6F697365ull));  // a stream apart from the pose's
   for (size_t v = 0; v < soup.positions.size(); ++v) {
     const double offset = noise * mean_edge * rng.symmetric();
     const double len = norm(normal[v]);
@@ -682,7 +676,7 @@ std::vector<SyntheticItem> make_creature_dataset(int per_class, uint64_t seed, d
       options.creature = c.creature;
       options.limb_length_scale = c.limb_length_scale;
       options.resolution = resolution;
-      options.seed = splitmix64(seed ^ splitmix64(class_index * 100003u + static_cast<uint64_t>(i)));
+      options.seed = splitmix64_hash(seed ^ splitmix64_hash(class_index * 100003u + static_cast<uint64_t>(i)));
       std::string index = std::to_string(i);
       if (index.size() < 3) index.insert(0, 3 - index.size(), '0');
       items.push_back({std::string(c.label) + "_" + index, c.label, make_creature(options)});
