@@ -309,8 +309,12 @@ typedef int32_t tm_signature_kind;
  *   HEAT: the heat kernel signature (Sun, Ovsjanikov & Guibas 2009; the autodiffusion function
  *         of TreeSha): from the 60 smallest eigenpairs of the cotangent Laplacian of the
  *         unit-area mesh, the area-weighted 5%..95% quantiles of log HKS at 7 times in
- *         [10^-2.2, 10^0.2]; distance = their mean absolute difference, a metric; isometry- and
- *         scale-invariant; no features and no correspondence. */
+ *         [10^-2.2, 10^0.2], and the eigenvalues lambda_1..lambda_20 (ShapeDNA's numbers);
+ *         distance = the quantiles' mean absolute difference + heat_spectrum_weight x the L2
+ *         distance of lambda_i / i, a metric; isometry- and scale-invariant; no features and no
+ *         correspondence. Files saved before format version 3 have no eigenvalues: two of them
+ *         compare by the quantiles alone, one of them against a newer one is
+ *         TM_ERROR_INVALID_ARGUMENT. */
 enum {
   TM_SIGNATURE_BDLA = 1,
   TM_SIGNATURE_D2 = 2,
@@ -383,6 +387,11 @@ typedef struct tm_distance_options {
    * (chosen by retrieval measurements, README). Added after fused_strings_weight: a caller whose
    * struct_size ends before it gets the default. */
   double fused_heat_exponent;
+  /* TM_SIGNATURE_HEAT and the heat part of TM_SIGNATURE_FUSED: the weight of the spectrum term
+   * (ShapeDNA's L2 distance of lambda_i / i) added to the mean quantile difference, >= 0, 0 leaves
+   * it out, default 0.008 (chosen by retrieval measurements, README). Added after
+   * fused_heat_exponent: a caller whose struct_size ends before it gets the default. */
+  double heat_spectrum_weight;
 } tm_distance_options;
 
 TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size);

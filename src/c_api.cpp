@@ -269,6 +269,7 @@ tm_distance_options distance_defaults() {
   o.mrg_weight = tp::ReebDistanceOptions{}.weight;
   o.fused_strings_weight = tp::FusedDistanceOptions{}.strings_weight;
   o.fused_heat_exponent = tp::FusedDistanceOptions{}.heat_exponent;
+  o.heat_spectrum_weight = tp::HeatDistanceOptions{}.spectrum_weight;
   return o;
 }
 
@@ -776,6 +777,7 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
   out.reeb.weight = o.mrg_weight;
   out.fused.strings_weight = o.fused_strings_weight;
   out.fused.heat_exponent = o.fused_heat_exponent;
+  out.heat.spectrum_weight = o.heat_spectrum_weight;
   try {
     tp::check_distance_options(out);
   } catch (const tp::Error& e) {

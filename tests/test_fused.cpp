@@ -66,7 +66,14 @@ Signature part(const Signature& fused, SignatureKind kind) {
   } else {
     s.heat_times = fused.heat_times;
     s.heat = fused.heat;
+    s.heat_spectrum = fused.heat_spectrum;
   }
+  return s;
+}
+
+// What a library of format version 2 described: the heat part without its spectrum.
+Signature without_spectrum(Signature s) {
+  s.heat_spectrum.clear();
   return s;
 }
 
@@ -74,6 +81,7 @@ Signature part(const Signature& fused, SignatureKind kind) {
 Signature without_heat(Signature s) {
   s.heat.clear();
   s.heat_times.clear();
+  s.heat_spectrum.clear();
   return s;
 }
 
@@ -82,8 +90,8 @@ void put_u32(std::string& bytes, size_t at, uint32_t v) {
 }
 
 // A fused file from arbitrary part blobs under a given format version, with a valid outer
-// checksum (what a forger writes); version 2 with three parts is what the library writes.
-std::string forge(const std::vector<std::string>& parts, uint16_t version = 2) {
+// checksum (what a forger writes); version 3 with three parts is what the library writes.
+std::string forge(const std::vector<std::string>& parts, uint16_t version = 3) {
   std::string out = serialize_signature([] {
     Signature s;
     s.kind = SignatureKind::kD2;
@@ -122,6 +130,7 @@ TEST(Fused, parts_equal_the_bdla_strings_and_heat_signatures) {
     ASSERT_FALSE(fused.features.empty());
     ASSERT_FALSE(fused.strings.empty());
     ASSERT_FALSE(fused.heat.empty());
+    ASSERT_EQ(fused.heat_spectrum.size(), 20u);
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kBdla)), serialize_signature(bdla));
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kStrings)), serialize_signature(strings));
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kHeat)), serialize_signature(heat));
@@ -156,8 +165,15 @@ TEST(Fused, distance_is_the_emd_plus_the_weighted_string_distance_times_the_heat
       alpha.alpha = 0.5;
       EXPECT_EQ(signature_distance(s[i], s[j], heavier),
                 (signature_distance(bi, bj) + 1.5 * string_distance(si, sj, alpha)) * signature_distance(hi, hj));
-      // Two signatures of format version 1 (no heat part) compare as before it: the plain sum.
+      // Two signatures of format version 1 (no heat part) compare as before it: the plain sum;
+      // two of version 2 (no spectrum) with the quantiles' distance alone.
       EXPECT_EQ(signature_distance(without_heat(s[i]), without_heat(s[j])), sum);
+      EXPECT_EQ(signature_distance(without_spectrum(s[i]), without_spectrum(s[j])),
+                sum * std::sqrt(signature_distance(without_spectrum(hi), without_spectrum(hj))));
+      DistanceOptions no_spectrum;
+      no_spectrum.heat.spectrum_weight = 0;
+      EXPECT_EQ(signature_distance(s[i], s[j], no_spectrum),
+                signature_distance(without_spectrum(s[i]), without_spectrum(s[j])));
       EXPECT_NEAR(d, signature_distance(s[j], s[i]), 1e-12) << "symmetric up to the EMD's rounding";
       if (i != j) {
         EXPECT_GT(d, 0.0);
@@ -187,6 +203,10 @@ TEST(Fused, distance_is_the_emd_plus_the_weighted_string_distance_times_the_heat
   // different scale.
   EXPECT_EQ(code_of([&] { signature_distance(s[0], without_heat(s[1])); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { signature_match(without_heat(s[0]), s[1]); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_distance(without_spectrum(s[0]), s[1]); }), ErrorCode::kInvalidArgument);
+  bad = DistanceOptions{};
+  bad.heat.spectrum_weight = -1;
+  EXPECT_EQ(code_of([&] { signature_distance(s[0], s[1], bad); }), ErrorCode::kInvalidArgument);
   // A fused signature is compared with fused signatures only.
   EXPECT_EQ(code_of([&] { signature_distance(s[0], part(s[1], SignatureKind::kBdla)); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { signature_distance(part(s[1], SignatureKind::kStrings), s[0]); }),
@@ -200,7 +220,7 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   const std::string strings = serialize_signature(part(s, SignatureKind::kStrings));
   const std::string heat = serialize_signature(part(s, SignatureKind::kHeat));
   EXPECT_EQ(bytes.size(), kSignatureHeaderBytes + 4 + bdla.size() + 4 + strings.size() + 4 + heat.size() + 4);
-  EXPECT_EQ(bytes[4], 2) << "a fused signature with a heat part is format version 2";
+  EXPECT_EQ(bytes[4], 3) << "a fused signature with a heat part and its spectrum is format version 3";
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
   EXPECT_EQ(back.kind, SignatureKind::kFused);
   EXPECT_EQ(serialize_signature(back), bytes);
@@ -213,8 +233,21 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   const Signature old = deserialize_signature(reinterpret_cast<const uint8_t*>(v1.data()), v1.size());
   EXPECT_TRUE(old.heat.empty());
   EXPECT_EQ(serialize_signature(part(old, SignatureKind::kStrings)), strings);
+  // So does one of version 2 (a heat part of version 1, without the spectrum).
+  const std::string heat_v1 = serialize_signature(part(without_spectrum(s), SignatureKind::kHeat));
+  ASSERT_EQ(heat_v1[4], 1);
+  const std::string v2 = forge({bdla, strings, heat_v1}, 2);
+  ASSERT_EQ(serialize_signature(without_spectrum(s)), v2);
+  const Signature older = deserialize_signature(reinterpret_cast<const uint8_t*>(v2.data()), v2.size());
+  EXPECT_EQ(older.heat, s.heat);
+  EXPECT_TRUE(older.heat_spectrum.empty());
+  EXPECT_EQ(serialize_signature(older), v2);
+  // The outer version names the heat part's: a version 2 file with a spectrum, or a version 3
+  // one without, would not save back to itself.
+  EXPECT_EQ(load_code(forge({bdla, strings, heat}, 2)), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(forge({bdla, strings, heat_v1}, 3)), ErrorCode::kMalformed);
   // A version the library does not know is refused as such.
-  EXPECT_EQ(load_code(forge({bdla, strings, heat}, 3)), ErrorCode::kVersionMismatch);
+  EXPECT_EQ(load_code(forge({bdla, strings, heat}, 4)), ErrorCode::kVersionMismatch);
   // Every flipped byte and every truncation is refused.
   for (size_t i = 0; i < bytes.size(); ++i) {
     std::string flipped = bytes;
@@ -232,7 +265,8 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   EXPECT_EQ(load_code(forge({bdla, strings, strings})), ErrorCode::kMalformed);
   EXPECT_EQ(load_code(forge({bytes, strings, heat})), ErrorCode::kMalformed);
   EXPECT_EQ(load_code(forge({bdla, strings, bytes})), ErrorCode::kMalformed);
-  EXPECT_EQ(load_code(forge({bdla, strings})), ErrorCode::kMalformed) << "version 2 needs the heat part";
+  EXPECT_EQ(load_code(forge({bdla, strings})), ErrorCode::kMalformed) << "version 3 needs the heat part";
+  EXPECT_EQ(load_code(forge({bdla, strings}, 2)), ErrorCode::kMalformed) << "version 2 needs the heat part";
   EXPECT_EQ(load_code(forge({bdla, strings, heat}, 1)), ErrorCode::kMalformed) << "version 1 has two parts";
   {
     std::string past = forge({bdla, strings, heat});

@@ -1,20 +1,25 @@
 // The heat kernel signature kind (Sun et al. 2009): the sphere's heat kernel, which is the same
 // at every point, invariance to rigid motion, scale, re-tessellation and bending, determinism
 // to the byte, the distance's metric properties, the saved form and bad input.
+#include "core/checksum.h"
 #include "core/error.h"
+#include "geometry/laplace_spectrum.h"
 #include "match/signature_distance.h"
 #include "mesh/repair.h"
 #include "signature/describe.h"
 #include "signature/heat_kernel.h"
 #include "signature/signature_io.h"
 #include "support/invariance.h"
+#include "support/c_creature.h"
 #include "support/meshes.h"
 #include "synth/articulated.h"
 #include "synth/primitives.h"
+#include "topomatch.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <functional>
@@ -34,15 +39,45 @@ ErrorCode code_of(const std::function<void()>& fn) {
   return static_cast<ErrorCode>(0);
 }
 
-Signature creature_heat(CreatureClass c, uint64_t seed, double pose = 1.0) {
+SurfaceMesh creature_mesh(CreatureClass c, uint64_t seed, double pose = 1.0) {
   CreatureOptions o;
   o.creature = c;
   o.seed = seed;
   o.pose_amplitude = pose;
   o.resolution = 40;
+  return repair_mesh(make_creature(o)).mesh;
+}
+
+Signature creature_heat(CreatureClass c, uint64_t seed, double pose = 1.0) {
   DescribeOptions d;
   d.kind = SignatureKind::kHeat;
-  return describe_mesh(repair_mesh(make_creature(o)).mesh, d);
+  return describe_mesh(creature_mesh(c, seed, pose), d);
+}
+
+// What a library of format version 1 described: the quantiles without the spectrum.
+Signature without_spectrum(Signature s) {
+  s.heat_spectrum.clear();
+  return s;
+}
+
+// The saved form with a valid checksum after `edit` changed its bytes (what a forger writes).
+std::string resealed(std::string bytes, const std::function<void(std::string&)>& edit) {
+  bytes.resize(bytes.size() - 4);
+  edit(bytes);
+  const uint32_t crc = crc32c(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+  for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<char>((crc >> (8 * i)) & 0xff));
+  return bytes;
+}
+
+// The distance as heat_kernel.h defines it, written out.
+double by_definition(const Signature& a, const Signature& b, double weight) {
+  double l1 = 0, squares = 0;
+  for (size_t k = 0; k < a.heat.size(); ++k) l1 += std::abs(a.heat[k] - b.heat[k]);
+  for (size_t i = 0; i < a.heat_spectrum.size(); ++i) {
+    const double d = (a.heat_spectrum[i] - b.heat_spectrum[i]) / static_cast<double>(i + 1);
+    squares += d * d;
+  }
+  return l1 / a.heat.size() + weight * std::sqrt(squares);
 }
 
 TEST(HeatKernel, times_are_log_spaced_between_the_bounds) {
@@ -81,17 +116,39 @@ TEST(HeatKernel, sphere_descriptor_is_flat_and_follows_the_spectrum) {
 }
 
 TEST(HeatKernel, is_deterministic_to_the_byte_and_saved_form_round_trips) {
+  const SurfaceMesh mesh = creature_mesh(CreatureClass::kQuadruped, 2);
   const Signature a = creature_heat(CreatureClass::kQuadruped, 2);
   const Signature b = creature_heat(CreatureClass::kQuadruped, 2);
   const std::string bytes = serialize_signature(a);
   EXPECT_EQ(bytes, serialize_signature(b));
-  EXPECT_EQ(bytes.size(), 24u + 7 * 8 + 70 * 4 + 4);
+  EXPECT_EQ(bytes.size(), 24u + 4 + 7 * 8 + 70 * 4 + 20 * 8 + 4);
+  EXPECT_EQ(bytes[4], 3) << "a heat signature with its spectrum is format version 3";
+  // The spectrum is lambda_1 .. lambda_20 of the unit-area mesh, exactly as laplace_spectrum gives them.
+  const LaplaceSpectrum spectrum = laplace_spectrum(mesh);
+  ASSERT_EQ(a.heat_spectrum.size(), 20u);
+  for (size_t i = 0; i < 20; ++i) EXPECT_EQ(a.heat_spectrum[i], spectrum.values[i + 1]) << i;
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
   EXPECT_EQ(back.kind, SignatureKind::kHeat);
   EXPECT_EQ(back.heat_times, a.heat_times);
   EXPECT_EQ(back.heat, a.heat);
+  EXPECT_EQ(back.heat_spectrum, a.heat_spectrum);
   EXPECT_EQ(serialize_signature(back), bytes);
   EXPECT_EQ(signature_distance(a, back), 0.0);
+  // Without a spectrum (what format version 1 held), version 1 is written and reads back as it was.
+  const Signature old = without_spectrum(a);
+  const std::string v1 = serialize_signature(old);
+  EXPECT_EQ(v1.size(), 24u + 7 * 8 + 70 * 4 + 4);
+  EXPECT_EQ(v1[4], 1);
+  const Signature old_back = deserialize_signature(reinterpret_cast<const uint8_t*>(v1.data()), v1.size());
+  EXPECT_EQ(old_back.heat, a.heat);
+  EXPECT_TRUE(old_back.heat_spectrum.empty());
+  EXPECT_EQ(serialize_signature(old_back), v1);
+  // Two old descriptors compare by their quantiles; an old one against a new one is refused
+  // rather than compared on another scale.
+  const Signature c = creature_heat(CreatureClass::kQuadruped, 3);
+  EXPECT_EQ(signature_distance(old, without_spectrum(c)), by_definition(old, without_spectrum(c), 0.0));
+  EXPECT_EQ(code_of([&] { signature_distance(old, c); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_distance(c, old); }), ErrorCode::kInvalidArgument);
 }
 
 TEST(HeatKernel, saved_form_rejects_corruption) {
@@ -123,6 +180,35 @@ TEST(HeatKernel, saved_form_rejects_corruption) {
   bad = s;
   bad.heat.pop_back();  // not a whole number of quantiles per time
   EXPECT_EQ(code_of([&] { serialize_signature(bad); }), ErrorCode::kInvalidArgument);
+  // The spectrum: descending, negative or non-finite eigenvalues are not written ...
+  for (const double x : {-1.0, 1e300 * 1e300, static_cast<double>(NAN), s.heat_spectrum[2] * 2}) {
+    bad = s;
+    bad.heat_spectrum[1] = x;
+    EXPECT_EQ(code_of([&] { serialize_signature(bad); }), ErrorCode::kInvalidArgument) << x;
+  }
+  bad = s;
+  bad.heat_spectrum.assign(kMaxHeatSpectrum + 1, 1.0);
+  EXPECT_EQ(code_of([&] { serialize_signature(bad); }), ErrorCode::kInvalidArgument);
+  // ... nor read: the count at byte 24 (0, above the limit, more than the bytes hold) and the
+  // values, each behind a valid checksum.
+  const size_t values_at = 24 + 4 + 7 * 8 + 70 * 4;
+  ASSERT_EQ(bytes.size(), values_at + 20 * 8 + 4);
+  const auto put_u32 = [](std::string& b, size_t at, uint32_t v) {
+    for (int i = 0; i < 4; ++i) b[at + i] = static_cast<char>((v >> (8 * i)) & 0xff);
+  };
+  const auto put_f64 = [](std::string& b, size_t at, double v) { std::memcpy(&b[at], &v, 8); };
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, 0); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, kMaxHeatSpectrum + 1); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, 21); })), ErrorCode::kTruncated);
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, 19); })), ErrorCode::kMalformed);  // 8 bytes left over
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at + 8, -0.5); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at, 1e9); })), ErrorCode::kMalformed);  // descending
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at + 19 * 8, NAN); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at + 19 * 8, 1e300 * 1e300); })), ErrorCode::kMalformed);
+  // A version 1 header over a version 3 body, and the other way round: the sizes do not match.
+  EXPECT_EQ(load(resealed(bytes, [](std::string& b) { b[4] = 1; })), ErrorCode::kMalformed);
+  const std::string v1 = serialize_signature(without_spectrum(s));
+  EXPECT_NE(load(resealed(v1, [](std::string& b) { b[4] = 3; })), static_cast<ErrorCode>(0));
 }
 
 TEST(HeatKernel, distance_is_a_metric_and_bending_moves_it_less_than_another_class) {
@@ -140,9 +226,7 @@ TEST(HeatKernel, distance_is_a_metric_and_bending_moves_it_less_than_another_cla
     for (size_t j = 0; j < n; ++j) {
       const double d = signature_distance(s[i], s[j]);
       EXPECT_EQ(d, signature_distance(s[j], s[i]));
-      double l1 = 0;
-      for (size_t k = 0; k < s[i].heat.size(); ++k) l1 += std::abs(s[i].heat[k] - s[j].heat[k]);
-      EXPECT_NEAR(d, l1 / s[i].heat.size(), 1e-12);
+      EXPECT_NEAR(d, by_definition(s[i], s[j], 0.008), 1e-12);
       if (i != j) {
         EXPECT_GT(d, 0.0);
       }
@@ -157,6 +241,15 @@ TEST(HeatKernel, distance_is_a_metric_and_bending_moves_it_less_than_another_cla
   std::printf("  largest same-class distance %.4f, smallest other-class %.4f\n", same, other);
   EXPECT_LT(same, other);
   EXPECT_EQ(code_of([&] { signature_match(s[0], s[1]); }), ErrorCode::kInvalidArgument);
+  // Each term alone is a metric too, and a weight scales the spectrum's.
+  DistanceOptions quantiles_only, heavier;
+  quantiles_only.heat.spectrum_weight = 0;
+  heavier.heat.spectrum_weight = 0.1;
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      EXPECT_NEAR(signature_distance(s[i], s[j], quantiles_only), by_definition(s[i], s[j], 0), 1e-12);
+      EXPECT_NEAR(signature_distance(s[i], s[j], heavier), by_definition(s[i], s[j], 0.1), 1e-12);
+    }
 }
 
 TEST(HeatKernel, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_classes) {
@@ -194,15 +287,86 @@ TEST(HeatKernel, bad_options_and_meshes_give_clear_errors) {
               o.max_time = o.min_time;
             }),
             static_cast<ErrorCode>(0));
-  // A tetrahedron has 4 eigenpairs, fewer than asked: still a descriptor.
+  EXPECT_EQ(run([](HeatKernelOptions& o) { o.spectrum = o.eigenpairs; }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(run([](HeatKernelOptions& o) { o.spectrum = 0; }), static_cast<ErrorCode>(0));
+  EXPECT_TRUE(heat_kernel_signature(sphere, [] {
+                HeatKernelOptions o;
+                o.spectrum = 0;
+                return o;
+              }()).heat_spectrum.empty());
+  for (const double w : {-1e-3, static_cast<double>(NAN), 1e300 * 1e300}) {
+    HeatDistanceOptions o;
+    o.spectrum_weight = w;
+    EXPECT_EQ(code_of([&] { check_heat_distance_options(o); }), ErrorCode::kInvalidArgument) << w;
+    DistanceOptions d;
+    d.heat = o;
+    EXPECT_EQ(code_of([&] { check_distance_options(d); }), ErrorCode::kInvalidArgument) << w;
+  }
+  // A tetrahedron has 4 eigenpairs, fewer than asked: still a descriptor, its largest eigenvalue
+  // repeated to fill the spectrum.
   const Signature tet = heat_kernel_signature(make_mesh(tetrahedron()));
   EXPECT_EQ(tet.heat.size(), 70u);
   for (double x : tet.heat) EXPECT_TRUE(std::isfinite(x));
+  ASSERT_EQ(tet.heat_spectrum.size(), 20u);
+  EXPECT_GT(tet.heat_spectrum[0], 0.0);
+  for (size_t i = 3; i < 20; ++i) EXPECT_EQ(tet.heat_spectrum[i], tet.heat_spectrum[2]) << i;
+  EXPECT_GT(signature_distance(tet, heat_kernel_signature(sphere)), 0.0);
+  // Spectra of different sizes cannot be compared.
+  HeatKernelOptions fewer;
+  fewer.spectrum = 10;
+  EXPECT_EQ(code_of([&] { signature_distance(heat_kernel_signature(sphere), heat_kernel_signature(sphere, fewer)); }),
+            ErrorCode::kInvalidArgument);
   // Different times cannot be compared.
   HeatKernelOptions other;
   other.max_time = 1.0;
   EXPECT_EQ(code_of([&] { signature_distance(heat_kernel_signature(sphere), heat_kernel_signature(sphere, other)); }),
             ErrorCode::kInvalidArgument);
+}
+
+TEST(HeatKernel, spectrum_weight_through_the_c_abi) {
+  tm_context* ctx = nullptr;
+  ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
+  std::vector<tm_signature*> sig;
+  std::vector<Signature> cpp;
+  for (uint64_t seed : {1, 2}) {
+    tm_creature_options co = testing::c_creature_options(TM_CREATURE_BIPED);
+    co.seed = seed;
+    tm_mesh* mesh = nullptr;
+    ASSERT_EQ(tm_mesh_create_creature(ctx, &co, nullptr, &mesh), TM_OK) << tm_context_last_error(ctx);
+    tm_describe_options o;
+    ASSERT_EQ(tm_describe_options_init(&o, sizeof o), TM_OK);
+    o.kind = TM_SIGNATURE_HEAT;
+    tm_signature* s = nullptr;
+    ASSERT_EQ(tm_signature_compute(ctx, mesh, &o, &s), TM_OK) << tm_context_last_error(ctx);
+    sig.push_back(s);
+    size_t size = 0;
+    ASSERT_EQ(tm_signature_serialize(ctx, s, nullptr, 0, &size), TM_OK);
+    std::string bytes(size, '\0');
+    ASSERT_EQ(tm_signature_serialize(ctx, s, &bytes[0], size, &size), TM_OK);
+    cpp.push_back(deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+    tm_mesh_destroy(mesh);
+  }
+  tm_distance_options d;
+  ASSERT_EQ(tm_distance_options_init(&d, sizeof d), TM_OK);
+  EXPECT_EQ(d.heat_spectrum_weight, 0.008);
+  double with = -1, without = -1, older = -1;
+  ASSERT_EQ(tm_signature_distance(ctx, sig[0], sig[1], &d, &with), TM_OK) << tm_context_last_error(ctx);
+  EXPECT_NEAR(with, by_definition(cpp[0], cpp[1], 0.008), 1e-12);
+  d.heat_spectrum_weight = 0;
+  ASSERT_EQ(tm_signature_distance(ctx, sig[0], sig[1], &d, &without), TM_OK);
+  EXPECT_NEAR(without, by_definition(cpp[0], cpp[1], 0), 1e-12);
+  EXPECT_GT(with, without);
+  // The struct before heat_spectrum_weight gets the default weight.
+  tm_distance_options v3;
+  std::memset(&v3, 0xff, sizeof v3);
+  ASSERT_EQ(tm_distance_options_init(&v3, offsetof(tm_distance_options, heat_spectrum_weight)), TM_OK);
+  ASSERT_EQ(tm_signature_distance(ctx, sig[0], sig[1], &v3, &older), TM_OK) << tm_context_last_error(ctx);
+  EXPECT_EQ(older, with);
+  d.heat_spectrum_weight = -0.5;
+  EXPECT_EQ(tm_signature_distance(ctx, sig[0], sig[1], &d, &older), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(tm_context_last_error(ctx)).find("spectrum_weight"), std::string::npos);
+  for (tm_signature* s : sig) tm_signature_destroy(s);
+  tm_context_destroy(ctx);
 }
 
 }  // namespace

@@ -109,6 +109,7 @@ TEST(SignatureIo, header_fields_map_to_their_statuses) {
   // Version 2 is the fused kind's alone (found by fuzz/fuzz_signature: a BDLA file saying 2 loaded
   // and was written back as 1).
   EXPECT_EQ(code_of(with(4, {2, 0})), ErrorCode::kMalformed);
+  EXPECT_EQ(code_of(with(4, {3, 0})), ErrorCode::kMalformed);  // version 3: heat and fused only
   EXPECT_EQ(code_of(with(6, {0x01, 0x02})), ErrorCode::kVersionMismatch);  // big-endian writer
   EXPECT_EQ(code_of(with(8, {9, 0, 0, 0})), ErrorCode::kVersionMismatch);  // unknown kind
   EXPECT_EQ(code_of(with(16, {0xff, 0xff, 0xff, 0x7f})), ErrorCode::kLimitExceeded);

@@ -45,7 +45,7 @@ double fused_heat_factor(const Signature& a, const Signature& b, const DistanceO
          "cannot compare a fused signature with a heat part and one without (saved before format version 2): "
          "describe the older mesh again");
   if (options.fused.heat_exponent == 0) return 1;
-  return std::pow(heat_kernel_distance(a, b), options.fused.heat_exponent);
+  return std::pow(heat_kernel_distance(a, b, options.heat), options.fused.heat_exponent);
 }
 
 }  // namespace
@@ -83,13 +83,14 @@ void check_distance_options(const DistanceOptions& options) {
   check_string_distance_options(options.strings);
   check_reeb_distance_options(options.reeb);
   check_fused_distance_options(options.fused);
+  check_heat_distance_options(options.heat);
 }
 
 double signature_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver* solver) {
   check_same_kind(a, b);
   if (a.kind == SignatureKind::kReeb) return reeb_distance(a.reeb, b.reeb, options.reeb);
   if (a.kind == SignatureKind::kD2) return d2_distance(a.histogram, b.histogram);
-  if (a.kind == SignatureKind::kHeat) return heat_kernel_distance(a, b);
+  if (a.kind == SignatureKind::kHeat) return heat_kernel_distance(a, b, options.heat);
   if (a.kind == SignatureKind::kMlsd) return mlsd_distance(a, b, options.mlsd);
   if (a.kind == SignatureKind::kStrings) return string_distance(a, b, options.strings);
   const double strings_term = fused_strings_term(a, b, options);

@@ -8,6 +8,7 @@
 #include "match/mlsd_distance.h"
 #include "match/reeb_distance.h"
 #include "match/string_distance.h"
+#include "signature/heat_kernel.h"
 #include "signature/signature.h"
 
 #include <vector>
@@ -55,6 +56,7 @@ struct DistanceOptions {
   StringDistanceOptions strings;  // kStrings: Eq. 4's alpha
   ReebDistanceOptions reeb;       // kReeb: the area/length weight of sim
   FusedDistanceOptions fused;     // kFused: the strings term's weight (bdla and strings as above)
+  HeatDistanceOptions heat;       // kHeat and kFused's heat part: the spectrum's weight
   DistanceOptions() = default;
   DistanceOptions(const GroundDistanceOptions& ground) : bdla(ground) {}  // NOLINT: implicit on purpose
 };
@@ -66,7 +68,8 @@ void check_distance_options(const DistanceOptions& options);
 // one solver per thread), kD2 the L1 distance of the histograms (d2_distribution.h, a metric),
 // kMlsd 1 - Eq. 4.11 (mlsd_distance.h), kStrings Hong & Kim's Hungarian matching of the strings
 // (string_distance.h), kReeb 1 - Hilaga's SIM (reeb_distance.h), kHeat the mean absolute
-// difference of the log HKS quantiles (heat_kernel.h, a metric), kFused the BDLA EMD plus
+// difference of the log HKS quantiles plus heat.spectrum_weight times the spectra's ShapeDNA
+// distance (heat_kernel.h, a metric), kFused the BDLA EMD plus
 // fused.strings_weight times the string distance, times the heat distance ^ fused.heat_exponent
 // when both have a heat part, each with its field of options.
 // Throws Error(kInvalidArgument) when the two kinds differ ("cannot compare a D2 signature with a

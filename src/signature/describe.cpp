@@ -137,6 +137,7 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
       Signature heat = describe_mesh(mesh, part);
       s.heat_times = std::move(heat.heat_times);
       s.heat = std::move(heat.heat);
+      s.heat_spectrum = std::move(heat.heat_spectrum);
       s.kind = SignatureKind::kFused;
       return s;
     }

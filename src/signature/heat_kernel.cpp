@@ -30,6 +30,13 @@ void check_heat_kernel_options(const HeatKernelOptions& o) {
     fail(ErrorCode::kInvalidArgument, "heat kernel: need 0 < min_time <= max_time, both finite");
   if (o.times == 1 && o.max_time != o.min_time)
     fail(ErrorCode::kInvalidArgument, "heat kernel: one time needs max_time == min_time");
+  if (o.spectrum >= o.eigenpairs)
+    fail(ErrorCode::kInvalidArgument, "heat kernel: spectrum must be below eigenpairs (lambda_0 is not kept)");
+}
+
+void check_heat_distance_options(const HeatDistanceOptions& o) {
+  if (!(o.spectrum_weight >= 0) || !std::isfinite(o.spectrum_weight))
+    fail(ErrorCode::kInvalidArgument, "heat kernel distance: spectrum_weight must be finite and non-negative");
 }
 
 Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions& options) {
@@ -81,10 +88,15 @@ Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions
       s.heat.push_back(static_cast<double>(static_cast<float>(std::log(std::max(x, 1e-300)))));
     }
   }
+  // lambda_1 .. lambda_n; a mesh with fewer pairs repeats its largest (k >= 1: a mesh with area has a vertex).
+  s.heat_spectrum.resize(options.spectrum);
+  for (uint32_t i = 0; i < options.spectrum; ++i)
+    s.heat_spectrum[i] = spectrum.values[std::min<size_t>(i + 1, spectrum.values.size() - 1)];
   return s;
 }
 
-double heat_kernel_distance(const Signature& a, const Signature& b) {
+double heat_kernel_distance(const Signature& a, const Signature& b, const HeatDistanceOptions& options) {
+  check_heat_distance_options(options);
   if (a.heat_times.empty() || a.heat.empty() || a.heat.size() % a.heat_times.size() != 0)
     fail(ErrorCode::kInvalidArgument, "heat kernel distance: a signature has no descriptor");
   if (a.heat_times != b.heat_times || a.heat.size() != b.heat.size())
@@ -95,7 +107,20 @@ double heat_kernel_distance(const Signature& a, const Signature& b) {
     if (!std::isfinite(d)) fail(ErrorCode::kInvalidArgument, "heat kernel distance: a value is not finite");
     sum += d;
   }
-  return sum / static_cast<double>(a.heat.size());
+  if (a.heat_spectrum.size() != b.heat_spectrum.size())
+    fail(ErrorCode::kInvalidArgument,
+         a.heat_spectrum.empty() || b.heat_spectrum.empty()
+             ? "heat kernel distance: one descriptor has a spectrum and one has none (saved before format version 3): "
+               "describe the older mesh again"
+             : "heat kernel distance: the signatures have spectra of different sizes");
+  double squares = 0;
+  for (size_t i = 0; i < a.heat_spectrum.size(); ++i) {
+    const double d = (a.heat_spectrum[i] - b.heat_spectrum[i]) / static_cast<double>(i + 1);
+    if (!std::isfinite(d)) fail(ErrorCode::kInvalidArgument, "heat kernel distance: an eigenvalue is not finite");
+    squares += d * d;
+  }
+  const double quantiles = sum / static_cast<double>(a.heat.size());
+  return options.spectrum_weight == 0 ? quantiles : quantiles + options.spectrum_weight * std::sqrt(squares);
 }
 
 uint64_t heat_kernel_memory_estimate(uint64_t n, const HeatKernelOptions& options) {

@@ -8,7 +8,10 @@
 //
 // The shape descriptor: at each of a few log-spaced times, the area-weighted quantiles (5% .. 95%)
 // of log HKS over the surface; two shapes are compared by the mean absolute difference of these
-// numbers, a metric (L1). The times are fixed on the unit-area scale, so the descriptors of all
+// numbers, a metric (L1). Beside them the descriptor keeps the n smallest non-zero-index eigenvalues
+// lambda_1 .. lambda_n themselves (ShapeDNA's numbers, Reuter et al. 2006): the HKS quantiles say
+// how heat spreads over the surface, the spectrum how the whole shape vibrates, and shapes of one
+// class agree on both. Their term in the distance is ShapeDNA's, the L2 distance of lambda_i / i. The times are fixed on the unit-area scale, so the descriptors of all
 // meshes are comparable: t_min = 10^-2.2 is 4.6 / lambda_60 on typical shapes (every dropped term
 // weighs below exp(-4.6) = 1%, Sun et al.'s truncation rule with 4.6 for their 4 ln 10), t_max =
 // 10^0.2 where the heat has spread over a whole limb. Chosen by measurement on tosca5k (README).
@@ -25,6 +28,7 @@ namespace topomatch {
 constexpr uint32_t kMaxHeatTimes = 64;
 constexpr uint32_t kMaxHeatQuantiles = 64;
 constexpr uint32_t kMaxHeatEigenpairs = 1000;
+constexpr uint32_t kMaxHeatSpectrum = kMaxHeatEigenpairs - 1;
 
 struct HeatKernelOptions {
   uint32_t eigenpairs = 60;   // smallest Laplacian eigenpairs in the sum
@@ -32,7 +36,20 @@ struct HeatKernelOptions {
   double max_time = 1.58489319246111349;  // 10^0.2
   uint32_t times = 7;         // log-spaced in [min_time, max_time]
   uint32_t quantiles = 10;    // area-weighted quantiles at (i + 0.5) / quantiles, i = 0 .. quantiles-1
+  uint32_t spectrum = 20;     // eigenvalues lambda_1 .. lambda_spectrum kept, < eigenpairs; 0 keeps none
+                              // (the descriptor of format version 1). 20 by measurement (README)
 };
+
+// The spectrum's weight: distance = mean |quantile difference| + spectrum_weight x
+// sqrt(sum_i ((lambda_i(a) - lambda_i(b)) / i)^2). 0.008 by measurement (README: scripts/tune_heat_spectrum.py
+// over tosca5k, shrec07-watertight and its articulated classes; with 20 eigenvalues the HKS and the
+// spectrum terms then have about equal medians).
+struct HeatDistanceOptions {
+  double spectrum_weight = 0.008;  // finite, >= 0; 0 leaves the spectrum out
+};
+
+// Throws Error(kInvalidArgument) for a negative or non-finite spectrum_weight.
+void check_heat_distance_options(const HeatDistanceOptions& options);
 
 // The times the options name, ascending.
 std::vector<double> heat_kernel_times(const HeatKernelOptions& options);
@@ -42,13 +59,17 @@ std::vector<double> heat_kernel_times(const HeatKernelOptions& options);
 // max_time < min_time, max_time > min_time with one time), and laplace_spectrum's errors.
 void check_heat_kernel_options(const HeatKernelOptions& options);
 
-// Signature{kind = kHeat, heat_times, heat (times x quantiles log HKS, time-major)}, the values
-// rounded to float as the saved form keeps them.
+// Signature{kind = kHeat, heat_times, heat (times x quantiles log HKS, time-major), heat_spectrum
+// (lambda_1 .. lambda_spectrum)}, the HKS values rounded to float as the saved form keeps them.
+// A mesh with fewer eigenpairs than spectrum + 1 (under 21 vertices by default) repeats its
+// largest eigenvalue to fill the spectrum, so that every descriptor of the options is comparable.
 Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions& options = {});
 
-// Mean absolute difference of two descriptors of the same times and quantile count: a metric.
-// Throws Error(kInvalidArgument) when their times or sizes differ or a value is not finite.
-double heat_kernel_distance(const Signature& a, const Signature& b);
+// Mean absolute difference of the quantiles plus spectrum_weight times the L2 distance of
+// lambda_i / i: a sum of two metrics, a metric. Throws Error(kInvalidArgument) when the times,
+// quantile counts or spectrum sizes differ (one descriptor with a spectrum and one without, from a
+// format version 1 file: describe the older mesh again), a value is not finite, or the options are bad.
+double heat_kernel_distance(const Signature& a, const Signature& b, const HeatDistanceOptions& options = {});
 
 // Peak bytes heat_kernel_signature allocates for a mesh of n vertices.
 uint64_t heat_kernel_memory_estimate(uint64_t n, const HeatKernelOptions& options = {});

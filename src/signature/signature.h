@@ -80,6 +80,7 @@ struct Signature {
   ReebGraph reeb;                     // kReeb only: levels 0..R
   std::vector<double> heat_times;     // kHeat and kFused: the diffusion times, ascending (unit-area mesh)
   std::vector<double> heat;           // kHeat and kFused: log HKS quantiles, heat_times.size() x quantiles, time-major
+  std::vector<double> heat_spectrum;  // kHeat and kFused: lambda_1 .. lambda_n of the unit-area mesh (format version 3; empty before)
 };
 
 }  // namespace topomatch

@@ -225,19 +225,38 @@ std::string serialize_heat(const Signature& s) {
       s.heat.size() / times > kMaxHeatQuantiles)
     fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(times) + " times and " +
                                           std::to_string(s.heat.size()) + " values");
+  if (s.heat_spectrum.size() > kMaxHeatSpectrum)
+    fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(s.heat_spectrum.size()) + " eigenvalues");
+  for (size_t i = 0; i < s.heat_spectrum.size(); ++i)
+    if (!std::isfinite(s.heat_spectrum[i]) || !(s.heat_spectrum[i] >= 0) || (i > 0 && s.heat_spectrum[i] < s.heat_spectrum[i - 1]))
+      fail(ErrorCode::kInvalidArgument, "heat signature's eigenvalues must be finite, non-negative, ascending");
+  // Version 3 adds the spectrum; without one, version 1 is written, which older readers read.
+  const bool spectrum = !s.heat_spectrum.empty();
   ByteWriter w;
-  write_header(w, s.kind, static_cast<uint32_t>(s.heat.size() / times), static_cast<uint32_t>(times));
+  write_header(w, s.kind, static_cast<uint32_t>(s.heat.size() / times), static_cast<uint32_t>(times), spectrum ? 3 : 1);
+  if (spectrum) w.u32(static_cast<uint32_t>(s.heat_spectrum.size()));
   for (double t : s.heat_times) w.f64(t);
   for (double x : s.heat) w.f32(static_cast<float>(x));
+  for (double x : s.heat_spectrum) w.f64(x);
   return finish(w);
 }
 
-Signature deserialize_heat(ByteReader& r, const uint8_t* data, uint32_t quantiles, uint32_t times) {
+Signature deserialize_heat(ByteReader& r, const uint8_t* data, uint16_t version, uint32_t quantiles, uint32_t times) {
   if (quantiles == 0 || quantiles > kMaxHeatQuantiles)
     fail(ErrorCode::kMalformed, "signature byte 12: heat quantile count " + std::to_string(quantiles) + " outside [1, 64]");
   if (times == 0 || times > kMaxHeatTimes)
     fail(ErrorCode::kMalformed, "signature byte 16: heat time count " + std::to_string(times) + " outside [1, 64]");
-  check_body(r, data, static_cast<uint64_t>(times) * 8 + static_cast<uint64_t>(times) * quantiles * 4);
+  uint32_t eigenvalues = 0;  // version 3: the u32 at byte 24, read here so the body's size is known
+  if (version >= 3) {
+    r.need(4);
+    for (int i = 0; i < 4; ++i) eigenvalues |= static_cast<uint32_t>(data[kSignatureHeaderBytes + i]) << (8 * i);
+    if (eigenvalues == 0 || eigenvalues > kMaxHeatSpectrum)
+      fail(ErrorCode::kMalformed, "signature byte 24: heat eigenvalue count " + std::to_string(eigenvalues) +
+                                      " outside [1, " + std::to_string(kMaxHeatSpectrum) + "]");
+  }
+  check_body(r, data, (version >= 3 ? 4 + static_cast<uint64_t>(eigenvalues) * 8 : 0) + static_cast<uint64_t>(times) * 8 +
+                          static_cast<uint64_t>(times) * quantiles * 4);
+  if (version >= 3) r.u32();
   Signature s;
   s.kind = SignatureKind::kHeat;
   s.heat_times.resize(times);
@@ -253,6 +272,14 @@ Signature deserialize_heat(ByteReader& r, const uint8_t* data, uint32_t quantile
     const size_t at = r.offset();
     x = r.f32();
     if (!std::isfinite(x)) fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite heat value");
+  }
+  s.heat_spectrum.resize(eigenvalues);
+  for (size_t i = 0; i < eigenvalues; ++i) {
+    const size_t at = r.offset();
+    const double x = r.f64();
+    if (!std::isfinite(x) || !(x >= 0) || (i > 0 && x < s.heat_spectrum[i - 1]))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": heat eigenvalues must be finite, non-negative, ascending");
+    s.heat_spectrum[i] = x;
   }
   return s;
 }
@@ -374,7 +401,8 @@ Signature deserialize_reeb(ByteReader& r, const uint8_t* data, uint32_t resoluti
 // kFused: the parts as complete signatures of their own kinds (header, payload, checksum), each
 // behind its byte length, so a part is checked and read exactly as a file of that kind. Format
 // version 1 holds the BDLA and strings parts; version 2 adds the heat part (a reader of version 1
-// refuses it with kVersionMismatch rather than misreading it). Without heat, version 1 is written.
+// refuses it with kVersionMismatch rather than misreading it); version 3 is version 2 with a heat
+// part of version 3 (with its spectrum). Without heat, version 1 is written.
 std::string serialize_fused(const Signature& s) {
   Signature bdla;
   bdla.kind = SignatureKind::kBdla;
@@ -388,10 +416,14 @@ std::string serialize_fused(const Signature& s) {
     heat.kind = SignatureKind::kHeat;
     heat.heat_times = s.heat_times;
     heat.heat = s.heat;
+    heat.heat_spectrum = s.heat_spectrum;
     parts.push_back(serialize_signature(heat));
+  } else if (!s.heat_spectrum.empty()) {
+    fail(ErrorCode::kInvalidArgument, "fused signature has a heat spectrum but no heat descriptor");
   }
+  const uint16_t version = parts.size() < 3 ? 1 : s.heat_spectrum.empty() ? 2 : 3;
   ByteWriter w;
-  write_header(w, SignatureKind::kFused, 0, static_cast<uint32_t>(parts.size()), parts.size() == 3 ? 2 : 1);
+  write_header(w, SignatureKind::kFused, 0, static_cast<uint32_t>(parts.size()), version);
   for (const std::string& part : parts) {
     w.u32(static_cast<uint32_t>(part.size()));
     w.bytes(part.data(), part.size());
@@ -433,8 +465,14 @@ Signature deserialize_fused(ByteReader& r, const uint8_t* data, uint16_t version
     } else if (kind == SignatureKind::kStrings) {
       s.strings = std::move(part.strings);
     } else {
+      // The outer version names the heat part's: 2 without a spectrum, 3 with one, so that the
+      // signature saves back to the same bytes.
+      if (part.heat_spectrum.empty() != (version == 2))
+        fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at + 4) + ": a version " + std::to_string(version) +
+                                        " fused signature's heat part must be of version " + (version == 2 ? "1" : "3"));
       s.heat_times = std::move(part.heat_times);
       s.heat = std::move(part.heat);
+      s.heat_spectrum = std::move(part.heat_spectrum);
     }
   }
   if (r.remaining() != 4)
@@ -500,17 +538,21 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
       kind != static_cast<uint32_t>(SignatureKind::kReeb) && kind != static_cast<uint32_t>(SignatureKind::kFused) &&
       kind != static_cast<uint32_t>(SignatureKind::kHeat))
     fail(ErrorCode::kVersionMismatch, "unknown signature kind " + std::to_string(kind));
-  // Version 2 changed the fused kind only (its heat part); every other kind is written as version
-  // 1, so one claiming 2 was not written by this library (and would not re-serialise to itself).
+  // Version 2 changed the fused kind only (its heat part), version 3 the heat kind and the fused
+  // kind's heat part (the spectrum); every other kind is written as version 1, so one claiming
+  // more was not written by this library (and would not re-serialise to itself).
   if (version == 2 && kind != static_cast<uint32_t>(SignatureKind::kFused))
     fail(ErrorCode::kMalformed, "signature byte 4: format version 2 is for fused signatures only, not kind " +
+                                    std::to_string(kind));
+  if (version == 3 && kind != static_cast<uint32_t>(SignatureKind::kFused) && kind != static_cast<uint32_t>(SignatureKind::kHeat))
+    fail(ErrorCode::kMalformed, "signature byte 4: format version 3 is for heat and fused signatures only, not kind " +
                                     std::to_string(kind));
   const uint32_t bands = r.u32();
   if (kind != static_cast<uint32_t>(SignatureKind::kBdla)) {
     const uint32_t count = r.u32();
     if (r.u32() != 0) fail(ErrorCode::kMalformed, "signature byte 20: unknown flags");
     if (kind == static_cast<uint32_t>(SignatureKind::kD2)) return deserialize_d2(r, data, bands, count);
-    if (kind == static_cast<uint32_t>(SignatureKind::kHeat)) return deserialize_heat(r, data, bands, count);
+    if (kind == static_cast<uint32_t>(SignatureKind::kHeat)) return deserialize_heat(r, data, version, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kStrings)) return deserialize_strings(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kReeb)) return deserialize_reeb(r, data, bands, count);
     if (kind == static_cast<uint32_t>(SignatureKind::kFused)) return deserialize_fused(r, data, version, bands, count);

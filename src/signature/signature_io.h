@@ -2,7 +2,8 @@
 //
 //   offset  size  field
 //   0       4     magic "TMSG"
-//   4       2     format version (1; 2 for a fused signature with a heat part)
+//   4       2     format version (1; 2 for a fused signature with a heat part, 3 for a heat
+//                 signature or fused heat part with a spectrum)
 //   6       2     byte-order mark 0x0102 (read back as 0x0201 on a big-endian writer's file)
 //   8       4     signature kind (SignatureKind)
 //   12      4     histogram bands (20)
@@ -31,13 +32,17 @@
 //                  2^-32; all sum to 1), mu_min f32, mu_max f32, position 3 x f32; E x (u32, u32)
 //                  pairs of nodes of neighbouring intervals. The coarser levels are rebuilt from
 //                  these (reeb_graph_from_finest), so they are not stored.
-//   kind 6 (fused): bands = 0, count = 2 parts (format version 1) or 3 (version 2); the BDLA
-//                  part, the strings part and (version 2) the heat part, each as u32 byte length L
-//                  and L bytes holding a complete signature of kind 1 / 4 / 7 (its own header and
-//                  CRC), so a part reads exactly as a file of its kind. Every other kind is
-//                  written as version 1, so readers of version 1 still read them.
-//   kind 7 (heat): bands = quantile count Q (1..64), count = time count T (1..64); T x f64 times
-//                  (finite, positive, ascending), then T x Q f32 log HKS quantiles, time-major
+//   kind 6 (fused): bands = 0, count = 2 parts (format version 1) or 3 (versions 2 and 3); the
+//                  BDLA part, the strings part and (versions 2, 3) the heat part, each as u32 byte
+//                  length L and L bytes holding a complete signature of kind 1 / 4 / 7 (its own
+//                  header and CRC), so a part reads exactly as a file of its kind; the heat part is
+//                  of version 1 in a version 2 file and of version 3 in a version 3 file. Every
+//                  other kind is written as version 1, so readers of version 1 still read them.
+//   kind 7 (heat): bands = quantile count Q (1..64), count = time count T (1..64); version 3 only:
+//                  eigenvalue count n u32 (1..999); then T x f64 times (finite, positive,
+//                  ascending), T x Q f32 log HKS quantiles, time-major, and (version 3) n x f64
+//                  eigenvalues lambda_1 .. lambda_n (finite, >= 0, ascending). Written as version 1
+//                  when there is no spectrum.
 // then the CRC-32C as for BDLA.
 #pragma once
 
@@ -49,7 +54,7 @@
 
 namespace topomatch {
 
-constexpr uint16_t kSignatureFormatVersion = 2;  // the newest this library reads (and writes for fused + heat)
+constexpr uint16_t kSignatureFormatVersion = 3;  // the newest this library reads (and writes for heat with a spectrum)
 constexpr size_t kSignatureHeaderBytes = 24;
 constexpr size_t kSignatureFeatureBytes = 160;
 constexpr size_t kSignatureMlsdPointBytes = 68;
