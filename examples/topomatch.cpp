@@ -397,6 +397,9 @@ const char* kEvalUsage =
     "  --alpha A      strings: Eq. 4 penalty slope (default 0.2)\n"
     "  --heat-exponent B  fused: the power of the heat distance that multiplies the rest\n"
     "                 (default 0.5; 0 leaves the heat part out)\n"
+    "  --spectrum-weight W  heat and fused's heat part: the weight of the eigenvalues' term\n"
+    "                 (ShapeDNA's L2 of lambda_i / i) beside the HKS quantiles (default 0.008; 0\n"
+    "                 leaves it out)\n"
     "  --mrg-resolution R  2^R mu intervals at the finest level (mrg; default 6)\n"
     "  --json         one object: the figures, the median times and the precision-recall curve\n";
 
@@ -824,6 +827,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
       distance.strings_alpha = std::strtod(argv[++i], nullptr);
     } else if (a == "--heat-exponent" && value) {
       distance.fused_heat_exponent = std::strtod(argv[++i], nullptr);
+    } else if (a == "--spectrum-weight" && value) {
+      distance.heat_spectrum_weight = std::strtod(argv[++i], nullptr);
     } else if (a == "--mrg-resolution" && value) {
       describe.mrg_resolution = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
     } else if (!a.empty() && a[0] == '-') {

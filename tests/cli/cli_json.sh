@@ -76,6 +76,10 @@ check "export-features" 0 "$no_err and d['output'] == D + '/f.ply' and d['points
   export-features "$dir/hand_1.off" -o "$dir/f.ply" --json
 check "eval" 0 "$no_err and d['dataset'] == D and d['models'] == 4 and 0 <= d['nn'] <= 1 and len(d['pr']) > 0" -- \
   eval "$dir" --json --out "$dir/eval-out"
+check "eval --method heat --spectrum-weight 0 (the quantiles alone)" 0 "$no_err and d['method'] == 'heat' and d['models'] == 4 and d['nn'] == 1" -- \
+  eval "$dir" --json --out "$dir/eval-heat" --method heat --spectrum-weight 0 --matrix "$dir/heat0.csv"
+check "eval --spectrum-weight -1: the library's message" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'spectrum_weight' in err['error']" -- \
+  eval "$dir" --json --out "$dir/eval-heat" --method heat --spectrum-weight -1
 check "index build" 0 "$no_err and d == {'library': D + '/lib.tmi', 'entries': 2, 'ids': [0, 1]}" -- \
   index build "$dir/h1.tms" "$dir/table_2.off" -o "$dir/lib.tmi" --json
 check "index add" 0 "$no_err and d == {'library': D + '/lib.tmi', 'added': 2, 'ids': [2, 3], 'entries': 4}" -- \

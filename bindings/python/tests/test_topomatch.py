@@ -399,3 +399,20 @@ def test_fused_kind_is_the_emd_plus_the_weighted_strings_distance_times_the_heat
     with pytest.raises(tm.Error) as e:
         fa.distance(fb, {"fused_heat_exponent": -1.0})
     assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT
+
+
+def test_heat_kind_adds_the_weighted_spectrum_term(ctx):
+    a, b = (ctx.creature("biped", seed=s, resolution=40) for s in (1, 2))
+    ha, hb = a.describe("heat"), b.describe("heat")
+    with_spectrum = ha.distance(hb)
+    quantiles = ha.distance(hb, {"heat_spectrum_weight": 0.0})
+    assert 0.0 < quantiles < with_spectrum
+    # The term is linear in its weight: weight 0.008 (the default) and 0.016 differ by it once more.
+    assert ha.distance(hb, {"heat_spectrum_weight": 0.016}) == pytest.approx(2 * with_spectrum - quantiles, rel=1e-12)
+    raw = ha.serialize()
+    assert raw[4] == 3  # format version 3: the heat descriptor with its eigenvalues
+    with ctx.signature_from_bytes(raw) as c:
+        assert c.kind == "heat" and c.distance(ha) == 0.0 and c.serialize() == raw
+    with pytest.raises(tm.Error) as e:
+        ha.distance(hb, {"heat_spectrum_weight": -1.0})
+    assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT

@@ -228,6 +228,7 @@ class tm_distance_options(Structure):
         ("mrg_weight", c_double),
         ("fused_strings_weight", c_double),
         ("fused_heat_exponent", c_double),
+        ("heat_spectrum_weight", c_double),
     ]
 
 

@@ -486,7 +486,7 @@ def _distance_struct(weights):
     if isinstance(weights, dict):
         for k, v in weights.items():
             if k not in names + ("mlsd_w_t", "mlsd_w_s", "strings_alpha", "mrg_weight", "fused_strings_weight",
-                                 "fused_heat_exponent"):
+                                 "fused_heat_exponent", "heat_spectrum_weight"):
                 raise TypeError("unknown weight %r; one of %s" % (k, ", ".join(names)))
             setattr(o, k, v)
     else:
@@ -518,7 +518,7 @@ class Signature(_Owned):
 
     @property
     def kind(self):
-        """"bdla", "d2", "mlsd", "strings", "mrg" or "fused" (an int for a kind newer than this binding)."""
+        """"bdla", "d2", "mlsd", "strings", "mrg", "fused" or "heat" (an int for a kind newer than this binding)."""
         k = C.tm_signature_kind()
         self._call("tm_signature_get_kind", byref(k))
         return {v: n for n, v in _KINDS.items()}.get(k.value, k.value)
@@ -526,7 +526,7 @@ class Signature(_Owned):
     def distance(self, other, weights=None):
         """The kind's distance (BDLA: EMD over the Eq. 5.18 ground distance). weights: the four BDLA
         weights as a tuple, or a dict of tm_distance_options fields (mlsd_w_t, mlsd_w_s,
-        strings_alpha, mrg_weight, fused_strings_weight, fused_heat_exponent too)."""
+        strings_alpha, mrg_weight, fused_strings_weight, fused_heat_exponent, heat_spectrum_weight too)."""
         d = c_double()
         self._call("tm_signature_distance", self._other(other), _distance_options(weights), byref(d))
         return d.value

@@ -207,6 +207,7 @@ pub struct tm_distance_options {
     pub mrg_weight: f64,
     pub fused_strings_weight: f64,
     pub fused_heat_exponent: f64,
+    pub heat_spectrum_weight: f64,
 }
 
 #[repr(C)]

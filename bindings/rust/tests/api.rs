@@ -178,6 +178,35 @@ fn same_class_is_nearer_and_the_flow_realises_the_distance() {
 }
 
 #[test]
+fn heat_kind_adds_the_weighted_spectrum_term() {
+    let ctx = Context::new().unwrap();
+    let d = DescribeOptions {
+        kind: topomatch::KIND_HEAT,
+        ..Default::default()
+    };
+    let a = creature(&ctx, sys::TM_CREATURE_BIPED, 1).describe(&d).unwrap();
+    let b = creature(&ctx, sys::TM_CREATURE_BIPED, 2).describe(&d).unwrap();
+    assert_eq!(a.kind().unwrap(), topomatch::KIND_HEAT);
+    let defaults = DistanceOptions::default();
+    assert_eq!(defaults.heat_spectrum_weight, 0.008);
+    let with_spectrum = a.distance(&b, None).unwrap();
+    let quantiles_only = DistanceOptions {
+        heat_spectrum_weight: 0.0,
+        ..Default::default()
+    };
+    let quantiles = a.distance(&b, Some(&quantiles_only)).unwrap();
+    assert!(0.0 < quantiles && quantiles < with_spectrum, "{} {}", quantiles, with_spectrum);
+    let bad = DistanceOptions {
+        heat_spectrum_weight: -1.0,
+        ..Default::default()
+    };
+    assert_eq!(
+        a.distance(&b, Some(&bad)).err().unwrap().status,
+        sys::TM_ERROR_INVALID_ARGUMENT
+    );
+}
+
+#[test]
 fn features_regions_and_serialisation() {
     let ctx = Context::new().unwrap();
     let mesh = creature(&ctx, sys::TM_CREATURE_QUADRUPED, 3);
