@@ -8,8 +8,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -140,6 +143,39 @@ inline int usage_error(const std::string& message, const char* usage) {
     std::fprintf(stderr, "%s", usage);
   }
   return kExitUsage;
+}
+
+// Numbers on the command line: the whole argument must be one (strtoul and strtod alone read
+// "abc" as 0 and "5x" as 5, silently). False for anything else; ranges are the library's to check.
+inline bool parse_u64(const char* text, uint64_t& out) {
+  if (!text || !std::isdigit(static_cast<unsigned char>(text[0]))) return false;
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(text, &end, 10);
+  if (errno == ERANGE || *end != '\0') return false;
+  out = v;
+  return true;
+}
+
+inline bool parse_u32(const char* text, uint32_t& out) {
+  uint64_t v = 0;
+  if (!parse_u64(text, v) || v > UINT32_MAX) return false;
+  out = static_cast<uint32_t>(v);
+  return true;
+}
+
+inline bool parse_real(const char* text, double& out) {
+  if (!text || !*text || std::isspace(static_cast<unsigned char>(text[0]))) return false;
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0') return false;
+  out = v;
+  return true;
+}
+
+// The usage error of an option whose value is not a number.
+inline int bad_number(const std::string& option, const char* text, const char* usage) {
+  return usage_error(option + " needs a number, not '" + text + "'", usage);
 }
 
 // mkdir -p without a shell (paths may hold quotes): false with errno set on failure.

@@ -43,6 +43,10 @@ const char* kQueryUsage =
 
 using cli::fail;
 using cli::json_string;
+using cli::bad_number;
+using cli::parse_real;
+using cli::parse_u32;
+using cli::parse_u64;
 using cli::usage_error;
 using Bar = cli::Progress;
 
@@ -159,9 +163,9 @@ int index_build(tm_context* ctx, int argc, char** argv) {
     if (a == "-o" && i + 1 < argc) {
       out = argv[++i];
     } else if (a == "--threads" && i + 1 < argc) {
-      o.num_threads = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      if (!parse_u32(argv[++i], o.num_threads)) return bad_number(a, argv[i], kIndexUsage);
     } else if (a == "--leaf" && i + 1 < argc) {
-      o.leaf_size = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      if (!parse_u32(argv[++i], o.leaf_size)) return bad_number(a, argv[i], kIndexUsage);
     } else if (a == "--json") {
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + a, kIndexUsage);
@@ -201,7 +205,7 @@ int index_add(tm_context* ctx, int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--first-id" && i + 1 < argc) {
-      first = std::strtoull(argv[++i], nullptr, 10);
+      if (!parse_u64(argv[++i], first)) return bad_number(a, argv[i], kIndexUsage);
       have_first = true;
     } else if (a == "--json") {
     } else if (!a.empty() && a[0] == '-') {
@@ -328,9 +332,11 @@ int cmd_query(tm_context* ctx, int argc, char** argv) {
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-k" && i + 1 < argc) {
-      k = std::strtoul(argv[++i], nullptr, 10);
+      uint64_t n = 0;
+      if (!parse_u64(argv[++i], n)) return bad_number(a, argv[i], kQueryUsage);
+      k = static_cast<size_t>(n);
     } else if (a == "--radius" && i + 1 < argc) {
-      radius = std::strtod(argv[++i], nullptr);
+      if (!parse_real(argv[++i], radius)) return bad_number(a, argv[i], kQueryUsage);
       if (!(radius >= 0)) return usage_error("--radius must be a non-negative number", kQueryUsage);
     } else if (a == "--json") {
     } else if (!a.empty() && a[0] == '-') {

@@ -112,6 +112,10 @@ using cli::fail;
 using cli::has_help;
 using cli::json_string;
 using cli::Progress;
+using cli::bad_number;
+using cli::parse_real;
+using cli::parse_u32;
+using cli::parse_u64;
 using cli::usage_error;
 
 int info_one(tm_context* ctx, const char* path, const InfoSettings& s) {
@@ -297,13 +301,13 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
     if (a == "-o" && value) {
       out = argv[++i];
     } else if (a == "--seed" && value) {
-      c.seed = std::strtoull(argv[++i], nullptr, 10);
+      if (!parse_u64(argv[++i], c.seed)) return bad_number(a, argv[i], kGenerateUsage);
     } else if (a == "--resolution" && value) {
-      c.resolution = std::atof(argv[++i]);
+      if (!parse_real(argv[++i], c.resolution)) return bad_number(a, argv[i], kGenerateUsage);
     } else if (a == "--noise" && value) {
-      c.noise = std::atof(argv[++i]);
+      if (!parse_real(argv[++i], c.noise)) return bad_number(a, argv[i], kGenerateUsage);
     } else if (a == "--limb-scale" && value) {
-      c.limb_length_scale = std::atof(argv[++i]);
+      if (!parse_real(argv[++i], c.limb_length_scale)) return bad_number(a, argv[i], kGenerateUsage);
     } else if (a == "--rest") {
       c.pose_amplitude = 0;
     } else if (a == "--json") {
@@ -343,7 +347,7 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
 
 const char* kDescribeUsage =
     "usage: topomatch describe MESH... -o OUT [--method bdla|d2|mlsd|strings|mrg|fused|heat] [--seeds N]\n"
-    "                          [--exact-integral] [--mrg-resolution R] [--json]\n"
+    "                          [--exact-integral] [--mrg-resolution R] [--spectrum N] [--json]\n"
     "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
     "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
     "  --method M  bdla: thesis ch. 5, Bi-Directional LSD Analysis + EMD (default);\n"
@@ -354,11 +358,14 @@ const char* kDescribeUsage =
     "              vertices) + topology matching; fused: the bdla and strings signatures of\n"
     "              the mesh together with its heat signature, compared by (EMD + 0.4 x\n"
     "              strings distance) x heat distance^0.5; heat: heat kernel signature\n"
-    "              (Sun 2009) quantiles from 60 Laplacian eigenpairs, L1\n"
+    "              (Sun 2009) quantiles from 60 Laplacian eigenpairs and the eigenvalues\n"
+    "              lambda_1..lambda_20, L1 of the quantiles + 0.008 x ShapeDNA's L2\n"
     "  --seeds N   Modified LSD seeds (bdla; default 4: the farthest pair and two more)\n"
     "  --exact-integral  strings: the exact integral geodesic (one field per vertex, slow)\n"
     "                    instead of Hilaga's approximation from 128 base vertices\n"
     "  --mrg-resolution R  2^R mu intervals at the finest level (mrg; 1..10, default 6)\n"
+    "  --spectrum N  heat and fused: eigenvalues kept beside the quantiles (0..59, default 20;\n"
+    "              0 writes the format version 1 descriptor)\n"
     "  --json      one object per input, one per line: {\"input\", \"output\", \"method\",\n"
     "              \"features\", \"ms\"}; a failed input is an error object on stderr\n";
 const char* kDistanceUsage =
@@ -380,7 +387,7 @@ const char* kEvalUsage =
     "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...]\n"
     "                      [--method bdla|d2|mlsd|strings|mrg|fused|heat]\n"
     "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
-    "                      [--mrg-resolution R]\n"
+    "                      [--mrg-resolution R] [--spectrum N] [--spectrum-weight W]\n"
     "  Reads DATASET_DIR/labels.csv (path,class), describes every model, ranks every model\n"
     "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
     "  Benchmark definitions, and the median time per stage.\n"
@@ -401,6 +408,7 @@ const char* kEvalUsage =
     "                 (ShapeDNA's L2 of lambda_i / i) beside the HKS quantiles (default 0.008; 0\n"
     "                 leaves it out)\n"
     "  --mrg-resolution R  2^R mu intervals at the finest level (mrg; default 6)\n"
+    "  --spectrum N   heat and fused: eigenvalues kept (default 20; see describe --help)\n"
     "  --json         one object: the figures, the median times and the precision-recall curve\n";
 
 bool ends_with(const std::string& s, const std::string& suffix) {
@@ -455,11 +463,13 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
     if (a == "-o" && i + 1 < argc) {
       out = argv[++i];
     } else if (a == "--seeds" && i + 1 < argc) {
-      o.seed_count = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      if (!parse_u32(argv[++i], o.seed_count)) return bad_number(a, argv[i], kDescribeUsage);
     } else if (a == "--exact-integral") {
       o.strings_exact_integral = 1;
     } else if (a == "--mrg-resolution" && i + 1 < argc) {
-      o.mrg_resolution = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      if (!parse_u32(argv[++i], o.mrg_resolution)) return bad_number(a, argv[i], kDescribeUsage);
+    } else if (a == "--spectrum" && i + 1 < argc) {
+      if (!parse_u32(argv[++i], o.heat_spectrum)) return bad_number(a, argv[i], kDescribeUsage);
     } else if (a == "--method" && i + 1 < argc) {
       method = argv[++i];
       if (!parse_method(method, &o.kind))
@@ -820,17 +830,19 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     } else if (a == "--curves" && value) {
       curve_files.push_back(argv[++i]);
     } else if (a == "--seeds" && value) {
-      describe.seed_count = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      if (!parse_u32(argv[++i], describe.seed_count)) return bad_number(a, argv[i], kEvalUsage);
     } else if (a == "--exact-integral") {
       describe.strings_exact_integral = 1;
     } else if (a == "--alpha" && value) {
-      distance.strings_alpha = std::strtod(argv[++i], nullptr);
+      if (!parse_real(argv[++i], distance.strings_alpha)) return bad_number(a, argv[i], kEvalUsage);
     } else if (a == "--heat-exponent" && value) {
-      distance.fused_heat_exponent = std::strtod(argv[++i], nullptr);
+      if (!parse_real(argv[++i], distance.fused_heat_exponent)) return bad_number(a, argv[i], kEvalUsage);
     } else if (a == "--spectrum-weight" && value) {
-      distance.heat_spectrum_weight = std::strtod(argv[++i], nullptr);
+      if (!parse_real(argv[++i], distance.heat_spectrum_weight)) return bad_number(a, argv[i], kEvalUsage);
     } else if (a == "--mrg-resolution" && value) {
-      describe.mrg_resolution = static_cast<uint32_t>(std::strtoul(argv[++i], nullptr, 10));
+      if (!parse_u32(argv[++i], describe.mrg_resolution)) return bad_number(a, argv[i], kEvalUsage);
+    } else if (a == "--spectrum" && value) {
+      if (!parse_u32(argv[++i], describe.heat_spectrum)) return bad_number(a, argv[i], kEvalUsage);
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + a, kEvalUsage);
     } else {

@@ -159,12 +159,19 @@ int main(int argc, char** argv) {
     mrg.kind = tp::SignatureKind::kReeb;
     mrg.mrg.graph.resolution = 4;
     put("signature", name + "_mrg.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, mrg)));
-    tp::DescribeOptions fused = options;  // three complete signatures nested in one (kind 6, format version 2)
+    tp::DescribeOptions fused = options;  // three complete signatures nested in one (kind 6, format version 3)
     fused.kind = tp::SignatureKind::kFused;
-    put("signature", name + "_fused.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, fused)));
-    tp::DescribeOptions heat = options;  // kind 7; also the third part of the fused file above
+    tp::Signature fused_signature = tp::describe_mesh(r.mesh, fused);
+    put("signature", name + "_fused.tms", tp::serialize_signature(fused_signature));
+    tp::DescribeOptions heat = options;  // kind 7 (version 3); also the third part of the fused file above
     heat.kind = tp::SignatureKind::kHeat;
-    put("signature", name + "_heat.tms", tp::serialize_signature(tp::describe_mesh(r.mesh, heat)));
+    tp::Signature heat_signature = tp::describe_mesh(r.mesh, heat);
+    put("signature", name + "_heat.tms", tp::serialize_signature(heat_signature));
+    // The older forms without the heat spectrum: heat version 1, fused version 2.
+    heat_signature.heat_spectrum.clear();
+    put("signature", name + "_heat_v1.tms", tp::serialize_signature(heat_signature));
+    fused_signature.heat_spectrum.clear();
+    put("signature", name + "_fused_v2.tms", tp::serialize_signature(fused_signature));
   }
   // Saved indexes: empty, one entry, and all of the signatures above with labels and a removal.
   tm_context* ctx = nullptr;

@@ -362,6 +362,12 @@ typedef struct tm_describe_options {
   /* TM_SIGNATURE_MRG only: */
   uint32_t mrg_resolution;     /* R: 2^R mu intervals at the finest level, [1, 10], default 6 (64) */
   uint32_t mrg_base_vertices;  /* base vertices of the sampled integral geodesic, [1, 65536], default 128 */
+  /* TM_SIGNATURE_HEAT and the heat part of TM_SIGNATURE_FUSED. Added after mrg_base_vertices: a
+   * caller whose struct_size ends before them gets the defaults. */
+  uint32_t heat_eigenpairs;    /* smallest Laplacian eigenpairs in the heat kernel's sum, [1, 1000], default 60 */
+  uint32_t heat_spectrum;      /* eigenvalues lambda_1 .. lambda_n kept beside the quantiles, below
+                                * heat_eigenpairs, default 20 (chosen by retrieval measurements,
+                                * README); 0 keeps none (the descriptor of format version 1) */
 } tm_describe_options;
 
 /* How two signatures are compared: the weights W1..W4 of Eq. 5.18, which must sum to 1. */

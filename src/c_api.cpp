@@ -250,6 +250,8 @@ tm_describe_options describe_defaults() {
   o.strings_base_vertices = d.strings.base_vertices;
   o.mrg_resolution = d.mrg.graph.resolution;
   o.mrg_base_vertices = d.mrg.integral.base_vertices;
+  o.heat_eigenpairs = d.heat.eigenpairs;
+  o.heat_spectrum = d.heat.spectrum;
   return o;
 }
 
@@ -814,6 +816,9 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   TM_REQUIRE(context, o.mrg_resolution >= 1 && o.mrg_resolution <= tp::kMaxReebResolution,
              "mrg_resolution must be in [1, 10]");
   TM_REQUIRE(context, o.mrg_base_vertices >= 1 && o.mrg_base_vertices <= 65536, "mrg_base_vertices must be in [1, 65536]");
+  TM_REQUIRE(context, o.heat_eigenpairs >= 1 && o.heat_eigenpairs <= tp::kMaxHeatEigenpairs,
+             "heat_eigenpairs must be in [1, 1000]");
+  TM_REQUIRE(context, o.heat_spectrum < o.heat_eigenpairs, "heat_spectrum must be below heat_eigenpairs");
   TM_REQUIRE(context, o.d2_sample_pairs >= 1 && o.d2_sample_pairs <= tp::kMaxD2Pairs,
              "d2_sample_pairs must be in [1, 1e7]");
   TM_REQUIRE(context, o.d2_bins >= 1 && o.d2_bins <= tp::kMaxD2Bins, "d2_bins must be in [1, 4096]");
@@ -835,6 +840,8 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   d.strings.base_vertices = o.strings_base_vertices;
   d.mrg.graph.resolution = o.mrg_resolution;
   d.mrg.integral.base_vertices = o.mrg_base_vertices;
+  d.heat.eigenpairs = o.heat_eigenpairs;
+  d.heat.spectrum = o.heat_spectrum;
   d.max_vertices = o.max_vertices;
   d.max_faces = o.max_faces;
   d.max_memory_bytes = o.max_memory_bytes;

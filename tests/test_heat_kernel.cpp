@@ -369,5 +369,60 @@ TEST(HeatKernel, spectrum_weight_through_the_c_abi) {
   tm_context_destroy(ctx);
 }
 
+TEST(HeatKernel, describe_options_through_the_c_abi) {
+  tm_context* ctx = nullptr;
+  ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
+  tm_mesh* mesh = nullptr;
+  const tm_creature_options co = testing::c_creature_options(TM_CREATURE_HAND);
+  ASSERT_EQ(tm_mesh_create_creature(ctx, &co, nullptr, &mesh), TM_OK) << tm_context_last_error(ctx);
+  const auto saved = [&](const tm_describe_options& o, tm_status* status) {
+    tm_signature* s = nullptr;
+    *status = tm_signature_compute(ctx, mesh, &o, &s);
+    if (*status != TM_OK) return std::string();
+    size_t size = 0;
+    tm_signature_serialize(ctx, s, nullptr, 0, &size);
+    std::string bytes(size, '\0');
+    tm_signature_serialize(ctx, s, &bytes[0], size, &size);
+    tm_signature_destroy(s);
+    return bytes;
+  };
+  tm_describe_options o;
+  ASSERT_EQ(tm_describe_options_init(&o, sizeof o), TM_OK);
+  EXPECT_EQ(o.heat_eigenpairs, 60u);
+  EXPECT_EQ(o.heat_spectrum, 20u);
+  o.kind = TM_SIGNATURE_HEAT;
+  tm_status st = TM_OK;
+  const std::string current = saved(o, &st);
+  ASSERT_EQ(st, TM_OK) << tm_context_last_error(ctx);
+  EXPECT_EQ(current[4], 3);
+  // The struct before the heat fields gets their defaults: the same signature to the byte.
+  tm_describe_options older;
+  std::memset(&older, 0, sizeof older);
+  ASSERT_EQ(tm_describe_options_init(&older, offsetof(tm_describe_options, heat_eigenpairs)), TM_OK);
+  older.kind = TM_SIGNATURE_HEAT;
+  EXPECT_EQ(saved(older, &st), current);
+  // No spectrum: the format version 1 descriptor, the same quantiles.
+  o.heat_spectrum = 0;
+  const std::string v1 = saved(o, &st);
+  ASSERT_EQ(st, TM_OK);
+  EXPECT_EQ(v1[4], 1);
+  EXPECT_EQ(v1.size(), current.size() - 4 - 20 * 8);
+  EXPECT_EQ(v1.substr(24, 7 * 8 + 70 * 4), current.substr(28, 7 * 8 + 70 * 4));
+  // Out of range: refused with the field's name.
+  o.heat_spectrum = 60;
+  saved(o, &st);
+  EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(tm_context_last_error(ctx)).find("heat_spectrum"), std::string::npos);
+  o.heat_spectrum = 20;
+  for (const uint32_t pairs : {0u, 1001u}) {
+    o.heat_eigenpairs = pairs;
+    saved(o, &st);
+    EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT) << pairs;
+    EXPECT_NE(std::string(tm_context_last_error(ctx)).find("heat_eigenpairs"), std::string::npos);
+  }
+  tm_mesh_destroy(mesh);
+  tm_context_destroy(ctx);
+}
+
 }  // namespace
 }  // namespace topomatch

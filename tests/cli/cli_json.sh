@@ -106,6 +106,19 @@ check "corrupt library: exit 2" 2 "not out and err['status'] in ('TM_ERROR_CORRU
   index info "$dir/labels.csv" --json
 check "unknown option: exit 1" 1 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and '--frobnicate' in err['error']" -- \
   info "$dir/hand_1.off" --frobnicate --json
+# A number option's value must be a whole number: not read as 0 (strtoul's reading of "abc").
+check "describe --spectrum abc: exit 1" 1 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and \"--spectrum needs a number, not 'abc'\" in err['error']" -- \
+  describe "$dir/hand_1.off" -o "$dir/x.tms" --method heat --spectrum abc --json
+check "eval --spectrum-weight 0.5x: exit 1" 1 "not out and '--spectrum-weight' in err['error']" -- \
+  eval "$dir" --method heat --spectrum-weight 0.5x --json
+check "generate --seed -3: exit 1" 1 "not out and '--seed' in err['error']" -- \
+  generate hand -o "$dir/neg.off" --seed -3 --json
+check "query -k 5k: exit 1" 1 "not out and '-k' in err['error']" -- \
+  query "$dir/lib.tmi" "$dir/h1.tms" -k 5k --json
+check "describe --spectrum 0: the format version 1 descriptor" 0 "$no_err and d['method'] == 'heat' and open(D + '/h1.v1.tms', 'rb').read()[4] == 1" -- \
+  describe "$dir/hand_1.off" -o "$dir/h1.v1.tms" --method heat --spectrum 0 --json
+check "describe --spectrum 60 (not below the 60 eigenpairs): exit 2" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'heat_spectrum' in err['error']" -- \
+  describe "$dir/hand_1.off" -o "$dir/x.tms" --method heat --spectrum 60 --json
 check "missing argument: exit 1" 1 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT'" -- \
   generate hand --json
 check "unknown command: exit 1" 1 "not out and 'frobnicate' in err['error']" -- \

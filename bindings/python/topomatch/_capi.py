@@ -212,6 +212,8 @@ class tm_describe_options(Structure):
         ("strings_base_vertices", c_uint32),
         ("mrg_resolution", c_uint32),
         ("mrg_base_vertices", c_uint32),
+        ("heat_eigenpairs", c_uint32),
+        ("heat_spectrum", c_uint32),
     ]
 
 

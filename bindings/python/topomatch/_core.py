@@ -428,11 +428,11 @@ class Mesh(_Owned):
 
     def describe(self, kind="bdla", **options):
         """The mesh's signature (deterministic for the same mesh and options). kind: "bdla" (the
-        default), "d2", "mlsd", "strings", "mrg" or "fused" (bdla + strings); options:
+        default), "d2", "mlsd", "strings", "mrg", "fused" (bdla + strings + heat) or "heat"; options:
         tm_describe_options fields (seed_count, normal_angle_threshold_deg, d2_sample_pairs,
         d2_bins, d2_seed, max_vertices, max_faces, max_memory_bytes, strings_sdf_rays,
         strings_exact_integral, strings_cone_angle_deg, strings_base_vertices, mrg_resolution,
-        mrg_base_vertices) and progress, a callable(fraction, stage) returning True to cancel."""
+        mrg_base_vertices, heat_eigenpairs, heat_spectrum) and progress, a callable(fraction, stage) returning True to cancel."""
         o = _defaults(C.tm_describe_options, "tm_describe_options_init")
         progress = _Progress(options.pop("progress", None))
         _describe_fields(o, kind, options)

@@ -191,6 +191,8 @@ pub struct tm_describe_options {
     pub strings_base_vertices: u32,
     pub mrg_resolution: u32,
     pub mrg_base_vertices: u32,
+    pub heat_eigenpairs: u32,
+    pub heat_spectrum: u32,
 }
 
 #[repr(C)]
