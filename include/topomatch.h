@@ -303,7 +303,8 @@ typedef int32_t tm_signature_kind;
  *         part as its own kind computes it); distance = (BDLA's EMD + fused_strings_weight x the
  *         STRINGS distance) x HEAT distance ^ fused_heat_exponent (files saved before format
  *         version 2 have no heat part: two of them compare without the factor, one of them
- *         against a newer one is TM_ERROR_INVALID_ARGUMENT),
+ *         against a newer one is TM_ERROR_INVALID_ARGUMENT; files of version 2 have a heat part
+ *         without the eigenvalues and compare likewise among themselves only),
  *         symmetric, 0 for identical signatures, not a metric (the index takes BDLA only). Its
  *         features (tm_signature_get_features) and flow (tm_signature_match) are BDLA's.
  *   HEAT: the heat kernel signature (Sun, Ovsjanikov & Guibas 2009; the autodiffusion function

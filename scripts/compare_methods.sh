@@ -64,7 +64,7 @@ sets = [("tosca5k", "tosca5k", "base_tosca.json"),
 names = {"bdla": "topomatch BDLA (ch. 5, EMD)", "d2": "topomatch D2 (Osada 2001)", "mlsd": "topomatch MLSD (ch. 4, bipartite)",
          "strings": "topomatch strings (Hong & Kim, SDF + Hungarian)",
          "mrg": "topomatch MRG (Hilaga 2001, Reeb graph)",
-         "heat": "topomatch heat (heat kernel signature, Sun 2009)",
+         "heat": "topomatch heat (HKS quantiles, Sun 2009, + 0.008 x ShapeDNA L2 of 20 eigenvalues)",
          "fused": "topomatch fused ((BDLA EMD + 0.4 x strings) x heat^0.5)"}
 lines = ["# Retrieval results: every method on the same sets", "",
          "Written by `scripts/compare_methods.sh` (do not edit by hand). Every model queries all the",
