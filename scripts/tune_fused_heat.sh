@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # How the fused kind's heat exponent (and the sum it was measured against) was chosen: writes the
 # distance matrices of the fused kind without its heat factor (--heat-exponent 0) and of the heat
-# kind on tosca5k and all of shrec07-watertight, then scores (fused x heat^b) and (fused + w x
+# kind (with its default spectrum term; add --spectrum-weight 0 to the heat evals for the sweep
+# before it) on tosca5k and all of shrec07-watertight, then scores (fused x heat^b) and (fused + w x
 # heat) by NN + FT + ST + E + DCG summed over tosca5k, shrec07-watertight and its 11 articulated
 # classes, with ../shared/baselines/retrieval_metrics.py (the definitions every figure here uses).
 # In-sample: the sets scored are the sets reported.
+#
+# Each row also names the figures below ShapeDNA's (../shared/baselines/README.md, at three decimals).
 #
 # Usage: bash scripts/tune_fused_heat.sh [DATA_DIR] [TOPOMATCH_BINARY]  (defaults as compare_methods.sh)
 set -euo pipefail
@@ -16,6 +19,8 @@ out="$root/build/tune_fused_heat"
 mkdir -p "$out"
 for set in tosca5k shrec07-watertight; do
   [ -f "$data/$set/labels.csv" ] || { echo "tune_fused_heat: $data/$set/labels.csv not found" >&2; exit 2; }
+  # REUSE=1 scores the matrices of an earlier run again (for another list of exponents).
+  if [ "${REUSE:-0}" = 1 ] && [ -f "$out/$set-fused.csv" ] && [ -f "$out/$set-heat.csv" ]; then continue; fi
   echo "tune_fused_heat: $set / fused without heat" >&2
   "$tool" eval "$data/$set" --method fused --heat-exponent 0 --matrix "$out/$set-fused.csv" --out "$out/$set-fused" >/dev/null
   echo "tune_fused_heat: $set / heat" >&2
@@ -41,14 +46,18 @@ def figures(d, labels, keep):
         d, labels = d[np.ix_(keep, keep)], [labels[i] for i in keep]
     r = evaluate(d, labels)
     return [r[k] for k in ("NN", "FT", "ST", "E", "DCG")]
+shapedna = [[1.000, .892, .982, .470, .980], [.858, .490, .647, .454, .800], [.950, .660, .809, .579, .898]]
 def report(title, combine):
     rows = [figures(combine(f, h), labels, keep) for _, labels, f, h, keep in sets]
     total = sum(sum(r) for r in rows)
-    print(f"{title:24s} {total:.3f}   " + "   ".join("/".join(f"{x:.3f}" for x in r) for r in rows))
+    below = [f"{s[0]}.{k}" for s, r, b in zip(sets, rows, shapedna)
+             for k, x, y in zip(("NN", "FT", "ST", "E", "DCG"), r, b) if round(x, 3) < round(y, 3)]
+    print(f"{title:24s} {total:.3f}   " + "   ".join("/".join(f"{x:.3f}" for x in r) for r in rows) +
+          "   below ShapeDNA: " + (", ".join(below) if below else "none"))
 print("combination              sum      " + "   ".join(s[0] + " NN/FT/ST/E/DCG" for s in sets))
 report("fused (no heat)", lambda f, h: f)
 report("heat", lambda f, h: h)
-for b in (0.25, 0.5, 0.75, 1, 1.5, 2, 3):
+for b in (0.25, 0.5, 0.75, 1, 1.5, 2, 2.5, 3, 4, 5):
     report(f"fused x heat^{b:g}", lambda f, h, b=b: f * h ** b)
 for w in (0.25, 0.5, 1, 2, 4):
     report(f"fused + {w:g} x heat", lambda f, h, w=w: f + w * h)

@@ -32,13 +32,15 @@ struct SignatureMatch {
 // features say which parts match, the heat kernel how the whole diffuses, and the product ranks
 // a shape first only when both agree, whatever the two distances' scales. 0.5 by measurement
 // (scripts/tune_fused_heat.sh: the fused and heat eval matrices combined; NN + FT + ST + E + DCG
-// summed over tosca5k, shrec07-watertight and its 11 articulated classes): 12.369 at 0.5, 12.325
-// at 0.25, 12.330 at 0.75, 12.289 at 1, against 12.280 for the best sum fused + w heat (w = 0.5),
-// 11.834 for fused alone and 11.762 for heat alone; README. A fused signature with a heat part
-// and one without (an older file) cannot be compared (Error(kInvalidArgument)): re-describe the
-// older one. Two meshes with equal heat descriptors are at distance 0 whatever their features
-// (all 70 float values equal: on the real sets only between identical files, SHREC 2007's
-// 226/227 and 243/251).
+// summed over tosca5k, shrec07-watertight and its 11 articulated classes, the heat distance with
+// its eigenvalue term): 12.442 at 0.5, 12.341 at 0.25, 12.419 at 0.75, 12.374 at 1, against 12.350
+// for the best sum fused + w heat (w = 0.25), 11.834 for fused alone and 11.847 for heat alone;
+// 2.5 to 5 score less in sum but are below ShapeDNA on no figure of the three sets; README. A
+// fused signature with a heat part and one without (an older file), or with a heat part of
+// another format version, cannot be compared (Error(kInvalidArgument)): re-describe the older
+// one. Two meshes with equal heat descriptors are at distance 0 whatever their features (all 70
+// quantiles and 20 eigenvalues equal: on the real sets only between identical files, SHREC
+// 2007's 226/227 and 243/251).
 struct FusedDistanceOptions {
   double strings_weight = 0.4;  // finite, >= 0
   double heat_exponent = 0.5;   // finite, >= 0; 0 leaves the heat part out
