@@ -26,32 +26,22 @@ for set in tosca5k shrec07-watertight; do
   echo "tune_fused_heat: $set / heat" >&2
   "$tool" eval "$data/$set" --method heat --matrix "$out/$set-heat.csv" --out "$out/$set-heat" >/dev/null
 done
-/usr/bin/python3 - "$data" "$out" "$baselines" <<'PY'
-import csv, os, sys
+/usr/bin/python3 - "$data" "$out" "$baselines" "$root/scripts" <<'PY'
+import os, sys
 import numpy as np
-data, out, baselines = sys.argv[1:4]
-sys.path.insert(0, baselines)
-from retrieval_metrics import evaluate
-articulated = {"human", "glasses", "ant", "octopus", "teddy", "hand", "plier", "fish", "bird", "armadillo", "fourleg"}
+data, out, baselines, scripts = sys.argv[1:5]
+sys.path.insert(0, scripts)
+from retrieval_sets import below_shapedna, figures, labelled_sets
 sets = []
-for name in ("tosca5k", "shrec07-watertight"):
-    labels = [r["class"] for r in csv.DictReader(open(os.path.join(data, name, "labels.csv")))]
-    fused = np.loadtxt(os.path.join(out, name + "-fused.csv"), delimiter=",")
-    heat = np.loadtxt(os.path.join(out, name + "-heat.csv"), delimiter=",")
-    sets.append((name, labels, fused, heat, None))
-    if name == "shrec07-watertight":
-        sets.append((name + " articulated", labels, fused, heat, [i for i, c in enumerate(labels) if c in articulated]))
-def figures(d, labels, keep):
-    if keep is not None:
-        d, labels = d[np.ix_(keep, keep)], [labels[i] for i in keep]
-    r = evaluate(d, labels)
-    return [r[k] for k in ("NN", "FT", "ST", "E", "DCG")]
-shapedna = [[1.000, .892, .982, .470, .980], [.858, .490, .647, .454, .800], [.950, .660, .809, .579, .898]]
+for name, rows, keep in labelled_sets(data):
+    base = name.replace(" articulated", "")
+    fused = np.loadtxt(os.path.join(out, base + "-fused.csv"), delimiter=",")
+    heat = np.loadtxt(os.path.join(out, base + "-heat.csv"), delimiter=",")
+    sets.append((name, [r["class"] for r in rows], fused, heat, keep))
 def report(title, combine):
-    rows = [figures(combine(f, h), labels, keep) for _, labels, f, h, keep in sets]
+    rows = [figures(combine(f, h), labels, keep, baselines) for _, labels, f, h, keep in sets]
     total = sum(sum(r) for r in rows)
-    below = [f"{s[0]}.{k}" for s, r, b in zip(sets, rows, shapedna)
-             for k, x, y in zip(("NN", "FT", "ST", "E", "DCG"), r, b) if round(x, 3) < round(y, 3)]
+    below = [x for s, r in zip(sets, rows) for x in below_shapedna(s[0], r)]
     print(f"{title:24s} {total:.3f}   " + "   ".join("/".join(f"{x:.3f}" for x in r) for r in rows) +
           "   below ShapeDNA: " + (", ".join(below) if below else "none"))
 print("combination              sum      " + "   ".join(s[0] + " NN/FT/ST/E/DCG" for s in sets))

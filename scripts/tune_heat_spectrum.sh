@@ -30,12 +30,12 @@ for r in csv.DictReader(open(sys.argv[1])): print(os.path.join(os.path.dirname(s
     touch "$out/$set/.done"
   fi
 done
-/usr/bin/python3 - "$data" "$out" "$baselines" <<'PY'
-import csv, os, struct, sys
+/usr/bin/python3 - "$data" "$out" "$baselines" "$root/scripts" <<'PY'
+import os, struct, sys
 import numpy as np
-data, out, baselines = sys.argv[1:4]
-sys.path.insert(0, baselines)
-from retrieval_metrics import evaluate
+data, out, baselines, scripts = sys.argv[1:5]
+sys.path.insert(0, scripts)
+from retrieval_sets import below_shapedna, figures, labelled_sets
 
 def read_heat(path):  # kind 7, format version 3: header, n, T times, T x Q quantiles, n eigenvalues
     b = open(path, "rb").read()
@@ -47,42 +47,26 @@ def read_heat(path):  # kind 7, format version 3: header, n, T times, T x Q quan
     spectrum = np.frombuffer(b, "<f8", n, at + 4 * t * q)
     return quantiles, spectrum
 
-articulated = {"human", "glasses", "ant", "octopus", "teddy", "hand", "plier", "fish", "bird", "armadillo", "fourleg"}
-shapedna = {"tosca5k": [1.000, .892, .982, .470, .980], "shrec07-watertight": [.858, .490, .647, .454, .800],
-            "shrec07-watertight articulated": [.950, .660, .809, .579, .898]}
 sets = []
-for name in ("tosca5k", "shrec07-watertight"):
-    rows = list(csv.DictReader(open(os.path.join(data, name, "labels.csv"))))
-    labels = [r["class"] for r in rows]
-    q, lam = zip(*(read_heat(os.path.join(out, name, os.path.splitext(os.path.basename(r.get("file") or r["path"]))[0] + ".tms"))
+for name, rows, keep in labelled_sets(data):
+    folder = os.path.join(out, name.replace(" articulated", ""))
+    q, lam = zip(*(read_heat(os.path.join(folder, os.path.splitext(os.path.basename(r.get("file") or r["path"]))[0] + ".tms"))
                    for r in rows))
     q, lam = np.array(q), np.array(lam)
-    l1 = np.abs(q[:, None, :] - q[None, :, :]).mean(2)
-    sets.append((name, labels, l1, lam, None))
-    if name == "shrec07-watertight":
-        sets.append((name + " articulated", labels, l1, lam, [i for i, c in enumerate(labels) if c in articulated]))
-
-def figures(d, labels, keep):
-    if keep is not None:
-        d, labels = d[np.ix_(keep, keep)], [labels[i] for i in keep]
-    r = evaluate(d, labels)
-    return [r[k] for k in ("NN", "FT", "ST", "E", "DCG")]
+    sets.append((name, [r["class"] for r in rows], np.abs(q[:, None, :] - q[None, :, :]).mean(2), lam, keep))
 
 def shapedna_l2(lam, n):
     x = lam[:, :n] / np.arange(1, n + 1)
     return np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(2))
 
-names = ("NN", "FT", "ST", "E", "DCG")
 print("n   w       sum     " + "   ".join(s[0] + " NN/FT/ST/E/DCG" for s in sets) + "   below ShapeDNA")
 for n in (0, 10, 15, 18, 20, 22, 25, 30, 40, 59):
     for w in ((0,) if n == 0 else (0.004, 0.006, 0.008, 0.010, 0.012, 0.016)):
         rows, below = [], []
         for name, labels, l1, lam, keep in sets:
-            d = l1 if n == 0 else l1 + w * shapedna_l2(lam, n)
-            r = figures(d, labels, keep)
+            r = figures(l1 if n == 0 else l1 + w * shapedna_l2(lam, n), labels, keep, baselines)
             rows.append(r)
-            below += [f"{name.split('-')[0].replace(' articulated', '')}{'-artic' if keep else ''}.{k}"
-                      for k, x, b in zip(names, r, shapedna[name]) if round(x, 3) < round(b, 3)]
+            below += below_shapedna(name, r)
         total = sum(sum(r) for r in rows)
         print(f"{n:<3d} {w:<7g} {total:.3f}  " + "   ".join("/".join(f"{x:.3f}" for x in r) for r in rows) +
               "   " + (", ".join(below) if below else "none"), flush=True)
