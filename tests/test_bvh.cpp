@@ -6,6 +6,7 @@
 #include "geometry/bvh.h"
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
+#include "support/error_code.h"
 #include "support/meshes.h"
 #include "support/shared_data.h"
 #include "synth/articulated.h"
@@ -21,14 +22,7 @@
 namespace topomatch {
 namespace {
 
-ErrorCode code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return static_cast<ErrorCode>(0);
-}
+using testing::code_of;
 
 // The reference: every triangle, nearest t, lowest face index among equal t.
 RayHit brute_force(const SurfaceMesh& mesh, const Ray& ray) {

@@ -8,6 +8,7 @@
 #include "signature/d2_distribution.h"
 #include "signature/describe.h"
 #include "signature/signature_io.h"
+#include "support/error_code.h"
 #include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
@@ -28,14 +29,7 @@ namespace {
 
 using testing::make_mesh;
 
-ErrorCode code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return static_cast<ErrorCode>(0);
-}
+using testing::code_of;
 
 Signature creature_d2(CreatureClass c, uint64_t seed) {
   CreatureOptions o;

@@ -14,6 +14,7 @@
 #include "signature/describe.h"
 #include "signature/signature_io.h"
 #include "support/c_creature.h"
+#include "support/error_code.h"
 #include "support/invariance.h"
 #include "synth/articulated.h"
 #include "topomatch.h"
@@ -33,14 +34,7 @@ namespace {
 
 constexpr ErrorCode kNoError = static_cast<ErrorCode>(0);
 
-ErrorCode code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return kNoError;
-}
+using testing::code_of;
 
 DescribeOptions of_kind(SignatureKind kind) {
   DescribeOptions d;

@@ -9,6 +9,7 @@
 #include "signature/describe.h"
 #include "signature/heat_kernel.h"
 #include "signature/signature_io.h"
+#include "support/error_code.h"
 #include "support/invariance.h"
 #include "support/c_creature.h"
 #include "support/meshes.h"
@@ -30,14 +31,7 @@ namespace {
 
 using testing::make_mesh;
 
-ErrorCode code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return static_cast<ErrorCode>(0);
-}
+using testing::code_of;
 
 SurfaceMesh creature_mesh(CreatureClass c, uint64_t seed, double pose = 1.0) {
   CreatureOptions o;

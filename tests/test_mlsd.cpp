@@ -11,6 +11,7 @@
 #include "signature/mlsd_features.h"
 #include "signature/signature_io.h"
 #include "support/c_creature.h"
+#include "support/error_code.h"
 #include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
@@ -30,14 +31,7 @@
 namespace topomatch {
 namespace {
 
-ErrorCode code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return static_cast<ErrorCode>(0);
-}
+using testing::code_of;
 
 DescribeOptions mlsd_options() {
   DescribeOptions d;

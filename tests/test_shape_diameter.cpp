@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "geometry/shape_diameter.h"
 #include "mesh/repair.h"
+#include "support/error_code.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
 #include "synth/articulated.h"
@@ -20,14 +21,7 @@
 namespace topomatch {
 namespace {
 
-ErrorCode code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return static_cast<ErrorCode>(0);
-}
+using testing::code_of;
 
 // The SDF definition applied to known ray lengths: drop those farther than k std devs from the
 // median, weighted mean of the rest with the rays' weights.

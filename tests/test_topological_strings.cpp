@@ -15,6 +15,7 @@
 #include "signature/signature_io.h"
 #include "signature/topological_strings.h"
 #include "support/c_creature.h"
+#include "support/error_code.h"
 #include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
@@ -35,14 +36,7 @@
 namespace topomatch {
 namespace {
 
-ErrorCode code_of(const std::function<void()>& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return static_cast<ErrorCode>(0);
-}
+using testing::code_of;
 
 DescribeOptions strings_options() {
   DescribeOptions d;

@@ -41,7 +41,7 @@ struct HeatKernelOptions {
 };
 
 // The spectrum's weight: distance = mean |quantile difference| + spectrum_weight x
-// sqrt(sum_i ((lambda_i(a) - lambda_i(b)) / i)^2). 0.008 by measurement (README: scripts/tune_heat_spectrum.py
+// sqrt(sum_i ((lambda_i(a) - lambda_i(b)) / i)^2). 0.008 by measurement (README: scripts/tune_heat_spectrum.sh
 // over tosca5k, shrec07-watertight and its articulated classes; with 20 eigenvalues the HKS and the
 // spectrum terms then have about equal medians).
 struct HeatDistanceOptions {
