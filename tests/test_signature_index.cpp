@@ -163,7 +163,7 @@ TEST(SignatureIndex, rejects_bad_input) {
   expect_code(ErrorCode::kInvalidArgument, [&] { index.set_label(99, "x"); });
   expect_code(ErrorCode::kInvalidArgument, [&] {
     IndexOptions o;
-    o.distance.w_area = 0.5;  // weights no longer sum to 1
+    o.distance.bdla.w_area = 0.5;  // weights no longer sum to 1
     SignatureIndex bad(o);
   });
   EXPECT_EQ(index.size(), 1u);

@@ -128,9 +128,12 @@ struct IndexCodec {
       for (size_t s = 0; s < ix.ids_.size(); ++s) label_bytes += 2 + (s < ix.labels_.size() ? ix.labels_[s].size() : 0);
     leaf_entries = 0;
     for (const auto& leaf : ix.tree_.leaves()) leaf_entries += leaf.size();
-    return kHeaderBytes + ix.ids_.size() * kSlotBytes + ix.store_.total_features() * kFeatureBytes +
-           ix.tree_.nodes().size() * kNodeBytes + ix.tree_.leaves().size() * kLeafBytes +
-           leaf_entries * kLeafEntryBytes + label_bytes + 4;
+    const size_t payload = ix.vectors_ ? ix.vectors_->layout().heat_times.size() * 8 +
+                                             ix.ids_.size() * (4 * size_t(ix.vectors_->layout().floats) +
+                                                               8 * size_t(ix.vectors_->layout().doubles))
+                                       : ix.store_.total_features() * kFeatureBytes;
+    return kHeaderBytes + ix.ids_.size() * kSlotBytes + payload + ix.tree_.nodes().size() * kNodeBytes +
+           ix.tree_.leaves().size() * kLeafBytes + leaf_entries * kLeafEntryBytes + label_bytes + 4;
   }
 
   static std::string save(const SignatureIndex& ix) {
@@ -157,31 +160,52 @@ struct IndexCodec {
     saved_size(ix, labels, label_bytes, leaf_entries);
     Emitter w(std::move(sink));
     w.bytes(kMagic, 4);
-    w.u16(kIndexFormatVersion);
+    const VectorStore* vs = ix.vectors_.get();
+    // BDLA indexes keep format version 1, so that older libraries still read them.
+    w.u16(vs ? kIndexFormatVersion : 1);
     w.u16(kByteOrderMark);
-    w.u32(static_cast<uint32_t>(SignatureKind::kBdla));
-    w.u32(kHistogramBands);
-    const GroundDistanceOptions& gd = ix.options_.distance;
-    for (double v : {gd.w_geodesic, gd.w_curvature, gd.w_area, gd.w_distance, gd.kind_penalty}) w.f64(v);
+    w.u32(static_cast<uint32_t>(ix.options_.kind));
+    if (vs) {
+      const VectorLayout& l = vs->layout();
+      w.u32(l.floats);
+      w.u32(l.doubles);
+      w.u32(static_cast<uint32_t>(l.heat_times.size()));
+      w.f64(l.kind == SignatureKind::kHeat ? ix.options_.distance.heat.spectrum_weight : 0.0);
+      for (int i = 0; i < 3; ++i) w.u64(0);
+    } else {
+      w.u32(kHistogramBands);
+      const GroundDistanceOptions& gd = ix.options_.distance.bdla;
+      for (double v : {gd.w_geodesic, gd.w_curvature, gd.w_area, gd.w_distance, gd.kind_penalty}) w.f64(v);
+    }
     w.u32(ix.options_.leaf_size);
     w.u32(ix.options_.bands_per_group);
     w.u64(ix.options_.seed);
     w.f64(ix.options_.max_dead_fraction);
     w.u64(ix.ids_.size());
-    w.u64(ix.store_.total_features());
+    w.u64(vs ? 0 : ix.store_.total_features());
     w.u64(ix.tree_.nodes().size());
     w.u64(ix.tree_.leaves().size());
     w.u64(leaf_entries);
     w.u64(labels ? label_bytes : 0);
     w.u64(ix.built_count_);
     w.u64(0);
+    if (vs)
+      for (double t : vs->layout().heat_times) w.f64(t);
     for (size_t s = 0; s < ix.ids_.size(); ++s) {
       w.u64(ix.ids_[s]);
-      w.u32(ix.store_.feature_count(static_cast<uint32_t>(s)));
+      w.u32(vs ? 1 : ix.store_.feature_count(static_cast<uint32_t>(s)));
       w.u8(ix.live_[s]);
       w.u8(0), w.u8(0), w.u8(0);
     }
-    {
+    if (vs) {
+      const VectorLayout& l = vs->layout();
+      for (size_t s = 0; s < ix.ids_.size(); ++s) {
+        const float* f = vs->floats(static_cast<uint32_t>(s));
+        const double* d = vs->doubles(static_cast<uint32_t>(s));
+        for (uint32_t i = 0; i < l.floats; ++i) w.f32(f[i]);
+        for (uint32_t i = 0; i < l.doubles; ++i) w.f64(d[i]);
+      }
+    } else {
       uint8_t record[kFeatureBytes];
       for (size_t s = 0; s < ix.ids_.size(); ++s) {
         const PackedFeature* f = ix.store_.features(static_cast<uint32_t>(s));
@@ -223,18 +247,40 @@ struct IndexCodec {
                                             " is not supported (this library reads 1.." +
                                             std::to_string(kIndexFormatVersion) + ")");
     if (r.u16() != kByteOrderMark) fail(ErrorCode::kVersionMismatch, "index: written with another byte order");
-    if (r.u32() != static_cast<uint32_t>(SignatureKind::kBdla))
-      fail(ErrorCode::kVersionMismatch, "index: unknown signature kind");
-    if (r.u32() != static_cast<uint32_t>(kHistogramBands)) fail(ErrorCode::kVersionMismatch, "index: other band count");
+    const uint32_t kind = r.u32();
+    // Version 1 holds BDLA signatures; version 2 the vector kinds (heat, D2).
+    const bool vector_kind = vector_store_kind(static_cast<SignatureKind>(kind));
+    if (version == 1 ? kind != static_cast<uint32_t>(SignatureKind::kBdla) : !vector_kind)
+      fail(ErrorCode::kVersionMismatch, "index: signature kind " + std::to_string(kind) +
+                                            " is not one this library indexes in format version " +
+                                            std::to_string(version));
     const uint32_t stored_crc = static_cast<uint32_t>(data[size - 4]) | static_cast<uint32_t>(data[size - 3]) << 8 |
                                 static_cast<uint32_t>(data[size - 2]) << 16 |
                                 static_cast<uint32_t>(data[size - 1]) << 24;
     IndexOptions o;
-    o.distance.w_geodesic = r.f64();
-    o.distance.w_curvature = r.f64();
-    o.distance.w_area = r.f64();
-    o.distance.w_distance = r.f64();
-    o.distance.kind_penalty = r.f64();
+    o.kind = static_cast<SignatureKind>(kind);
+    VectorLayout layout;
+    layout.kind = o.kind;
+    uint32_t time_count = 0;
+    if (vector_kind) {
+      layout.floats = r.u32();
+      layout.doubles = r.u32();
+      time_count = r.u32();
+      const double weight = r.f64();
+      if (o.kind == SignatureKind::kHeat) o.distance.heat.spectrum_weight = weight;
+      if (r.u64() | r.u64() | r.u64() || (o.kind != SignatureKind::kHeat && weight != 0))
+        fail(ErrorCode::kMalformed, "index: reserved header bytes are not zero");
+      if (time_count > kMaxHeatTimes || layout.floats > 4096 || layout.doubles > 4096)
+        corrupt("vector layout out of range");
+    } else {
+      if (r.u32() != static_cast<uint32_t>(kHistogramBands))
+        fail(ErrorCode::kVersionMismatch, "index: other band count");
+      o.distance.bdla.w_geodesic = r.f64();
+      o.distance.bdla.w_curvature = r.f64();
+      o.distance.bdla.w_area = r.f64();
+      o.distance.bdla.w_distance = r.f64();
+      o.distance.bdla.kind_penalty = r.f64();
+    }
     o.leaf_size = r.u32();
     o.bands_per_group = r.u32();
     o.seed = r.u64();
@@ -247,8 +293,11 @@ struct IndexCodec {
     const uint64_t body = size - kHeaderBytes - 4;
     for (uint64_t c : {n, features, node_count, leaf_count, leaf_entries, label_bytes})
       if (c > body) fail(ErrorCode::kTruncated, "index: a section count exceeds the file size");
-    const uint64_t need = n * kSlotBytes + features * kFeatureBytes + node_count * kNodeBytes +
-                          leaf_count * kLeafBytes + leaf_entries * kLeafEntryBytes + label_bytes;
+    if (vector_kind && features != 0) corrupt("a vector index with features");
+    const uint64_t entry_bytes = 4 * uint64_t(layout.floats) + 8 * uint64_t(layout.doubles);
+    const uint64_t need = n * kSlotBytes + features * kFeatureBytes + 8 * uint64_t(time_count) + n * entry_bytes +
+                          node_count * kNodeBytes + leaf_count * kLeafBytes + leaf_entries * kLeafEntryBytes +
+                          label_bytes;
     if (need > body)
       fail(ErrorCode::kTruncated,
            "index: " + std::to_string(body) + " bytes of data, the header needs " + std::to_string(need));
@@ -263,6 +312,15 @@ struct IndexCodec {
         corrupt(std::string("stored options: ") + e.what());
       }
     }();
+    if (vector_kind) {
+      layout.heat_times.resize(time_count);
+      for (double& t : layout.heat_times) t = r.f64();
+      try {
+        ix.vectors_->set_layout(layout);
+      } catch (const Error& e) {
+        corrupt(e.what());
+      }
+    }
     std::vector<uint32_t> counts(n);
     ix.ids_.resize(n);
     ix.live_.resize(n);
@@ -272,14 +330,28 @@ struct IndexCodec {
       counts[s] = r.u32();
       ix.live_[s] = r.u8();
       if (r.u8() | r.u8() | r.u8()) fail(ErrorCode::kMalformed, "index: reserved bytes are not zero");
-      if (counts[s] == 0 || counts[s] > 65536) corrupt("entry with " + std::to_string(counts[s]) + " features");
+      if (counts[s] == 0 || counts[s] > 65536 || (vector_kind && counts[s] != 1))
+        corrupt("entry with " + std::to_string(counts[s]) + " features");
       if (ix.live_[s] > 1) corrupt("bad live flag");
       total += counts[s];
     }
-    if (total != features) corrupt("feature counts do not add up");
+    if (!vector_kind && total != features) corrupt("feature counts do not add up");
     std::vector<PackedFeature> packed;
-    ix.store_.reserve(n, features);
-    for (uint64_t s = 0; s < n; ++s) {
+    if (vector_kind) {
+      ix.vectors_->reserve(n);
+      std::vector<float> f(layout.floats);
+      std::vector<double> d(layout.doubles);
+      for (uint64_t s = 0; s < n; ++s) {
+        for (float& x : f)
+          if (!std::isfinite(x = r.f32())) corrupt("non-finite value");
+        for (double& x : d)
+          if (!std::isfinite(x = r.f64())) corrupt("non-finite value");
+        ix.vectors_->add_packed(f.data(), d.data());
+      }
+    } else {
+      ix.store_.reserve(n, features);
+    }
+    for (uint64_t s = 0; !vector_kind && s < n; ++s) {
       packed.resize(counts[s]);
       double mass = 0;
       const uint8_t* records = r.take(static_cast<size_t>(counts[s]) * kFeatureBytes);
@@ -327,13 +399,14 @@ struct IndexCodec {
     topt.seed = o.seed;
     ix.tree_.adopt(std::move(nodes), std::move(leaves), topt, static_cast<uint32_t>(n));
     if (ix.tree_.entry_count() != n) corrupt("the tree does not hold every entry");
-    ix.codes_.resize(n * ix.bound_.dims());
     ix.live_count_ = 0;
-    for (uint64_t s = 0; s < n; ++s) {
-      ix.bound_.encode(ix.store_.features(static_cast<uint32_t>(s)), counts[s],
-                       ix.codes_.data() + s * ix.bound_.dims());
-      ix.live_count_ += ix.live_[s];
+    if (ix.bound_) {
+      ix.codes_.resize(n * ix.bound_->dims());
+      for (uint64_t s = 0; s < n; ++s)
+        ix.bound_->encode(ix.store_.features(static_cast<uint32_t>(s)), counts[s],
+                          ix.codes_.data() + s * ix.bound_->dims());
     }
+    for (uint64_t s = 0; s < n; ++s) ix.live_count_ += ix.live_[s];
     if (built > n) corrupt("bad build count");
     ix.built_count_ = built;
     ix.id_table_grow(4.0 / 3.0);

@@ -1,5 +1,7 @@
-// The saved form of a SignatureIndex: little-endian, self-describing, checksummed.
+// The saved form of a SignatureIndex: little-endian, self-describing, checksummed. Version 1 holds
+// BDLA signatures (and is still what BDLA indexes are written as); version 2 the vector kinds.
 //
+// Version 1 (BDLA):
 //   offset  size  field
 //   0       4     magic "TMIX"
 //   4       2     format version (1)
@@ -26,6 +28,18 @@
 //                 if B > 0: N labels: length u16, bytes
 //   end-4   4     CRC-32C of every byte before it
 //
+// Version 2 (heat, D2): as version 1 but for
+//   4       2     format version (2)
+//   8       4     signature kind (7 heat, 2 D2)
+//   12      4     floats per entry Q (heat: times x quantiles; D2: 0)
+//   16      4     doubles per entry S (heat: eigenvalues; D2: bins)
+//   20      4     times T (heat; D2: 0)
+//   24      8     heat: spectrum weight (f64); D2: 0
+//   32      24    zero
+//   88      8     features: 0
+//   144     ...   T times (f64); N slots as above with feature count 1; N entries: Q x f32, S x f64;
+//                 then the tree, labels and CRC as above
+//
 // Every count is checked against the bytes present before anything is allocated, the checksum
 // before anything is parsed, and every value (masses summing to 1, histogram values, ids unique
 // among live entries, a tree that reaches each slot exactly once) before the index is returned.
@@ -39,7 +53,7 @@
 
 namespace topomatch {
 
-constexpr uint16_t kIndexFormatVersion = 1;
+constexpr uint16_t kIndexFormatVersion = 2;  // the newest this library reads and writes
 
 std::string serialize_index(const SignatureIndex& index);
 // Throws Error: kTruncated, kMalformed, kVersionMismatch (newer version, other byte order, other

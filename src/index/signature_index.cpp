@@ -26,12 +26,34 @@ bool hit_less(const IndexHit& a, const IndexHit& b) {
 
 }  // namespace
 
-// One query's state: the unpacked query, its centroid code, the k best so far (a max-heap by
+bool index_kind_supported(SignatureKind kind, std::string* why) {
+  if (kind == SignatureKind::kBdla || vector_store_kind(kind)) return true;
+  if (why) {
+    const std::string name = signature_kind_name(kind);
+    switch (kind) {
+      case SignatureKind::kMlsd:
+      case SignatureKind::kStrings:
+      case SignatureKind::kReeb:
+      case SignatureKind::kFused:
+        *why = name +
+               " signatures cannot be indexed: their distance is not a metric (it breaks the triangle "
+               "inequality), so the tree's pruning would lose answers; index the heat, BDLA or D2 kind";
+        break;
+      default:
+        *why = "signature kind " + std::to_string(static_cast<uint32_t>(kind)) + " is unknown";
+    }
+  }
+  return false;
+}
+
+// One query's state: the unpacked query and its centroid code (BDLA) or its packed values (vector
+// kinds), the k best so far (a max-heap by
 // (distance, id)) and the evaluations already made.
 struct SignatureIndex::Searcher : VpSearchVisitor {
   const SignatureIndex& index;
   UnpackedSignature query;
   std::vector<uint16_t> code;
+  VectorQuery vquery;
   DistanceScratch scratch;
   size_t k = 0;             // 0: range query
   double range_radius = 0;  // range query radius
@@ -45,11 +67,19 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
 
   // The query is validated and packed once; its vectors and its centroid code both come from that.
   Searcher(const SignatureIndex& ix, const Signature& q) : index(ix) {
-    SignatureStore one;
-    one.add(q);
-    one.unpack(0, query);
-    code.resize(ix.bound_.dims());
-    ix.bound_.encode(one.features(0), one.feature_count(0), code.data());
+    if (q.kind != ix.options_.kind)
+      fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(ix.options_.kind) +
+                                            " signatures; the query is " + signature_kind_name(q.kind) +
+                                            ": describe it with the index's kind");
+    if (ix.vectors_) {
+      vquery = ix.vectors_->pack(q);
+    } else {
+      SignatureStore one;
+      one.add(q);
+      one.unpack(0, query);
+      code.resize(ix.bound_->dims());
+      ix.bound_->encode(one.features(0), one.feature_count(0), code.data());
+    }
     stats.entries = ix.live_count_;
   }
 
@@ -57,7 +87,8 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
     auto it = seen.find(slot);
     if (it != seen.end()) return it->second.distance;
     ++stats.exact_evaluations;
-    const double d = index.store_.distance(query, slot, index.options_.distance, scratch);
+    const double d = index.vectors_ ? index.vectors_->distance(vquery, slot)
+                                    : index.store_.distance(query, slot, index.options_.distance.bdla, scratch);
     seen.emplace(slot, Seen{d, false});
     return d;
   }
@@ -66,7 +97,8 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
     auto it = seen.find(slot);
     if (it != seen.end()) return it->second.offered ? std::numeric_limits<double>::infinity() : 0.0;
     ++stats.lower_bounds;
-    return index.bound_.lower_bound(code.data(), index.codes_.data() + static_cast<size_t>(slot) * code.size());
+    if (index.vectors_) return index.vectors_->lower_bound(vquery, slot);
+    return index.bound_->lower_bound(code.data(), index.codes_.data() + static_cast<size_t>(slot) * code.size());
   }
   void offer(uint32_t slot, double d) override {
     if (!index.live_[slot]) return;
@@ -108,23 +140,32 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
   }
 };
 
-SignatureIndex::SignatureIndex(const IndexOptions& options)
-    : options_(options), bound_(options.distance, options.bands_per_group) {
+SignatureIndex::SignatureIndex(const IndexOptions& options) : options_(options) {
+  std::string why;
+  if (!index_kind_supported(options.kind, &why)) fail(ErrorCode::kInvalidArgument, "index: " + why);
+  check_distance_options(options.distance);
   if (options.leaf_size == 0 || options.leaf_size > 4096)
     fail(ErrorCode::kInvalidArgument, "index: leaf_size must be in [1, 4096]");
   if (!(options.max_dead_fraction > 0 && options.max_dead_fraction <= 1))
     fail(ErrorCode::kInvalidArgument, "index: max_dead_fraction must be in (0, 1]");
   if (options.num_threads > 256) fail(ErrorCode::kInvalidArgument, "index: num_threads must be at most 256");
-  prefilter_ = std::make_unique<CentroidPrefilter>(bound_, options.use_flann);
+  if (options.kind == SignatureKind::kBdla) {
+    bound_ = std::make_unique<CentroidBound>(options.distance.bdla, options.bands_per_group);
+    prefilter_ = std::make_unique<CentroidPrefilter>(*bound_, options.use_flann);
+  } else {
+    vectors_ = std::make_unique<VectorStore>(options.kind, options.distance);
+  }
 }
 
 SignatureIndex::~SignatureIndex() = default;
 
-// The prefilter refers to bound_, which moves with the object: rebuild it after a move.
+// Every member that others point into (the bound, the prefilter, the arrays) lives on the heap, so
+// a move only hands the pointers over and allocates nothing.
 SignatureIndex::SignatureIndex(SignatureIndex&& o) noexcept
     : options_(o.options_),
-      bound_(o.bound_),
+      bound_(std::move(o.bound_)),
       store_(std::move(o.store_)),
+      vectors_(std::move(o.vectors_)),
       ids_(std::move(o.ids_)),
       live_(std::move(o.live_)),
       codes_(std::move(o.codes_)),
@@ -132,15 +173,24 @@ SignatureIndex::SignatureIndex(SignatureIndex&& o) noexcept
       labels_(std::move(o.labels_)),
       tree_(std::move(o.tree_)),
       live_count_(o.live_count_),
-      built_count_(o.built_count_) {
-  prefilter_ = std::make_unique<CentroidPrefilter>(bound_, options_.use_flann);
-  prefilter_rebuild_locked();
-}
+      built_count_(o.built_count_),
+      prefilter_(std::move(o.prefilter_)) {}
 
 SignatureIndex& SignatureIndex::operator=(SignatureIndex&& o) noexcept {
   if (this != &o) {
-    this->~SignatureIndex();
-    new (this) SignatureIndex(std::move(o));
+    options_ = o.options_;
+    bound_ = std::move(o.bound_);
+    store_ = std::move(o.store_);
+    vectors_ = std::move(o.vectors_);
+    ids_ = std::move(o.ids_);
+    live_ = std::move(o.live_);
+    codes_ = std::move(o.codes_);
+    table_ = std::move(o.table_);
+    labels_ = std::move(o.labels_);
+    tree_ = std::move(o.tree_);
+    live_count_ = o.live_count_;
+    built_count_ = o.built_count_;
+    prefilter_ = std::move(o.prefilter_);
   }
   return *this;
 }
@@ -162,13 +212,22 @@ uint32_t SignatureIndex::find_slot(uint64_t id) const {
 
 // Sized for a load factor of 1 / headroom: 4/3 after a build or a load (about 5.3 bytes an
 // entry), 2 when adds outgrow it (so growing stays amortised O(1)); grown past 3/4.
-void SignatureIndex::id_table_grow(double headroom) {
+std::vector<uint32_t> SignatureIndex::id_table_for(const std::vector<uint64_t>& ids, const std::vector<uint8_t>& live,
+                                                   double headroom) {
   const size_t cap =
-      std::max<size_t>(16, static_cast<size_t>(std::ceil(static_cast<double>(ids_.size() + 1) * headroom)));
-  table_.assign(cap, kVpNone);
-  table_.shrink_to_fit();
-  for (uint32_t s = 0; s < ids_.size(); ++s)
-    if (live_[s]) id_table_insert(s);
+      std::max<size_t>(16, static_cast<size_t>(std::ceil(static_cast<double>(ids.size() + 1) * headroom)));
+  std::vector<uint32_t> table(cap, kVpNone);
+  for (uint32_t s = 0; s < ids.size(); ++s)
+    if (live[s]) {
+      size_t i = bucket(ids[s], cap);
+      while (table[i] != kVpNone && ids[table[i]] != ids[s]) i = i + 1 == cap ? 0 : i + 1;
+      table[i] = s;  // a tombstoned slot with the same id is replaced
+    }
+  return table;
+}
+
+void SignatureIndex::id_table_grow(double headroom) {
+  table_ = id_table_for(ids_, live_, headroom);
 }
 
 void SignatureIndex::id_table_insert(uint32_t slot) {
@@ -181,8 +240,10 @@ void SignatureIndex::id_table_insert(uint32_t slot) {
 void SignatureIndex::append_entry(uint64_t id, uint32_t slot) {
   ids_.push_back(id);
   live_.push_back(1);
-  codes_.resize(codes_.size() + bound_.dims());
-  bound_.encode(store_.features(slot), store_.feature_count(slot), codes_.data() + codes_.size() - bound_.dims());
+  if (bound_) {
+    codes_.resize(codes_.size() + bound_->dims());
+    bound_->encode(store_.features(slot), store_.feature_count(slot), codes_.data() + codes_.size() - bound_->dims());
+  }
   if (4 * (ids_.size() + 1) > 3 * table_.size())
     id_table_grow(2.0);
   else
@@ -199,18 +260,52 @@ void SignatureIndex::add(uint64_t id, const Signature& signature) {
   std::unique_lock<std::shared_mutex> lock(mutex_);
   if (find_slot(id) != kVpNone)
     fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is already present");
-  const uint32_t slot = store_.add(signature);
-  append_entry(id, slot);
-  prefilter_->add(slot, codes_.data() + static_cast<size_t>(slot) * bound_.dims());
-  // One scratch serves both callbacks: the descent and a leaf split never overlap.
-  DistanceScratch scratch;
-  UnpackedSignature q;
-  store_.unpack(slot, q);
-  const GroundDistanceOptions& gd = options_.distance;
-  tree_.insert(
-      slot, [&](uint32_t v) { return store_.distance(q, v, gd, scratch); },
-      [&](uint32_t a, uint32_t b, uint32_t) { return store_.distance(a, b, gd, scratch); });
+  if (signature.kind != options_.kind)
+    fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(options_.kind) +
+                                          " signatures; this one is " + signature_kind_name(signature.kind));
+  const size_t slots_before = ids_.size(), live_before = live_count_;
+  const bool had_layout = vectors_ && vectors_->has_layout();
+  const uint32_t slot = vectors_ ? vectors_->add(signature) : store_.add(signature);
+  try {
+    append_entry(id, slot);
+    if (prefilter_) prefilter_->add(slot, codes_.data() + static_cast<size_t>(slot) * bound_->dims());
+    if (vectors_) {
+      const VectorStore& v = *vectors_;
+      tree_.insert(
+          slot, [&](uint32_t e) { return v.distance(slot, e); },
+          [&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); });
+    } else {
+      // One scratch serves both callbacks: the descent and a leaf split never overlap.
+      DistanceScratch scratch;
+      UnpackedSignature q;
+      store_.unpack(slot, q);
+      const GroundDistanceOptions& gd = options_.distance.bdla;
+      tree_.insert(
+          slot, [&](uint32_t e) { return store_.distance(q, e, gd, scratch); },
+          [&](uint32_t a, uint32_t b, uint32_t) { return store_.distance(a, b, gd, scratch); });
+    }
+  } catch (...) {
+    // The tree may hold part of the insertion: rebuild it over the entries as before the call.
+    drop_slots_from(slots_before, live_before);
+    if (vectors_ && !had_layout) vectors_ = std::make_unique<VectorStore>(options_.kind, options_.distance);
+    rebuild_locked(nullptr);
+    throw;
+  }
   if (needs_rebuild_locked()) rebuild_locked(nullptr);
+}
+
+// Forgets the slots from slots_before on (appended since; none is in the tree after a rebuild).
+void SignatureIndex::drop_slots_from(size_t slots_before, size_t live_count_before) {
+  if (vectors_)
+    vectors_->truncate(slots_before);
+  else
+    store_.truncate(slots_before);
+  ids_.resize(slots_before);
+  live_.resize(slots_before);
+  if (bound_) codes_.resize(slots_before * bound_->dims());
+  live_count_ = live_count_before;
+  id_table_grow(4.0 / 3.0);
+  if (prefilter_) prefilter_rebuild_locked();
 }
 
 bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vector<const Signature*>& signatures,
@@ -225,28 +320,42 @@ bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vect
   }
   // Validate and pack everything before touching the index, so a bad signature changes nothing.
   SignatureStore staged;
+  std::unique_ptr<VectorStore> staged_vectors;
+  if (vectors_) staged_vectors = std::make_unique<VectorStore>(vectors_->compacted({}));  // same layout, empty
   for (const Signature* s : signatures) {
     if (!s) fail(ErrorCode::kInvalidArgument, "index: null signature");
-    staged.add(*s);
+    if (s->kind != options_.kind)
+      fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(options_.kind) +
+                                            " signatures; one of the batch is " + signature_kind_name(s->kind));
+    if (staged_vectors)
+      staged_vectors->add(*s);
+    else
+      staged.add(*s);
   }
   const size_t slots_before = ids_.size();
   const size_t live_count_before = live_count_;
-  for (uint32_t i = 0; i < staged.size(); ++i) {
-    const uint32_t slot = store_.add_packed(staged.features(i), staged.feature_count(i));
-    append_entry(ids[i], slot);
-  }
+  const bool had_layout = vectors_ && vectors_->has_layout();
   try {
+    if (staged_vectors && !had_layout && staged_vectors->has_layout()) vectors_->set_layout(staged_vectors->layout());
+    const size_t count = staged_vectors ? staged_vectors->size() : staged.size();
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t slot = staged_vectors ? vectors_->add_packed(staged_vectors->floats(i), staged_vectors->doubles(i))
+                                           : store_.add_packed(staged.features(i), staged.feature_count(i));
+      append_entry(ids[i], slot);
+    }
     rebuild_locked(progress);
-  } catch (const Error& e) {
-    if (e.code() != ErrorCode::kCancelled) throw;
-    // rebuild_locked changes nothing before it finishes: drop the appended entries again.
-    store_.truncate(slots_before);
-    ids_.resize(slots_before);
-    live_.resize(slots_before);
-    codes_.resize(slots_before * bound_.dims());
-    live_count_ = live_count_before;
-    id_table_grow(4.0 / 3.0);
-    return false;
+  } catch (...) {
+    // rebuild_locked changes nothing before it finishes: drop the appended entries again, so the
+    // index is as before the call whatever failed (cancellation, memory, a distance).
+    drop_slots_from(slots_before, live_count_before);
+    if (vectors_ && !had_layout) vectors_ = std::make_unique<VectorStore>(options_.kind, options_.distance);
+    std::exception_ptr failure = std::current_exception();
+    try {
+      std::rethrow_exception(failure);
+    } catch (const Error& e) {
+      if (e.code() == ErrorCode::kCancelled) return false;
+      throw;
+    }
   }
   return true;
 }
@@ -257,7 +366,7 @@ bool SignatureIndex::remove(uint64_t id) {
   if (slot == kVpNone) return false;
   live_[slot] = 0;
   --live_count_;
-  prefilter_->remove(slot);
+  if (prefilter_) prefilter_->remove(slot);
   if (needs_rebuild_locked()) rebuild_locked(nullptr);
   return true;
 }
@@ -274,29 +383,38 @@ void SignatureIndex::rebuild() {
   rebuild_locked(nullptr);
 }
 
-// Compacts away tombstones and builds the tree over the live entries. Throws Error(kCancelled) if
 void SignatureIndex::verify() const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
   const uint32_t threads = std::max<uint32_t>(1, options_.num_threads);
-  std::vector<DistanceScratch> scratch(threads);
-  const GroundDistanceOptions& gd = options_.distance;
-  const std::string problem =
-      tree_.verify([&](uint32_t a, uint32_t b, uint32_t t) { return store_.distance(a, b, gd, scratch[t]); }, threads);
+  std::string problem;
+  if (vectors_) {
+    const VectorStore& v = *vectors_;
+    problem = tree_.verify([&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); }, threads);
+  } else {
+    std::vector<DistanceScratch> scratch(threads);
+    const GroundDistanceOptions& gd = options_.distance.bdla;
+    problem = tree_.verify([&](uint32_t a, uint32_t b, uint32_t t) { return store_.distance(a, b, gd, scratch[t]); },
+                           threads);
+  }
   if (!problem.empty()) fail(ErrorCode::kCorruptData, "index tree does not match its signatures: " + problem);
 }
 
-// progress cancels (before anything is changed).
+// Compacts away tombstones and builds the tree over the live entries. Throws Error(kCancelled) if
+// progress cancels; whatever throws, nothing is changed (everything is made aside, then swapped in).
 void SignatureIndex::rebuild_locked(const Progress& progress) {
   std::vector<uint32_t> keep;
   keep.reserve(live_count_);
   for (uint32_t s = 0; s < ids_.size(); ++s)
     if (live_[s]) keep.push_back(s);
-  SignatureStore store = store_.compacted(keep);
+  SignatureStore store;
+  std::unique_ptr<VectorStore> vectors;
+  if (vectors_)
+    vectors = std::make_unique<VectorStore>(vectors_->compacted(keep));
+  else
+    store = store_.compacted(keep);
   std::vector<uint32_t> slots(keep.size());
   for (uint32_t i = 0; i < slots.size(); ++i) slots[i] = i;
   const uint32_t threads = std::max<uint32_t>(1, options_.num_threads);
-  std::vector<DistanceScratch> scratch(threads);
-  const GroundDistanceOptions& gd = options_.distance;
   VpTreeOptions topt;
   topt.leaf_size = options_.leaf_size;
   topt.seed = options_.seed;
@@ -304,37 +422,58 @@ void SignatureIndex::rebuild_locked(const Progress& progress) {
   VpTree tree;
   VpTree::Progress tree_progress;
   if (progress) tree_progress = [&](size_t done, size_t total) { return progress(done, total); };
-  const bool ok = tree.build(
-      slots, [&](uint32_t a, uint32_t b, uint32_t t) { return store.distance(a, b, gd, scratch[t]); }, topt,
-      tree_progress);
+  bool ok;
+  if (vectors) {
+    const VectorStore& v = *vectors;
+    ok = tree.build(
+        slots, [&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); }, topt, tree_progress);
+  } else {
+    std::vector<DistanceScratch> scratch(threads);
+    const GroundDistanceOptions& gd = options_.distance.bdla;
+    ok = tree.build(
+        slots, [&](uint32_t a, uint32_t b, uint32_t t) { return store.distance(a, b, gd, scratch[t]); }, topt,
+        tree_progress);
+  }
   if (!ok) fail(ErrorCode::kCancelled, "index build cancelled");
+  const size_t dims = bound_ ? bound_->dims() : 0;
   std::vector<uint64_t> ids(keep.size());
-  std::vector<uint16_t> codes(keep.size() * bound_.dims());
+  std::vector<uint16_t> codes(keep.size() * dims);
   std::vector<std::string> labels;
   for (uint32_t i = 0; i < keep.size(); ++i) {
     ids[i] = ids_[keep[i]];
-    std::copy_n(codes_.data() + static_cast<size_t>(keep[i]) * bound_.dims(), bound_.dims(),
-                codes.data() + static_cast<size_t>(i) * bound_.dims());
+    std::copy_n(codes_.data() + static_cast<size_t>(keep[i]) * dims, dims,
+                codes.data() + static_cast<size_t>(i) * dims);
   }
   if (!labels_.empty()) {
     labels.resize(keep.size());
     for (uint32_t i = 0; i < keep.size(); ++i)
-      if (keep[i] < labels_.size()) labels[i] = std::move(labels_[keep[i]]);
+      if (keep[i] < labels_.size()) labels[i] = labels_[keep[i]];
   }
-  store_ = std::move(store);
+  std::vector<uint8_t> live(ids.size(), 1);
+  std::vector<uint32_t> table = id_table_for(ids, live, 4.0 / 3.0);
+  std::unique_ptr<CentroidPrefilter> prefilter;
+  if (bound_) {
+    prefilter = std::make_unique<CentroidPrefilter>(*bound_, options_.use_flann);
+    prefilter->rebuild(codes.data(), live.data(), ids.size());
+  }
+  // Nothing below allocates.
+  if (vectors)
+    vectors_ = std::move(vectors);
+  else
+    store_ = std::move(store);
   ids_ = std::move(ids);
-  live_.assign(ids_.size(), 1);
+  live_ = std::move(live);
   codes_ = std::move(codes);
   labels_ = std::move(labels);
   tree_ = std::move(tree);
+  table_ = std::move(table);
+  if (prefilter) prefilter_ = std::move(prefilter);
   live_count_ = ids_.size();
   built_count_ = ids_.size();
-  id_table_grow(4.0 / 3.0);
-  prefilter_rebuild_locked();
 }
 
 void SignatureIndex::prefilter_rebuild_locked() {
-  prefilter_->rebuild(codes_.data(), live_.data(), ids_.size());
+  if (prefilter_) prefilter_->rebuild(codes_.data(), live_.data(), ids_.size());
 }
 
 void SignatureIndex::set_label(uint64_t id, const std::string& label) {
@@ -358,9 +497,10 @@ std::vector<IndexHit> SignatureIndex::knn(const Signature& query, size_t k, Inde
   Searcher s(*this, query);
   s.k = k;
   if (k == 0 || live_count_ == 0) return s.finish(stats);
-  // Seed the radius with the k entries whose centroids are nearest.
-  for (uint32_t slot : prefilter_->nearest(s.code.data(), k, codes_.data(), live_.data(), ids_.size()))
-    s.offer(slot, s.distance(slot));
+  // BDLA: seed the radius with the k entries whose centroids are nearest.
+  if (prefilter_)
+    for (uint32_t slot : prefilter_->nearest(s.code.data(), k, codes_.data(), live_.data(), ids_.size()))
+      s.offer(slot, s.distance(slot));
   return s.search_tree(stats);
 }
 
@@ -399,17 +539,18 @@ IndexMemory SignatureIndex::memory() const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
   IndexMemory m;
   m.entries = live_count_;
-  m.signature_bytes = store_.feature_bytes();
-  m.index_bytes = store_.bookkeeping_bytes() + ids_.capacity() * sizeof(uint64_t) + live_.capacity() +
-                  codes_.capacity() * sizeof(uint16_t) + table_.capacity() * sizeof(uint32_t) +
-                  labels_.capacity() * sizeof(std::string) + tree_.memory_bytes() + prefilter_->memory_bytes();
+  m.signature_bytes = vectors_ ? vectors_->value_bytes() : store_.feature_bytes();
+  m.index_bytes = (vectors_ ? vectors_->bound_bytes() : store_.bookkeeping_bytes()) +
+                  ids_.capacity() * sizeof(uint64_t) + live_.capacity() + codes_.capacity() * sizeof(uint16_t) +
+                  table_.capacity() * sizeof(uint32_t) + labels_.capacity() * sizeof(std::string) +
+                  tree_.memory_bytes() + (prefilter_ ? prefilter_->memory_bytes() : 0);
   for (const std::string& l : labels_)
     if (l.capacity() > 15) m.index_bytes += l.capacity();
   return m;
 }
 
 bool SignatureIndex::uses_flann() const {
-  return prefilter_->uses_flann();
+  return prefilter_ && prefilter_->uses_flann();
 }
 
 size_t SignatureIndex::tree_depth() const {

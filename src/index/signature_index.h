@@ -1,21 +1,25 @@
-// An exact metric index over BDLA signatures (thesis Sec. 7.2): since the EMD between signatures of
-// total mass 1 under the Eq. 5.18 norm is a metric, a vantage-point tree prunes whole subtrees by the
-// triangle inequality, and the weighted-centroid bound (centroid_bound.h) skips most of the rest
-// without solving an EMD. k-nearest and range queries return exactly what a brute-force scan returns
-// (same ids, same distances, ties broken by id).
+// An exact metric index over signatures of one metric kind (thesis Sec. 7.2): BDLA's EMD between
+// signatures of total mass 1 under the Eq. 5.18 norm, the heat kind's L1 + ShapeDNA distance and
+// D2's L1 are metrics, so a vantage-point tree prunes whole subtrees by the triangle inequality,
+// and a per-kind lower bound skips most of the rest without evaluating the distance: BDLA's
+// weighted-centroid bound (centroid_bound.h), the heat and D2 kinds' group sums
+// (vector_store.h). k-nearest and range queries return exactly what a brute-force scan returns
+// (same ids, same distances, ties broken by id). Kinds whose distance is not a metric (MLSD,
+// strings, MRG, fused) are refused: the tree's pruning would lose answers.
 //
-// A query first takes the k entries with the smallest centroid bound (from the centroid prefilter:
-// FLANN's kd-tree when the library is built with it, else a scan of the packed codes) and evaluates
-// them, so the search radius starts small; then a best-first walk of the tree evaluates only entries
-// whose tree bound and centroid bound are both within the radius.
+// A BDLA query first takes the k entries with the smallest centroid bound (from the centroid
+// prefilter: FLANN's kd-tree when the library is built with it, else a scan of the packed codes)
+// and evaluates them, so the search radius starts small; then a best-first walk of the tree
+// evaluates only entries whose tree bound and lower bound are both within the radius.
 //
 // Thread safety: const queries from many threads at once; add, remove and rebuild take a writer lock.
 #pragma once
 
 #include "index/centroid_bound.h"
 #include "index/signature_store.h"
+#include "index/vector_store.h"
 #include "index/vp_tree.h"
-#include "match/ground_distance.h"
+#include "match/signature_distance.h"
 #include "signature/signature.h"
 
 #include <cstdint>
@@ -28,7 +32,8 @@
 namespace topomatch {
 
 struct IndexOptions {
-  GroundDistanceOptions distance;  // fixed for the index's life; queries use it
+  SignatureKind kind = SignatureKind::kBdla;  // what every entry and query is; a metric kind (index_kind_supported)
+  DistanceOptions distance;                   // the field of `kind` is fixed for the index's life; queries use it
   uint32_t leaf_size = 16;
   uint32_t bands_per_group = 5;  // centroid bound resolution (centroid_bound.h)
   uint64_t seed = 1;
@@ -46,23 +51,28 @@ struct IndexHit {
 
 struct IndexQueryStats {
   uint64_t entries = 0;            // live entries searched
-  uint64_t exact_evaluations = 0;  // EMDs solved
-  uint64_t lower_bounds = 0;       // centroid bounds computed
+  uint64_t exact_evaluations = 0;  // distances evaluated (EMDs solved for BDLA)
+  uint64_t lower_bounds = 0;       // lower bounds computed
   uint64_t nodes_visited = 0;
   uint64_t pruned_by_tree = 0;
   uint64_t pruned_by_lower_bound = 0;
 };
 
 struct IndexMemory {
-  size_t signature_bytes = 0;  // packed features
-  size_t index_bytes = 0;      // everything else: ids, codes, tree, id table, labels, prefilter
+  size_t signature_bytes = 0;  // packed features or values
+  size_t index_bytes = 0;      // everything else: ids, codes or bound sums, tree, id table, labels, prefilter
   size_t entries = 0;
 };
 
 class CentroidPrefilter;
 
+// Whether an index can hold signatures of `kind` (its distance is a metric: BDLA, heat, D2). When it
+// cannot, `why` (if given) says so in a sentence.
+bool index_kind_supported(SignatureKind kind, std::string* why = nullptr);
+
 class SignatureIndex {
  public:
+  // Throws Error(kInvalidArgument) for a kind the index cannot hold (index_kind_supported) or bad options.
   explicit SignatureIndex(const IndexOptions& options = {});
   ~SignatureIndex();
   SignatureIndex(SignatureIndex&&) noexcept;
@@ -71,11 +81,12 @@ class SignatureIndex {
   const IndexOptions& options() const { return options_; }
   size_t size() const;
 
-  // Adds one entry into the built tree. Throws kInvalidArgument on a repeated id or a signature the
-  // store refuses (signature_store.h).
+  // Adds one entry into the built tree. Throws kInvalidArgument on a repeated id, a signature of
+  // another kind, or one the store refuses (signature_store.h, vector_store.h).
   void add(uint64_t id, const Signature& signature);
   // Adds many and rebuilds the tree once (threads and progress as in the options / callback).
-  // Returns false when progress cancelled; the index is then as before the call.
+  // Returns false when progress cancelled; the index is then as before the call, as it is when
+  // anything throws (a bad signature, an allocation failure, a failing distance).
   using Progress = std::function<bool(size_t done, size_t total)>;
   bool add_batch(const std::vector<uint64_t>& ids, const std::vector<const Signature*>& signatures,
                  const Progress& progress = nullptr);
@@ -88,6 +99,7 @@ class SignatureIndex {
   void set_label(uint64_t id, const std::string& label);  // kInvalidArgument for an absent id
   std::string label(uint64_t id) const;
 
+  // A query of another kind than the index's: Error(kInvalidArgument).
   std::vector<IndexHit> knn(const Signature& query, size_t k, IndexQueryStats* stats = nullptr) const;
   std::vector<IndexHit> range(const Signature& query, double radius, IndexQueryStats* stats = nullptr) const;
   // The same answers by evaluating every live entry (tests and benchmarks compare against it).
@@ -101,6 +113,9 @@ class SignatureIndex {
   void verify() const;
 
   IndexMemory memory() const;
+  SignatureKind kind() const { return options_.kind; }
+  // The vector kinds' layout (heat times, value counts); set by the first entry. Null for BDLA.
+  const VectorStore* vectors() const { return vectors_.get(); }
   size_t tree_depth() const;
   bool uses_flann() const;
   std::vector<uint64_t> ids() const;  // live ids, ascending
@@ -114,25 +129,29 @@ class SignatureIndex {
   struct Searcher;
   std::vector<IndexHit> brute_force(const Signature& query, size_t k, double radius, IndexQueryStats* stats) const;
   void append_entry(uint64_t id, uint32_t slot);
+  void drop_slots_from(size_t slots_before, size_t live_count_before);
   void rebuild_locked(const Progress& progress);
   void prefilter_rebuild_locked();
   bool needs_rebuild_locked() const;
   uint32_t find_slot(uint64_t id) const;  // kVpNone if absent or removed
   void id_table_insert(uint32_t slot);
   void id_table_grow(double headroom);
+  static std::vector<uint32_t> id_table_for(const std::vector<uint64_t>& ids, const std::vector<uint8_t>& live,
+                                            double headroom);
 
   IndexOptions options_;
-  CentroidBound bound_;
-  SignatureStore store_;
-  std::vector<uint64_t> ids_;        // per slot
-  std::vector<uint8_t> live_;        // per slot: 0 = tombstone
-  std::vector<uint16_t> codes_;      // per slot: bound_.dims() centroid codes
-  std::vector<uint32_t> table_;      // open addressing id -> slot (kVpNone = empty)
-  std::vector<std::string> labels_;  // per slot, empty unless set (sized lazily)
+  std::unique_ptr<CentroidBound> bound_;  // kBdla
+  SignatureStore store_;                  // kBdla
+  std::unique_ptr<VectorStore> vectors_;  // kHeat, kD2
+  std::vector<uint64_t> ids_;             // per slot
+  std::vector<uint8_t> live_;             // per slot: 0 = tombstone
+  std::vector<uint16_t> codes_;           // kBdla, per slot: bound_.dims() centroid codes
+  std::vector<uint32_t> table_;           // open addressing id -> slot (kVpNone = empty)
+  std::vector<std::string> labels_;       // per slot, empty unless set (sized lazily)
   VpTree tree_;
   size_t live_count_ = 0;
-  size_t built_count_ = 0;  // entries in the tree at the last full build
-  std::unique_ptr<CentroidPrefilter> prefilter_;
+  size_t built_count_ = 0;                        // entries in the tree at the last full build
+  std::unique_ptr<CentroidPrefilter> prefilter_;  // kBdla
   mutable std::shared_mutex mutex_;
 };
 

@@ -108,12 +108,9 @@ double d2_distance(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size())
     fail(ErrorCode::kInvalidArgument,
          "D2 distance: histograms have " + std::to_string(a.size()) + " and " + std::to_string(b.size()) + " bins");
-  double l1 = 0;
-  for (size_t i = 0; i < a.size(); ++i) {
+  for (size_t i = 0; i < a.size(); ++i)
     if (!std::isfinite(a[i]) || !std::isfinite(b[i])) fail(ErrorCode::kInvalidArgument, "D2 distance: non-finite bin");
-    l1 += std::abs(a[i] - b[i]);
-  }
-  return l1;
+  return d2_distance_values(a.data(), b.data(), a.size());
 }
 
 }  // namespace topomatch

@@ -14,6 +14,8 @@
 #include "mesh/surface_mesh.h"
 #include "signature/signature.h"
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -41,5 +43,12 @@ Signature d2_signature(const SurfaceMesh& mesh, const D2Options& options = {});
 // L1 distance between two probability histograms of the same length, in [0, 2]: a metric.
 // Throws Error(kInvalidArgument) for different lengths, an empty histogram or a non-finite value.
 double d2_distance(const std::vector<double>& a, const std::vector<double>& b);
+
+// d2_distance on raw values, unchecked (the index's packed copies use it).
+inline double d2_distance_values(const double* a, const double* b, size_t n) {
+  double l1 = 0;
+  for (size_t i = 0; i < n; ++i) l1 += std::abs(a[i] - b[i]);
+  return l1;
+}
 
 }  // namespace topomatch

@@ -21,11 +21,13 @@ std::vector<double> heat_kernel_times(const HeatKernelOptions& options) {
 
 void check_heat_kernel_options(const HeatKernelOptions& o) {
   if (o.eigenpairs == 0 || o.eigenpairs > kMaxHeatEigenpairs)
-    fail(ErrorCode::kInvalidArgument, "heat kernel: eigenpairs must be in [1, " + std::to_string(kMaxHeatEigenpairs) + "]");
+    fail(ErrorCode::kInvalidArgument,
+         "heat kernel: eigenpairs must be in [1, " + std::to_string(kMaxHeatEigenpairs) + "]");
   if (o.times == 0 || o.times > kMaxHeatTimes)
     fail(ErrorCode::kInvalidArgument, "heat kernel: times must be in [1, " + std::to_string(kMaxHeatTimes) + "]");
   if (o.quantiles == 0 || o.quantiles > kMaxHeatQuantiles)
-    fail(ErrorCode::kInvalidArgument, "heat kernel: quantiles must be in [1, " + std::to_string(kMaxHeatQuantiles) + "]");
+    fail(ErrorCode::kInvalidArgument,
+         "heat kernel: quantiles must be in [1, " + std::to_string(kMaxHeatQuantiles) + "]");
   if (!(std::isfinite(o.min_time) && std::isfinite(o.max_time) && o.min_time > 0 && o.max_time >= o.min_time))
     fail(ErrorCode::kInvalidArgument, "heat kernel: need 0 < min_time <= max_time, both finite");
   if (o.times == 1 && o.max_time != o.min_time)
@@ -101,26 +103,20 @@ double heat_kernel_distance(const Signature& a, const Signature& b, const HeatDi
     fail(ErrorCode::kInvalidArgument, "heat kernel distance: a signature has no descriptor");
   if (a.heat_times != b.heat_times || a.heat.size() != b.heat.size())
     fail(ErrorCode::kInvalidArgument, "heat kernel distance: the signatures have different times or quantile counts");
-  double sum = 0;
-  for (size_t i = 0; i < a.heat.size(); ++i) {
-    const double d = std::abs(a.heat[i] - b.heat[i]);
-    if (!std::isfinite(d)) fail(ErrorCode::kInvalidArgument, "heat kernel distance: a value is not finite");
-    sum += d;
-  }
+  for (size_t i = 0; i < a.heat.size(); ++i)
+    if (!std::isfinite(std::abs(a.heat[i] - b.heat[i])))
+      fail(ErrorCode::kInvalidArgument, "heat kernel distance: a value is not finite");
   if (a.heat_spectrum.size() != b.heat_spectrum.size())
     fail(ErrorCode::kInvalidArgument,
          a.heat_spectrum.empty() || b.heat_spectrum.empty()
              ? "heat kernel distance: one descriptor has a spectrum and one has none (saved before format version 3): "
                "describe the older mesh again"
              : "heat kernel distance: the signatures have spectra of different sizes");
-  double squares = 0;
-  for (size_t i = 0; i < a.heat_spectrum.size(); ++i) {
-    const double d = (a.heat_spectrum[i] - b.heat_spectrum[i]) / static_cast<double>(i + 1);
-    if (!std::isfinite(d)) fail(ErrorCode::kInvalidArgument, "heat kernel distance: an eigenvalue is not finite");
-    squares += d * d;
-  }
-  const double quantiles = sum / static_cast<double>(a.heat.size());
-  return options.spectrum_weight == 0 ? quantiles : quantiles + options.spectrum_weight * std::sqrt(squares);
+  for (size_t i = 0; i < a.heat_spectrum.size(); ++i)
+    if (!std::isfinite((a.heat_spectrum[i] - b.heat_spectrum[i]) / static_cast<double>(i + 1)))
+      fail(ErrorCode::kInvalidArgument, "heat kernel distance: an eigenvalue is not finite");
+  return heat_kernel_distance_values(a.heat.data(), b.heat.data(), a.heat.size(), a.heat_spectrum.data(),
+                                     b.heat_spectrum.data(), a.heat_spectrum.size(), options.spectrum_weight);
 }
 
 uint64_t heat_kernel_memory_estimate(uint64_t n, const HeatKernelOptions& options) {

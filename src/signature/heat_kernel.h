@@ -11,15 +11,17 @@
 // numbers, a metric (L1). Beside them the descriptor keeps the n smallest non-zero-index eigenvalues
 // lambda_1 .. lambda_n themselves (ShapeDNA's numbers, Reuter et al. 2006): the HKS quantiles say
 // how heat spreads over the surface, the spectrum how the whole shape vibrates, and shapes of one
-// class agree on both. Their term in the distance is ShapeDNA's, the L2 distance of lambda_i / i. The times are fixed on the unit-area scale, so the descriptors of all
-// meshes are comparable: t_min = 10^-2.2 is 4.6 / lambda_60 on typical shapes (every dropped term
-// weighs below exp(-4.6) = 1%, Sun et al.'s truncation rule with 4.6 for their 4 ln 10), t_max =
-// 10^0.2 where the heat has spread over a whole limb. Chosen by measurement on tosca5k (README).
+// class agree on both. Their term in the distance is ShapeDNA's, the L2 distance of lambda_i / i. The times are fixed
+// on the unit-area scale, so the descriptors of all meshes are comparable: t_min = 10^-2.2 is 4.6 / lambda_60 on
+// typical shapes (every dropped term weighs below exp(-4.6) = 1%, Sun et al.'s truncation rule with 4.6 for their 4 ln
+// 10), t_max = 10^0.2 where the heat has spread over a whole limb. Chosen by measurement on tosca5k (README).
 #pragma once
 
 #include "mesh/surface_mesh.h"
 #include "signature/signature.h"
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -31,13 +33,13 @@ constexpr uint32_t kMaxHeatEigenpairs = 1000;
 constexpr uint32_t kMaxHeatSpectrum = kMaxHeatEigenpairs - 1;
 
 struct HeatKernelOptions {
-  uint32_t eigenpairs = 60;   // smallest Laplacian eigenpairs in the sum
+  uint32_t eigenpairs = 60;               // smallest Laplacian eigenpairs in the sum
   double min_time = 0.00630957344480193;  // 10^-2.2, unit-area mesh
   double max_time = 1.58489319246111349;  // 10^0.2
-  uint32_t times = 7;         // log-spaced in [min_time, max_time]
-  uint32_t quantiles = 10;    // area-weighted quantiles at (i + 0.5) / quantiles, i = 0 .. quantiles-1
-  uint32_t spectrum = 20;     // eigenvalues lambda_1 .. lambda_spectrum kept, < eigenpairs; 0 keeps none
-                              // (the descriptor of format version 1). 20 by measurement (README)
+  uint32_t times = 7;                     // log-spaced in [min_time, max_time]
+  uint32_t quantiles = 10;                // area-weighted quantiles at (i + 0.5) / quantiles, i = 0 .. quantiles-1
+  uint32_t spectrum = 20;                 // eigenvalues lambda_1 .. lambda_spectrum kept, < eigenpairs; 0 keeps none
+                                          // (the descriptor of format version 1). 20 by measurement (README)
 };
 
 // The spectrum's weight: distance = mean |quantile difference| + spectrum_weight x
@@ -70,6 +72,22 @@ Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions
 // quantile counts or spectrum sizes differ (one descriptor with a spectrum and one without, from a
 // format version 1 file: describe the older mesh again), a value is not finite, or the options are bad.
 double heat_kernel_distance(const Signature& a, const Signature& b, const HeatDistanceOptions& options = {});
+
+// heat_kernel_distance on raw values, unchecked: n quantile values per side (float or double, as
+// kept) and m eigenvalues. The index's packed copies use it, so both give the same number.
+template <class T>
+double heat_kernel_distance_values(const T* qa, const T* qb, size_t n, const double* sa, const double* sb, size_t m,
+                                   double spectrum_weight) {
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) sum += std::abs(static_cast<double>(qa[i]) - static_cast<double>(qb[i]));
+  double squares = 0;
+  for (size_t i = 0; i < m; ++i) {
+    const double d = (sa[i] - sb[i]) / static_cast<double>(i + 1);
+    squares += d * d;
+  }
+  const double quantiles = sum / static_cast<double>(n);
+  return spectrum_weight == 0 ? quantiles : quantiles + spectrum_weight * std::sqrt(squares);
+}
 
 // Peak bytes heat_kernel_signature allocates for a mesh of n vertices.
 uint64_t heat_kernel_memory_estimate(uint64_t n, const HeatKernelOptions& options = {});

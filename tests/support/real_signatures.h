@@ -1,7 +1,7 @@
-// BDLA signatures (default options) of the real meshes of an evaluation set, every stride-th row of
-// its labels.csv. Described once per build: saved under $TOPOMATCH_DATA_CACHE/signatures (ctest
-// sets it to the build's data folder) and read back by later test processes; empty when the set is
-// absent.
+// Signatures of one kind (BDLA unless asked; the kind's default options otherwise) of the real
+// meshes of an evaluation set, every stride-th row of its labels.csv. Described once per build: saved under
+// $TOPOMATCH_DATA_CACHE/signatures (ctest sets it to the build's data folder) and read back by later test processes;
+// empty when the set is absent.
 #pragma once
 
 #include "core/error.h"
@@ -25,7 +25,8 @@ struct LabelledSignature {
   Signature signature;
 };
 
-inline std::vector<LabelledSignature> real_signatures(const std::string& set, size_t stride) {
+inline std::vector<LabelledSignature> real_signatures(const std::string& set, size_t stride,
+                                                      SignatureKind kind = SignatureKind::kBdla) {
   std::vector<LabelledSignature> out;
   const char* cache_env = std::getenv("TOPOMATCH_DATA_CACHE");
   std::string cache;
@@ -35,6 +36,10 @@ inline std::vector<LabelledSignature> real_signatures(const std::string& set, si
     ::mkdir(cache.c_str(), 0755);
     cache += "/" + set;
     ::mkdir(cache.c_str(), 0755);
+    if (kind != SignatureKind::kBdla) {
+      cache += "/kind" + std::to_string(static_cast<uint32_t>(kind));
+      ::mkdir(cache.c_str(), 0755);
+    }
   }
   const auto rows = labelled_set(set);
   for (size_t i = 0; i < rows.size(); i += stride) {
@@ -46,12 +51,14 @@ inline std::vector<LabelledSignature> real_signatures(const std::string& set, si
       try {
         const std::vector<uint8_t> bytes = read_whole_file(cached);
         s = deserialize_signature(bytes.data(), bytes.size());
-        have = true;
+        have = s.kind == kind;
       } catch (const Error&) {
       }
     }
     if (!have) {
-      s = describe_mesh(repair_mesh(read_mesh_file(rows[i].path, MeshFormat::kAuto)).mesh);
+      DescribeOptions options;
+      options.kind = kind;
+      s = describe_mesh(repair_mesh(read_mesh_file(rows[i].path, MeshFormat::kAuto)).mesh, options);
       if (!cached.empty()) {
         const std::string bytes = serialize_signature(s);
         write_file_atomically(cached, bytes.data(), bytes.size());

@@ -34,6 +34,25 @@ inline Signature jitter_signature(const Signature& s, double sigma, uint64_t see
   return out;
 }
 
+// Heat: every log HKS quantile moved by Gaussian noise of `sigma` and rounded to float as a computed
+// one; every eigenvalue scaled by 1 + noise (kept ascending). D2: every bin moved by noise of
+// sigma / bins, clamped at 0 and renormalised.
+inline Signature jitter_vector_signature(const Signature& s, double sigma, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, sigma);
+  Signature out = s;
+  for (double& x : out.heat) x = static_cast<double>(static_cast<float>(x + noise(rng)));
+  for (double& x : out.heat_spectrum) x = std::max(0.0, x * (1.0 + noise(rng)));
+  std::sort(out.heat_spectrum.begin(), out.heat_spectrum.end());
+  if (!out.histogram.empty()) {
+    double total = 0;
+    const double scale = 1.0 / static_cast<double>(out.histogram.size());
+    for (double& x : out.histogram) total += (x = std::max(0.0, x + noise(rng) * scale));
+    for (double& x : out.histogram) x /= total;
+  }
+  return out;
+}
+
 inline Signature random_signature(std::mt19937_64& rng, int features) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Signature s;
