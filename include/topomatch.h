@@ -12,14 +12,20 @@
  *   Array outputs go into caller buffers whose required size a query function gives.
  * - Options structs begin with struct_size. Fill them with the exported init, then change fields:
  *       tm_mesh_options o; tm_mesh_options_init(&o, sizeof o);
- *   tm_X_options_init(options, struct_size) (and tm_mesh_view_init) writes at most struct_size
- *   bytes: the defaults of the fields that fit, and struct_size = min(struct_size, the library's
- *   sizeof), so a host built against an older, smaller header is never written past, and bytes
- *   beyond the library's struct are left untouched. NULL, or a struct_size below the first
- *   release's, gives TM_ERROR_INVALID_ARGUMENT and writes nothing; these calls take no context, so
- *   their message is tm_context_last_error(NULL). Structs only ever grow at the end; any
- *   struct_size >= the first release's is accepted, and the fields past it keep the library's
- *   defaults. Passing NULL for options means the defaults.
+ *   Structs only ever grow at the end, and the library knows the layout of every released
+ *   header: a struct_size selects the newest layout whose fields all fit in it (its last field's
+ *   offset + size <= struct_size), and the library reads, and writes, only that layout's whole
+ *   fields; the fields after it keep the library's defaults. A struct's tail padding is never read,
+ *   so a field later placed there is not taken from an older host's padding. Any struct_size >= the
+ *   first release's is accepted; below it, or NULL, is TM_ERROR_INVALID_ARGUMENT and nothing is
+ *   written. tm_X_options_init(options, struct_size) (and tm_mesh_view_init) writes the defaults of
+ *   that layout's fields and struct_size = min(struct_size, the library's sizeof), so a host
+ *   built against an older, smaller header is never written past, and bytes beyond the library's
+ *   struct are left untouched; these calls take no context, so their message is
+ *   tm_context_last_error(NULL). Passing NULL for options means the defaults.
+ * - Structs the library fills (tm_mesh_info, tm_centre_result, tm_index_info,
+ *   tm_index_query_stats, ...): set struct_size (sizeof) before the call; the same rule says which
+ *   fields are written, and struct_size is set to min(struct_size, the library's sizeof).
  * - Threads: distinct handles are independent and may be used from different threads at once.
  *   A tm_context may be shared by threads: its last-error message is kept per thread and its log
  *   callback may be called from any thread that uses it. A tm_mesh is immutable after creation and
@@ -195,7 +201,8 @@ typedef struct tm_mesh_info {
   int32_t orientable;
 } tm_mesh_info;
 
-/* Set info->struct_size (sizeof(tm_mesh_info)) before the call; the library fills what fits. */
+/* Set info->struct_size (sizeof(tm_mesh_info)) before the call; the library fills the fields of
+ * that layout (see Conventions). */
 TM_API tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_info* info);
 /* Repaired positions, 3 doubles per vertex; capacity counts doubles (>= 3 * vertex_count). */
 TM_API tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double* out,

@@ -140,47 +140,240 @@ tm_status report(const tm_context* ctx, tm_status status, const std::string& mes
     if (!(cond)) return report(ctx, TM_ERROR_INVALID_ARGUMENT, message); \
   } while (0)
 
-// Options structs: any size >= the first release's is accepted; fields beyond what the caller's
-// struct holds keep their defaults.
+// ---------------------------------------------------------------------------------------------
+// Frozen struct layouts (STYLE.md, "Struct layouts that stay frozen")
+//
+// Per struct, the end (offset + size of its last field) of every layout a released header had,
+// oldest first, as literals taken from the headers of git history (x86-64 / LP64). Not sizeof:
+// sizeof moves when a field lands in an old layout's tail padding (heat_eigenpairs sits at
+// 108..112, inside the 112 bytes of the layout before it), so a caller's layout is the newest
+// whose end fits in its struct_size, and only that layout's whole fields are read or written;
+// the fields after it keep the library's defaults, and the caller's tail padding is never read.
+//
+// Appending a field to a struct in the header: add the new end under the current version in the
+// struct's block (and its static_assert). The checks after each block fail to compile until the
+// list ends at the header's last field, and refuse a layout that ends inside the previous one's
+// padding (a host of that older layout could not be told apart from one of the new).
 template <class T>
-bool read_options(const T* in, T& out, size_t first_release_size) {
+struct Layouts;
+
+#define TM_FIELD_END(T, field) (offsetof(T, field) + sizeof(static_cast<T*>(nullptr)->field))
+
+constexpr size_t round_up(size_t n, size_t a) {
+  return (n + a - 1) / a * a;
+}
+
+template <class T, size_t N>
+constexpr bool layouts_are_sound(const size_t (&ends)[N]) {
+  for (size_t i = 0; i + 1 < N; ++i)
+    if (ends[i + 1] <= round_up(ends[i], alignof(T))) return false;
+  return ends[0] > sizeof(uint32_t) && round_up(ends[N - 1], alignof(T)) == sizeof(T);
+}
+
+// tm_context_options
+template <>
+struct Layouts<tm_context_options> {
+  static constexpr size_t ends[] = {
+      24,  // 0.1.0 .. 0.3.0: log_user_data
+  };
+};
+static_assert(Layouts<tm_context_options>::ends[0] == TM_FIELD_END(tm_context_options, log_user_data), "layout");
+
+// tm_mesh_options
+template <>
+struct Layouts<tm_mesh_options> {
+  static constexpr size_t ends[] = {
+      56,  // 0.1.0 (32c77e1): max_faces
+      64,  // 0.1.0 (43e79fd) .. 0.3.0: max_memory_bytes
+  };
+};
+static_assert(Layouts<tm_mesh_options>::ends[0] == TM_FIELD_END(tm_mesh_options, max_faces), "layout");
+static_assert(Layouts<tm_mesh_options>::ends[1] == TM_FIELD_END(tm_mesh_options, max_memory_bytes), "layout");
+
+// tm_mesh_view
+template <>
+struct Layouts<tm_mesh_view> {
+  static constexpr size_t ends[] = {
+      56,  // 0.1.0 .. 0.3.0: index_count
+  };
+};
+static_assert(Layouts<tm_mesh_view>::ends[0] == TM_FIELD_END(tm_mesh_view, index_count), "layout");
+
+// tm_mesh_info (written)
+template <>
+struct Layouts<tm_mesh_info> {
+  static constexpr size_t ends[] = {
+      168,  // 0.1.0 .. 0.3.0: orientable
+  };
+};
+static_assert(Layouts<tm_mesh_info>::ends[0] == TM_FIELD_END(tm_mesh_info, orientable), "layout");
+
+// tm_centre_result (written)
+template <>
+struct Layouts<tm_centre_result> {
+  static constexpr size_t ends[] = {
+      20,  // 0.1.0 (7cb2c35) .. 0.3.0: evaluations (sizeof 24)
+  };
+};
+static_assert(Layouts<tm_centre_result>::ends[0] == TM_FIELD_END(tm_centre_result, evaluations), "layout");
+
+// tm_creature_options
+template <>
+struct Layouts<tm_creature_options> {
+  static constexpr size_t ends[] = {
+      48,  // 0.1.0 (7cb2c35) .. 0.3.0: noise
+  };
+};
+static_assert(Layouts<tm_creature_options>::ends[0] == TM_FIELD_END(tm_creature_options, noise), "layout");
+
+// tm_describe_options
+template <>
+struct Layouts<tm_describe_options> {
+  static constexpr size_t ends[] = {
+      24,   // 0.1.0 (b642360): normal_angle_threshold_deg
+      80,   // 0.1.0 (43e79fd), 0.2.0 (80a7be7): progress_user_data
+      100,  // 0.1.0 (6f998b7), 0.2.0: strings_base_vertices (sizeof 104)
+      108,  // 0.2.0 (061ace3): mrg_base_vertices (sizeof 112)
+      116,  // 0.2.0 (c93ea58) .. 0.3.0: heat_spectrum (sizeof 120)
+  };
+};
+static_assert(Layouts<tm_describe_options>::ends[0] == TM_FIELD_END(tm_describe_options, normal_angle_threshold_deg),
+              "layout");
+static_assert(Layouts<tm_describe_options>::ends[1] == TM_FIELD_END(tm_describe_options, progress_user_data), "layout");
+static_assert(Layouts<tm_describe_options>::ends[2] == TM_FIELD_END(tm_describe_options, strings_base_vertices),
+              "layout");
+static_assert(Layouts<tm_describe_options>::ends[3] == TM_FIELD_END(tm_describe_options, mrg_base_vertices), "layout");
+static_assert(Layouts<tm_describe_options>::ends[4] == TM_FIELD_END(tm_describe_options, heat_spectrum), "layout");
+
+// tm_distance_options (read, and written by tm_index_get_distance_options)
+template <>
+struct Layouts<tm_distance_options> {
+  static constexpr size_t ends[] = {
+      40,  // 0.1.0 (b642360): w_distance
+      56,  // 0.1.0 (43e79fd), 0.2.0 (80a7be7): mlsd_w_s
+      64,  // 0.1.0 (6f998b7), 0.2.0: strings_alpha
+      72,  // 0.2.0 (061ace3): mrg_weight
+      80,  // 0.2.0 (b495b0c): fused_strings_weight
+      88,  // 0.2.0 (8df4057): fused_heat_exponent
+      96,  // 0.2.0 (418c828) .. 0.3.0: heat_spectrum_weight
+  };
+};
+static_assert(Layouts<tm_distance_options>::ends[0] == TM_FIELD_END(tm_distance_options, w_distance), "layout");
+static_assert(Layouts<tm_distance_options>::ends[1] == TM_FIELD_END(tm_distance_options, mlsd_w_s), "layout");
+static_assert(Layouts<tm_distance_options>::ends[2] == TM_FIELD_END(tm_distance_options, strings_alpha), "layout");
+static_assert(Layouts<tm_distance_options>::ends[3] == TM_FIELD_END(tm_distance_options, mrg_weight), "layout");
+static_assert(Layouts<tm_distance_options>::ends[4] == TM_FIELD_END(tm_distance_options, fused_strings_weight),
+              "layout");
+static_assert(Layouts<tm_distance_options>::ends[5] == TM_FIELD_END(tm_distance_options, fused_heat_exponent),
+              "layout");
+static_assert(Layouts<tm_distance_options>::ends[6] == TM_FIELD_END(tm_distance_options, heat_spectrum_weight),
+              "layout");
+
+// tm_batch_options
+template <>
+struct Layouts<tm_batch_options> {
+  static constexpr size_t ends[] = {
+      24,  // 0.1.0 (43e79fd) .. 0.3.0: progress_user_data
+  };
+};
+static_assert(Layouts<tm_batch_options>::ends[0] == TM_FIELD_END(tm_batch_options, progress_user_data), "layout");
+
+// tm_index_options. 0.1.0's (96 and 104 bytes) embedded tm_distance_options; 0.2.0 (767ba85) took
+// it by pointer, so its layouts start there (a 0.1.0 host's index options are not readable).
+template <>
+struct Layouts<tm_index_options> {
+  static constexpr size_t ends[] = {
+      48,  // 0.2.0 (767ba85) .. 0.3.0: progress_user_data
+  };
+};
+static_assert(Layouts<tm_index_options>::ends[0] == TM_FIELD_END(tm_index_options, progress_user_data), "layout");
+
+// tm_index_query_stats (written)
+template <>
+struct Layouts<tm_index_query_stats> {
+  static constexpr size_t ends[] = {
+      40,  // 0.1.0 (43e79fd) .. 0.3.0: nodes_visited
+  };
+};
+static_assert(Layouts<tm_index_query_stats>::ends[0] == TM_FIELD_END(tm_index_query_stats, nodes_visited), "layout");
+
+// tm_index_info (written). 0.1.0's embedded the distance options; 0.2.0 (767ba85) moved them out.
+template <>
+struct Layouts<tm_index_info> {
+  static constexpr size_t ends[] = {
+      48,  // 0.2.0 (767ba85) .. 0.3.0: uses_flann
+  };
+};
+static_assert(Layouts<tm_index_info>::ends[0] == TM_FIELD_END(tm_index_info, uses_flann), "layout");
+
+#define TM_CHECK_LAYOUTS(T) static_assert(layouts_are_sound<T>(Layouts<T>::ends), #T ": layouts")
+TM_CHECK_LAYOUTS(tm_context_options);
+TM_CHECK_LAYOUTS(tm_mesh_options);
+TM_CHECK_LAYOUTS(tm_mesh_view);
+TM_CHECK_LAYOUTS(tm_mesh_info);
+TM_CHECK_LAYOUTS(tm_centre_result);
+TM_CHECK_LAYOUTS(tm_creature_options);
+TM_CHECK_LAYOUTS(tm_describe_options);
+TM_CHECK_LAYOUTS(tm_distance_options);
+TM_CHECK_LAYOUTS(tm_batch_options);
+TM_CHECK_LAYOUTS(tm_index_options);
+TM_CHECK_LAYOUTS(tm_index_query_stats);
+TM_CHECK_LAYOUTS(tm_index_info);
+#undef TM_CHECK_LAYOUTS
+
+// The end of the caller's layout: the newest released layout that fits in struct_size; 0 when
+// struct_size is below the first release's.
+template <class T>
+constexpr size_t caller_end(size_t struct_size) {
+  size_t end = 0;
+  for (size_t e : Layouts<T>::ends)
+    if (e <= struct_size) end = e;
+  return end;
+}
+
+template <class T>
+constexpr size_t first_release_size() {
+  return Layouts<T>::ends[0];
+}
+
+// An options struct from the caller: its layout's fields over the library's defaults (NULL: the
+// defaults). False when its struct_size is below the first release's.
+template <class T>
+bool read_options(const T* in, T& out) {
   if (!in) return true;
-  if (in->struct_size < first_release_size) return false;
-  const size_t n = std::min<size_t>(in->struct_size, sizeof(T));
-  std::memcpy(&out, in, n);
+  const size_t end = caller_end<T>(in->struct_size);
+  if (end == 0) return false;
+  std::memcpy(&out, in, end);
   out.struct_size = sizeof(T);
   return true;
 }
 
-// The first release's size of each struct: its fields up to the first release's last one. The
-// readers above accept any struct_size from these on, and so do the *_init functions.
-constexpr size_t kContextOptionsV1 = sizeof(tm_context_options);
-constexpr size_t kMeshOptionsV1 = offsetof(tm_mesh_options, max_memory_bytes);
-constexpr size_t kMeshViewV1 = sizeof(tm_mesh_view);
-constexpr size_t kMeshInfoV1 = sizeof(tm_mesh_info);
-constexpr size_t kCreatureOptionsV1 = sizeof(tm_creature_options);
-constexpr size_t kDescribeOptionsV1 = offsetof(tm_describe_options, d2_sample_pairs);
-constexpr size_t kDistanceOptionsV1 = offsetof(tm_distance_options, mlsd_w_t);
-constexpr size_t kBatchOptionsV1 = sizeof(tm_batch_options);
-// 0.2.0 took tm_index_options' distance by pointer and tm_index_info's out, so those two start there.
-constexpr size_t kIndexOptionsV1 = sizeof(tm_index_options);
-constexpr size_t kIndexInfoV1 = sizeof(tm_index_info);
-
-// The sized init of the header's options convention: the library's defaults, of which only the
-// caller's struct_size bytes are written, so a host compiled against an older (smaller) header
-// keeps its stack, and one compiled against a newer (larger) header keeps the bytes past ours.
+// A struct the library fills for the caller: the fields of the caller's layout (the caller checked
+// its struct_size with caller_end first), and struct_size = the bytes of it the library knows.
 template <class T>
-tm_status write_defaults(T* out, size_t struct_size, const T& defaults, size_t first_release_size, const char* name) {
+void write_result(T* out, const T& value) {
+  const uint32_t caller_size = out->struct_size;
+  const size_t end = caller_end<T>(caller_size);
+  std::memcpy(out, &value, end);
+  const uint32_t size = static_cast<uint32_t>(std::min<size_t>(caller_size, sizeof(T)));
+  std::memcpy(out, &size, sizeof size);  // struct_size is every struct's first member
+}
+
+// The sized init of the header's options convention: the library's defaults for the fields of the
+// caller's layout, so a host compiled against an older (smaller) header keeps its stack (and its
+// tail padding), and one compiled against a newer (larger) header keeps the bytes past ours.
+template <class T>
+tm_status write_defaults(T* out, size_t struct_size, const T& defaults, const char* name) {
   t_no_context_error.clear();
   if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, std::string(name) + " is NULL");
-  if (struct_size < first_release_size)
+  const size_t end = caller_end<T>(struct_size);
+  if (end == 0)
     return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
                   std::string(name) + ": struct_size " + std::to_string(struct_size) +
-                      " is below the first release's " + std::to_string(first_release_size) +
+                      " is below the first release's " + std::to_string(first_release_size<T>()) +
                       " (pass sizeof the struct)");
-  // Byte copies, so the padding is the defaults' zeros; struct_size is every struct's first member.
+  std::memcpy(out, &defaults, end);
   const uint32_t size = static_cast<uint32_t>(std::min(struct_size, sizeof(T)));
-  std::memcpy(out, &defaults, size);
   std::memcpy(out, &size, sizeof size);
   return TM_OK;
 }
@@ -301,8 +494,9 @@ struct MeshSettings {
 
 bool to_settings(const tm_context* ctx, const tm_mesh_options* options, MeshSettings& s, tm_status& status) {
   tm_mesh_options o = mesh_defaults();
-  if (!read_options(options, o, kMeshOptionsV1)) {
-    status = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_mesh_options.struct_size is too small (use tm_mesh_options_init)");
+  if (!read_options(options, o)) {
+    status = report(ctx, TM_ERROR_INVALID_ARGUMENT,
+                    "tm_mesh_options.struct_size is below the first release's (use tm_mesh_options_init)");
     return false;
   }
   if (!(o.weld_tolerance >= 0) || !std::isfinite(o.weld_tolerance) || o.weld_tolerance > 0.1) {
@@ -391,7 +585,7 @@ const char* tm_version_string(void) {
 
 tm_status tm_context_options_init(tm_context_options* options, size_t struct_size) {
   TM_TRY
-  return write_defaults(options, struct_size, context_defaults(), kContextOptionsV1, "tm_context_options");
+  return write_defaults(options, struct_size, context_defaults(), "tm_context_options");
   TM_CATCH(nullptr)
 }
 
@@ -400,9 +594,9 @@ tm_status tm_context_create(const tm_context_options* options, tm_context** out_
   if (!out_context) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "out_context is NULL");
   *out_context = nullptr;
   tm_context_options o = context_defaults();
-  if (!read_options(options, o, kContextOptionsV1))
+  if (!read_options(options, o))
     return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
-                  "tm_context_options.struct_size is too small (use tm_context_options_init)");
+                  "tm_context_options.struct_size is below the first release's (use tm_context_options_init)");
   TM_TRY
   auto* ctx = new tm_context_s();
   ctx->options = o;
@@ -425,13 +619,13 @@ const char* tm_context_last_error(const tm_context* context) {
 
 tm_status tm_mesh_options_init(tm_mesh_options* options, size_t struct_size) {
   TM_TRY
-  return write_defaults(options, struct_size, mesh_defaults(), kMeshOptionsV1, "tm_mesh_options");
+  return write_defaults(options, struct_size, mesh_defaults(), "tm_mesh_options");
   TM_CATCH(nullptr)
 }
 
 tm_status tm_mesh_view_init(tm_mesh_view* view, size_t struct_size) {
   TM_TRY
-  return write_defaults(view, struct_size, view_defaults(), kMeshViewV1, "tm_mesh_view");
+  return write_defaults(view, struct_size, view_defaults(), "tm_mesh_view");
   TM_CATCH(nullptr)
 }
 
@@ -472,14 +666,17 @@ tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size
   TM_CATCH(context)
 }
 
-tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view, const tm_mesh_options* options,
+tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const tm_mesh_options* options,
                          tm_mesh** out_mesh) {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
   *out_mesh = nullptr;
-  TM_REQUIRE(context, view, "view is NULL");
-  TM_REQUIRE(context, view->struct_size >= kMeshViewV1, "tm_mesh_view.struct_size is too small (use tm_mesh_view_init)");
+  TM_REQUIRE(context, view_in, "view is NULL");
+  tm_mesh_view view_copy = view_defaults();
+  TM_REQUIRE(context, read_options(view_in, view_copy),
+             "tm_mesh_view.struct_size is below the first release's (use tm_mesh_view_init)");
+  const tm_mesh_view* const view = &view_copy;
   TM_REQUIRE(context, (view->positions != nullptr) != (view->positions_f64 != nullptr),
              "exactly one of view->positions and view->positions_f64 must be set");
   TM_REQUIRE(context, view->indices || view->index_count == 0, "view->indices is NULL");
@@ -543,7 +740,8 @@ tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_inf
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, info, "info is NULL");
-  TM_REQUIRE(context, info->struct_size >= kMeshInfoV1, "tm_mesh_info.struct_size is too small (set it to sizeof)");
+  TM_REQUIRE(context, caller_end<tm_mesh_info>(info->struct_size) != 0,
+             "tm_mesh_info.struct_size is below the first release's (set it to sizeof)");
   TM_TRY
   tm_mesh_info o;
   std::memset(&o, 0, sizeof o);
@@ -573,9 +771,7 @@ tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_inf
   o.components_removed = r.components_removed;
   o.unreferenced_vertices_removed = r.unreferenced_vertices_removed;
   o.orientable = r.orientable ? 1 : 0;
-  const uint32_t caller_size = info->struct_size;
-  std::memcpy(info, &o, std::min<size_t>(caller_size, sizeof o));
-  info->struct_size = caller_size;
+  write_result(info, o);
   return TM_OK;
   TM_CATCH(context)
 }
@@ -698,22 +894,27 @@ tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_ge
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, result, "result is NULL");
-  TM_REQUIRE(context, result->struct_size >= sizeof(tm_centre_result), "tm_centre_result.struct_size is too small");
+  TM_REQUIRE(context, caller_end<tm_centre_result>(result->struct_size) != 0,
+             "tm_centre_result.struct_size is below the first release's (set it to sizeof)");
   TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
   TM_TRY
   tp::SurfaceCentreOptions o;
   o.integral.solver = to_solver(method);
   const tp::SurfaceCentre c = exact ? tp::exact_surface_centre(mesh->mesh, o) : tp::hierarchical_surface_centre(mesh->mesh, o);
-  result->vertex = c.centre.idx;
-  result->integral_geodesic = c.integral_geodesic;
-  result->evaluations = c.evaluations;
+  tm_centre_result r;
+  std::memset(&r, 0, sizeof r);
+  r.struct_size = sizeof r;
+  r.vertex = c.centre.idx;
+  r.integral_geodesic = c.integral_geodesic;
+  r.evaluations = c.evaluations;
+  write_result(result, r);
   return TM_OK;
   TM_CATCH(context)
 }
 
 tm_status tm_creature_options_init(tm_creature_options* options, size_t struct_size) {
   TM_TRY
-  return write_defaults(options, struct_size, creature_defaults(), kCreatureOptionsV1, "tm_creature_options");
+  return write_defaults(options, struct_size, creature_defaults(), "tm_creature_options");
   TM_CATCH(nullptr)
 }
 
@@ -729,7 +930,8 @@ tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
   *out_mesh = nullptr;
   tm_creature_options c = creature_defaults();
-  TM_REQUIRE(context, read_options(creature, c, kCreatureOptionsV1), "tm_creature_options.struct_size is too small");
+  TM_REQUIRE(context, read_options(creature, c),
+             "tm_creature_options.struct_size is below the first release's (use tm_creature_options_init)");
   TM_REQUIRE(context, c.creature >= 0 && c.creature < tp::kCreatureClassCount, "unknown tm_creature_class");
   MeshSettings s;
   tm_status st;
@@ -749,13 +951,13 @@ tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options
 
 tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) {
   TM_TRY
-  return write_defaults(options, struct_size, describe_defaults(), kDescribeOptionsV1, "tm_describe_options");
+  return write_defaults(options, struct_size, describe_defaults(), "tm_describe_options");
   TM_CATCH(nullptr)
 }
 
 tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) {
   TM_TRY
-  return write_defaults(options, struct_size, distance_defaults(), kDistanceOptionsV1, "tm_distance_options");
+  return write_defaults(options, struct_size, distance_defaults(), "tm_distance_options");
   TM_CATCH(nullptr)
 }
 
@@ -765,8 +967,9 @@ namespace {
 // signatures compared are of another kind, so a mistake cannot wait for the first such pair).
 bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out, tm_status& st) {
   tm_distance_options o = distance_defaults();
-  if (!read_options(options, o, kDistanceOptionsV1)) {
-    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_distance_options.struct_size is too small");
+  if (!read_options(options, o)) {
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT,
+                "tm_distance_options.struct_size is below the first release's (use tm_distance_options_init)");
     return false;
   }
   out.bdla.w_geodesic = o.w_geodesic;
@@ -799,7 +1002,8 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   *out_signature = nullptr;
   TM_REQUIRE(context, mesh, "mesh is NULL");
   tm_describe_options o = describe_defaults();
-  TM_REQUIRE(context, read_options(options, o, kDescribeOptionsV1), "tm_describe_options.struct_size is too small");
+  TM_REQUIRE(context, read_options(options, o),
+             "tm_describe_options.struct_size is below the first release's (use tm_describe_options_init)");
   TM_REQUIRE(context,
              o.kind == TM_SIGNATURE_BDLA || o.kind == TM_SIGNATURE_D2 || o.kind == TM_SIGNATURE_MLSD ||
                  o.kind == TM_SIGNATURE_STRINGS || o.kind == TM_SIGNATURE_MRG || o.kind == TM_SIGNATURE_FUSED ||
@@ -1079,17 +1283,16 @@ struct tm_index_s {
 
 namespace {
 
-constexpr size_t kQueryStatsV1 = sizeof(tm_index_query_stats);
-
 void fill_stats(const tp::IndexQueryStats& s, tm_index_query_stats* out) {
   if (!out) return;
-  tm_index_query_stats o{};
-  o.struct_size = static_cast<uint32_t>(std::min<size_t>(out->struct_size, sizeof(o)));
+  tm_index_query_stats o;
+  std::memset(&o, 0, sizeof o);
+  o.struct_size = sizeof o;
   o.entries = s.entries;
   o.exact_evaluations = s.exact_evaluations;
   o.lower_bounds = s.lower_bounds;
   o.nodes_visited = s.nodes_visited;
-  std::memcpy(out, &o, o.struct_size);
+  write_result(out, o);
 }
 
 tm_status copy_hits(tm_context* ctx, const std::vector<tp::IndexHit>& hits, tm_index_hit* out, size_t capacity,
@@ -1104,8 +1307,8 @@ tm_status copy_hits(tm_context* ctx, const std::vector<tp::IndexHit>& hits, tm_i
 }
 
 bool check_stats(tm_context* ctx, tm_index_query_stats* stats, tm_status& st) {
-  if (stats && stats->struct_size < kQueryStatsV1) {
-    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_index_query_stats.struct_size is too small");
+  if (stats && caller_end<tm_index_query_stats>(stats->struct_size) == 0) {
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_index_query_stats.struct_size is below the first release's");
     return false;
   }
   return true;
@@ -1115,7 +1318,7 @@ bool check_stats(tm_context* ctx, tm_index_query_stats* stats, tm_status& st) {
 
 tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size) {
   TM_TRY
-  return write_defaults(options, struct_size, batch_defaults(), kBatchOptionsV1, "tm_batch_options");
+  return write_defaults(options, struct_size, batch_defaults(), "tm_batch_options");
   TM_CATCH(nullptr)
 }
 
@@ -1126,14 +1329,16 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
   context->clear_error();
   TM_REQUIRE(context, count == 0 || (meshes && out_signatures), "meshes or out_signatures is NULL");
   tm_batch_options b = batch_defaults();
-  TM_REQUIRE(context, read_options(batch, b, kBatchOptionsV1), "tm_batch_options.struct_size is too small");
+  TM_REQUIRE(context, read_options(batch, b),
+             "tm_batch_options.struct_size is below the first release's (use tm_batch_options_init)");
   TM_REQUIRE(context, b.num_threads <= 256, "num_threads must be at most 256");
   for (size_t i = 0; i < count; ++i) out_signatures[i] = nullptr;
   for (size_t i = 0; i < count; ++i)
     TM_REQUIRE(context, meshes[i], "mesh " + std::to_string(i) + " is NULL");
   // The describe options without their own progress callback (workers must not call into the host).
   tm_describe_options d = describe_defaults();
-  TM_REQUIRE(context, read_options(describe, d, kDescribeOptionsV1), "tm_describe_options.struct_size is too small");
+  TM_REQUIRE(context, read_options(describe, d),
+             "tm_describe_options.struct_size is below the first release's (use tm_describe_options_init)");
   d.progress = nullptr;
   d.progress_user_data = nullptr;
   TM_TRY
@@ -1196,7 +1401,7 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
 
 tm_status tm_index_options_init(tm_index_options* options, size_t struct_size) {
   TM_TRY
-  return write_defaults(options, struct_size, index_defaults(), kIndexOptionsV1, "tm_index_options");
+  return write_defaults(options, struct_size, index_defaults(), "tm_index_options");
   TM_CATCH(nullptr)
 }
 
@@ -1206,8 +1411,8 @@ tm_status tm_index_create(tm_context* context, const tm_index_options* options, 
   TM_REQUIRE(context, out_index, "out_index is NULL");
   *out_index = nullptr;
   tm_index_options o = index_defaults();
-  TM_REQUIRE(context, read_options(options, o, kIndexOptionsV1),
-             "tm_index_options.struct_size is too small (use tm_index_options_init)");
+  TM_REQUIRE(context, read_options(options, o),
+             "tm_index_options.struct_size is below the first release's (use tm_index_options_init)");
   tp::IndexOptions io;
   tm_status st;
   tp::DistanceOptions distance;
@@ -1299,7 +1504,8 @@ tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && info, "index or info is NULL");
-  TM_REQUIRE(context, info->struct_size >= kIndexInfoV1, "tm_index_info.struct_size is too small");
+  TM_REQUIRE(context, caller_end<tm_index_info>(info->struct_size) != 0,
+             "tm_index_info.struct_size is below the first release's (set it to sizeof)");
   TM_TRY
   const tp::IndexMemory m = index->index.memory();
   const tp::IndexOptions& o = index->index.options();
@@ -1312,9 +1518,7 @@ tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index
   out.index_bytes = m.index_bytes;
   out.leaf_size = o.leaf_size;
   out.uses_flann = index->index.uses_flann() ? 1 : 0;
-  const uint32_t size = static_cast<uint32_t>(std::min<size_t>(info->struct_size, sizeof out));
-  out.struct_size = size;
-  std::memcpy(info, &out, size);
+  write_result(info, out);
   return TM_OK;
   TM_CATCH(context)
 }
@@ -1323,8 +1527,8 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out, "index or out is NULL");
-  TM_REQUIRE(context, out->struct_size >= kDistanceOptionsV1,
-             "tm_distance_options.struct_size is too small (use tm_distance_options_init)");
+  TM_REQUIRE(context, caller_end<tm_distance_options>(out->struct_size) != 0,
+             "tm_distance_options.struct_size is below the first release's (use tm_distance_options_init)");
   TM_TRY
   const tp::GroundDistanceOptions& g = index->index.options().distance;
   tm_distance_options d = distance_defaults();
@@ -1332,9 +1536,7 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
   d.w_curvature = g.w_curvature;
   d.w_area = g.w_area;
   d.w_distance = g.w_distance;
-  const uint32_t size = static_cast<uint32_t>(std::min<size_t>(out->struct_size, sizeof d));
-  d.struct_size = size;
-  std::memcpy(out, &d, size);
+  write_result(out, d);
   return TM_OK;
   TM_CATCH(context)
 }

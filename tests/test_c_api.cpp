@@ -364,6 +364,7 @@ struct Init {
   tm_status (*fn)(T*, size_t);
   size_t first_release_size;
   const char* name;
+  size_t last_end = sizeof(T);  // the end of the newest layout's last field: its tail padding is not written
 };
 
 template <class T>
@@ -391,8 +392,8 @@ void check_init(const Init<T>& init) {
   std::memset(buf, kCanary, sizeof buf);
   ASSERT_EQ(init.fn(reinterpret_cast<T*>(buf), sizeof buf), TM_OK);
   EXPECT_EQ(reinterpret_cast<T*>(buf)->struct_size, sizeof(T));
-  EXPECT_EQ(std::memcmp(buf, &full, sizeof(T)), 0);
-  for (size_t i = sizeof(T); i < sizeof buf; ++i) ASSERT_EQ(buf[i], kCanary) << "byte " << i;
+  EXPECT_EQ(std::memcmp(buf, &full, init.last_end), 0);
+  for (size_t i = init.last_end; i < sizeof buf; ++i) ASSERT_EQ(buf[i], kCanary) << "byte " << i;
 
   // Below the first release's size, 0 and NULL: rejected with a message, nothing written.
   for (size_t bad : {init.first_release_size - 1, size_t{4}, size_t{0}}) {
@@ -415,8 +416,9 @@ TEST(CApiSizedInit, every_init_writes_at_most_struct_size_bytes) {
   check_init<tm_mesh_options>({tm_mesh_options_init, offsetof(tm_mesh_options, max_memory_bytes), "tm_mesh_options"});
   check_init<tm_mesh_view>({tm_mesh_view_init, sizeof(tm_mesh_view), "tm_mesh_view"});
   check_init<tm_creature_options>({tm_creature_options_init, sizeof(tm_creature_options), "tm_creature_options"});
-  check_init<tm_describe_options>(
-      {tm_describe_options_init, offsetof(tm_describe_options, d2_sample_pairs), "tm_describe_options"});
+  check_init<tm_describe_options>({tm_describe_options_init, offsetof(tm_describe_options, d2_sample_pairs),
+                                   "tm_describe_options",
+                                   offsetof(tm_describe_options, heat_spectrum) + sizeof(uint32_t)});
   check_init<tm_distance_options>(
       {tm_distance_options_init, offsetof(tm_distance_options, mlsd_w_t), "tm_distance_options"});
   check_init<tm_batch_options>({tm_batch_options_init, sizeof(tm_batch_options), "tm_batch_options"});
