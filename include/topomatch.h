@@ -30,6 +30,19 @@
  *   A tm_context may be shared by threads: its last-error message is kept per thread and its log
  *   callback may be called from any thread that uses it. A tm_mesh is immutable after creation and
  *   may be read by many threads at once. The library starts no threads unless an option asks.
+ * - What a build has (its signature kinds, which of them are metrics and indexable, the saved
+ *   formats it reads and writes, FLANN, Assimp): tm_capabilities and tm_signature_kind_get_info.
+ *
+ * Changes (pre-1.0: the minor version marks an ABI change; compare tm_version() with
+ * TOPOMATCH_VERSION)
+ * - 0.3.0: tm_capabilities and tm_signature_kind_get_info. Every released layout of every struct
+ *   is known to the library (the rule above): 0.2.0 read the tail padding of the 112-byte
+ *   tm_describe_options (the layout ending at mrg_base_vertices) as heat_eigenpairs, and wrote
+ *   tm_centre_result without looking at its struct_size.
+ * - 0.2.0: sized tm_X_options_init (struct_size argument); tm_index_options takes the distance
+ *   options by pointer and tm_index_info no longer holds them (0.1.0's layouts of those two are
+ *   not accepted); the STRINGS, MRG, FUSED and HEAT kinds, their options appended to
+ *   tm_describe_options and tm_distance_options, and tm_index_get_distance_options.
  */
 #ifndef TOPOMATCH_H
 #define TOPOMATCH_H
@@ -38,7 +51,7 @@
 #include <stdint.h>
 
 #define TOPOMATCH_VERSION_MAJOR 0
-#define TOPOMATCH_VERSION_MINOR 2
+#define TOPOMATCH_VERSION_MINOR 3
 #define TOPOMATCH_VERSION_PATCH 0
 #define TOPOMATCH_VERSION \
   (TOPOMATCH_VERSION_MAJOR * 10000 + TOPOMATCH_VERSION_MINOR * 100 + TOPOMATCH_VERSION_PATCH)
@@ -503,6 +516,43 @@ TM_API tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_
 TM_API tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* meshes, size_t count,
                                             const tm_describe_options* describe, const tm_batch_options* batch,
                                             tm_signature** out_signatures);
+
+/* ---------------------------------------------------------------------------------------------- */
+/* Capabilities: what this build of the library has                                               */
+
+/* Bit k (1 << k) of a kind mask stands for tm_signature_kind k. */
+typedef struct tm_capabilities_info {
+  uint32_t struct_size;
+  uint32_t version;                  /* TOPOMATCH_VERSION of the library, as tm_version() */
+  uint64_t signature_kinds;          /* kinds this build describes, compares, saves and loads */
+  uint64_t metric_kinds;             /* those whose distance is a metric (triangle inequality) */
+  uint64_t indexable_kinds;          /* those a tm_index holds */
+  uint32_t signature_format_version; /* the newest saved-signature format version it reads */
+  uint32_t index_format_version;     /* the newest saved-index format version it reads and writes */
+  int32_t with_flann;                /* 1: built with FLANN (the index's prefilter may be its kd-tree) */
+  int32_t with_assimp;               /* 1: built with Assimp (TM_FORMAT_ASSIMP loads glTF, FBX, ...) */
+} tm_capabilities_info;
+
+/* Fills out (set out->struct_size first; the struct_size rule of Conventions). Takes no context:
+ * a failure's message is tm_context_last_error(NULL). */
+TM_API tm_status tm_capabilities(tm_capabilities_info* out);
+
+/* One signature kind as this build has it. */
+typedef struct tm_signature_kind_info {
+  uint32_t struct_size;
+  tm_signature_kind kind;
+  const char* name;              /* "bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat" (static) */
+  int32_t is_metric;             /* 1: its distance is a metric */
+  int32_t indexable;             /* 1: a tm_index holds it */
+  int32_t has_features;          /* 1: tm_signature_get_features lists entries */
+  int32_t has_correspondence;    /* 1: tm_signature_match gives a flow */
+  uint32_t format_version;       /* the saved-form format version written with the default options */
+  uint32_t format_versions_read; /* bit v (1 << v) set: saved forms of format version v load */
+} tm_signature_kind_info;
+
+/* TM_ERROR_INVALID_ARGUMENT for a kind this build does not have (tm_capabilities lists them);
+ * takes no context: the message is tm_context_last_error(NULL). */
+TM_API tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out);
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Metric index (thesis Sec. 7.2): exact k-nearest and range search over BDLA signatures            */

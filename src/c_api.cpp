@@ -306,6 +306,25 @@ struct Layouts<tm_index_info> {
 };
 static_assert(Layouts<tm_index_info>::ends[0] == TM_FIELD_END(tm_index_info, uses_flann), "layout");
 
+// tm_capabilities_info (written)
+template <>
+struct Layouts<tm_capabilities_info> {
+  static constexpr size_t ends[] = {
+      48,  // 0.3.0: with_assimp
+  };
+};
+static_assert(Layouts<tm_capabilities_info>::ends[0] == TM_FIELD_END(tm_capabilities_info, with_assimp), "layout");
+
+// tm_signature_kind_info (written)
+template <>
+struct Layouts<tm_signature_kind_info> {
+  static constexpr size_t ends[] = {
+      40,  // 0.3.0: format_versions_read
+  };
+};
+static_assert(Layouts<tm_signature_kind_info>::ends[0] == TM_FIELD_END(tm_signature_kind_info, format_versions_read),
+              "layout");
+
 #define TM_CHECK_LAYOUTS(T) static_assert(layouts_are_sound<T>(Layouts<T>::ends), #T ": layouts")
 TM_CHECK_LAYOUTS(tm_context_options);
 TM_CHECK_LAYOUTS(tm_mesh_options);
@@ -319,6 +338,8 @@ TM_CHECK_LAYOUTS(tm_batch_options);
 TM_CHECK_LAYOUTS(tm_index_options);
 TM_CHECK_LAYOUTS(tm_index_query_stats);
 TM_CHECK_LAYOUTS(tm_index_info);
+TM_CHECK_LAYOUTS(tm_capabilities_info);
+TM_CHECK_LAYOUTS(tm_signature_kind_info);
 #undef TM_CHECK_LAYOUTS
 
 // The end of the caller's layout: the newest released layout that fits in struct_size; 0 when
@@ -546,6 +567,41 @@ void log_repair(const tm_context* ctx, const tm_mesh* m) {
                               std::to_string(r.faces_flipped) + " faces");
 }
 
+// What each signature kind is, for tm_capabilities and tm_signature_kind_get_info. A new kind adds
+// its row. Versions: the saved form of each kind (signature/signature_io.h) is written as version
+// 1 unless named here; HEAT and FUSED changed in versions 2 and 3. indexable: what tm_index_create
+// can make an index of, BDLA only until tm_index_options names a kind (then index_kind_supported).
+struct KindRow {
+  tm_signature_kind kind;
+  const char* name;
+  bool metric, indexable, features, correspondence;
+  uint32_t format_version, versions_read;
+};
+constexpr uint32_t kV1 = 1u << 1, kV2 = 1u << 2, kV3 = 1u << 3;
+constexpr KindRow kKinds[] = {
+    {TM_SIGNATURE_BDLA, "bdla", true, true, true, true, 1, kV1},
+    {TM_SIGNATURE_D2, "d2", true, false, false, false, 1, kV1},
+    {TM_SIGNATURE_MLSD, "mlsd", false, false, true, true, 1, kV1},
+    {TM_SIGNATURE_STRINGS, "strings", false, false, true, true, 1, kV1},
+    {TM_SIGNATURE_MRG, "mrg", false, false, true, true, 1, kV1},
+    {TM_SIGNATURE_FUSED, "fused", false, false, true, true, 3, kV1 | kV2 | kV3},
+    {TM_SIGNATURE_HEAT, "heat", true, false, false, false, 3, kV1 | kV3},
+};
+static_assert(tp::kSignatureFormatVersion == 3, "a new signature format version: update kKinds' versions");
+
+const KindRow* find_kind(tm_signature_kind kind) {
+  for (const KindRow& k : kKinds)
+    if (k.kind == kind) return &k;
+  return nullptr;
+}
+
+uint64_t kind_mask(bool KindRow::*flag) {
+  uint64_t m = 0;
+  for (const KindRow& k : kKinds)
+    if (!flag || k.*flag) m |= uint64_t{1} << k.kind;
+  return m;
+}
+
 }  // namespace
 
 extern "C" {
@@ -581,6 +637,54 @@ const char* tm_version_string(void) {
   return TM_STR(TOPOMATCH_VERSION_MAJOR) "." TM_STR(TOPOMATCH_VERSION_MINOR) "." TM_STR(TOPOMATCH_VERSION_PATCH);
 #undef TM_STR
 #undef TM_STR2
+}
+
+tm_status tm_capabilities(tm_capabilities_info* out) {
+  t_no_context_error.clear();
+  if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "tm_capabilities: out is NULL");
+  if (caller_end<tm_capabilities_info>(out->struct_size) == 0)
+    return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
+                  "tm_capabilities_info.struct_size is below the first release's (set it to sizeof)");
+  tm_capabilities_info c;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  c.version = TOPOMATCH_VERSION;
+  c.signature_kinds = kind_mask(nullptr);
+  c.metric_kinds = kind_mask(&KindRow::metric);
+  c.indexable_kinds = kind_mask(&KindRow::indexable);
+  c.signature_format_version = tp::kSignatureFormatVersion;
+  c.index_format_version = tp::kIndexFormatVersion;
+#ifdef TOPOMATCH_HAVE_FLANN
+  c.with_flann = 1;
+#endif
+#ifdef TOPOMATCH_HAVE_ASSIMP
+  c.with_assimp = 1;
+#endif
+  write_result(out, c);
+  return TM_OK;
+}
+
+tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out) {
+  t_no_context_error.clear();
+  if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "tm_signature_kind_get_info: out is NULL");
+  if (caller_end<tm_signature_kind_info>(out->struct_size) == 0)
+    return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
+                  "tm_signature_kind_info.struct_size is below the first release's (set it to sizeof)");
+  const KindRow* k = find_kind(kind);
+  if (!k) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "unknown tm_signature_kind (see tm_capabilities)");
+  tm_signature_kind_info i;
+  std::memset(&i, 0, sizeof i);
+  i.struct_size = sizeof i;
+  i.kind = k->kind;
+  i.name = k->name;
+  i.is_metric = k->metric;
+  i.indexable = k->indexable;
+  i.has_features = k->features;
+  i.has_correspondence = k->correspondence;
+  i.format_version = k->format_version;
+  i.format_versions_read = k->versions_read;
+  write_result(out, i);
+  return TM_OK;
 }
 
 tm_status tm_context_options_init(tm_context_options* options, size_t struct_size) {
@@ -1619,6 +1723,7 @@ tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_sign
     return hits.empty() ? TM_OK : report(context, TM_ERROR_BUFFER_TOO_SMALL, "out is NULL");
   }
   return copy_hits(context, hits, out, capacity, out_count);
+  
   TM_CATCH(context)
 }
 

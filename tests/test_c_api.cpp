@@ -44,6 +44,64 @@ TEST(CApi, version_matches_header) {
   std::snprintf(expected, sizeof expected, "%d.%d.%d", TOPOMATCH_VERSION_MAJOR, TOPOMATCH_VERSION_MINOR,
                 TOPOMATCH_VERSION_PATCH);
   EXPECT_STREQ(tm_version_string(), expected);
+  EXPECT_EQ(TOPOMATCH_VERSION, 300);  // 0.3.0: the capability query and the frozen layouts
+}
+
+TEST(CApi, capabilities_describe_the_kinds_of_this_build) {
+  tm_capabilities_info c;
+  std::memset(&c, 0, sizeof c);
+  c.struct_size = sizeof c;
+  ASSERT_EQ(tm_capabilities(&c), TM_OK) << tm_context_last_error(nullptr);
+  EXPECT_EQ(c.struct_size, sizeof c);
+  EXPECT_EQ(c.version, tm_version());
+  uint64_t all = 0;
+  for (int k = TM_SIGNATURE_BDLA; k <= TM_SIGNATURE_HEAT; ++k) all |= uint64_t{1} << k;
+  EXPECT_EQ(c.signature_kinds, all);
+  EXPECT_EQ(c.metric_kinds,
+            (uint64_t{1} << TM_SIGNATURE_BDLA) | (uint64_t{1} << TM_SIGNATURE_D2) | (uint64_t{1} << TM_SIGNATURE_HEAT));
+  EXPECT_TRUE(c.indexable_kinds & (uint64_t{1} << TM_SIGNATURE_BDLA));
+  EXPECT_EQ(c.indexable_kinds & ~c.metric_kinds, 0u);  // the index needs a metric
+  EXPECT_EQ(c.signature_format_version, 3u);
+  EXPECT_GE(c.index_format_version, 1u);
+  EXPECT_TRUE(c.with_flann == 0 || c.with_flann == 1);
+  EXPECT_TRUE(c.with_assimp == 0 || c.with_assimp == 1);
+
+  const char* names[] = {"", "bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat"};
+  for (int k = TM_SIGNATURE_BDLA; k <= TM_SIGNATURE_HEAT; ++k) {
+    tm_signature_kind_info i;
+    std::memset(&i, 0, sizeof i);
+    i.struct_size = sizeof i;
+    ASSERT_EQ(tm_signature_kind_get_info(k, &i), TM_OK) << k;
+    EXPECT_EQ(i.kind, k);
+    EXPECT_STREQ(i.name, names[k]);
+    EXPECT_EQ(i.is_metric != 0, ((c.metric_kinds >> k) & 1) != 0) << k;
+    EXPECT_EQ(i.indexable != 0, ((c.indexable_kinds >> k) & 1) != 0) << k;
+    EXPECT_TRUE(i.format_versions_read & (1u << i.format_version)) << k;  // it reads what it writes
+    EXPECT_TRUE(i.format_versions_read & (1u << 1)) << k;                 // every kind reads version 1
+  }
+  tm_signature_kind_info heat;
+  heat.struct_size = sizeof heat;
+  ASSERT_EQ(tm_signature_kind_get_info(TM_SIGNATURE_HEAT, &heat), TM_OK);
+  EXPECT_EQ(heat.format_version, 3u);
+  EXPECT_EQ(heat.format_versions_read, (1u << 1) | (1u << 3));
+  EXPECT_EQ(heat.has_features, 0);
+  EXPECT_EQ(heat.has_correspondence, 0);
+
+  // Unknown kinds, NULL and small structs: refused with a message on the context-less slot.
+  EXPECT_EQ(tm_signature_kind_get_info(0, &heat), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(tm_context_last_error(nullptr)).find("tm_signature_kind"), std::string::npos);
+  EXPECT_EQ(tm_signature_kind_get_info(TM_SIGNATURE_HEAT + 1, &heat), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_capabilities(nullptr), TM_ERROR_INVALID_ARGUMENT);
+  c.struct_size = 47;
+  EXPECT_EQ(tm_capabilities(&c), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(tm_context_last_error(nullptr)).find("struct_size"), std::string::npos);
+  // A larger (future) struct: nothing past ours is written.
+  alignas(tm_capabilities_info) unsigned char big[sizeof(tm_capabilities_info) + 16];
+  std::memset(big, 0xab, sizeof big);
+  reinterpret_cast<tm_capabilities_info*>(big)->struct_size = sizeof big;
+  ASSERT_EQ(tm_capabilities(reinterpret_cast<tm_capabilities_info*>(big)), TM_OK);
+  EXPECT_EQ(reinterpret_cast<tm_capabilities_info*>(big)->struct_size, sizeof(tm_capabilities_info));
+  for (size_t i = sizeof(tm_capabilities_info); i < sizeof big; ++i) ASSERT_EQ(big[i], 0xab) << i;
 }
 
 TEST(CApi, options_init_sets_struct_size_and_defaults) {

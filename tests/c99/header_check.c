@@ -10,12 +10,21 @@ int main(void) {
   tm_mesh* bad = NULL;
   tm_mesh_options options;
   tm_mesh_info info;
+  tm_capabilities_info caps;
+  tm_signature_kind_info heat;
   static const char off[] = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   if (tm_version() != TOPOMATCH_VERSION) {
     fprintf(stderr, "header/library version mismatch: %u vs %u\n", (unsigned)tm_version(), (unsigned)TOPOMATCH_VERSION);
     return 1;
   }
   if (tm_context_create(NULL, &ctx) != TM_OK) return 1;
+  /* The capability query: which kinds this build has, and one kind's saved-format versions. */
+  memset(&caps, 0, sizeof caps);
+  caps.struct_size = sizeof caps;
+  if (tm_capabilities(&caps) != TM_OK || !(caps.signature_kinds & ((uint64_t)1 << TM_SIGNATURE_HEAT))) return 1;
+  memset(&heat, 0, sizeof heat);
+  heat.struct_size = sizeof heat;
+  if (tm_signature_kind_get_info(TM_SIGNATURE_HEAT, &heat) != TM_OK || strcmp(heat.name, "heat") != 0) return 1;
   /* Sized init: a size below the first release's is refused (nothing written), sizeof works. */
   if (tm_mesh_options_init(&options, 4) != TM_ERROR_INVALID_ARGUMENT || tm_context_last_error(NULL)[0] == '\0')
     return 1;
@@ -28,8 +37,8 @@ int main(void) {
   info.struct_size = sizeof info;
   if (tm_mesh_get_info(ctx, mesh, &info) != TM_OK || info.vertex_count != 4 || info.face_count != 4) return 1;
   if (tm_mesh_load_memory(ctx, "OFF\n", 4, TM_FORMAT_OFF, NULL, &bad) == TM_OK || bad != NULL) return 1;
-  printf("C99 consumer: topomatch %s, tetrahedron with %u faces, genus %d; bad input -> %s\n", tm_version_string(),
-         (unsigned)info.face_count, (int)info.genus, tm_status_string(TM_ERROR_TRUNCATED));
+  printf("C99 consumer: topomatch %s (heat format %u), tetrahedron with %u faces, genus %d; bad input -> %s\n", tm_version_string(),
+         (unsigned)heat.format_version, (unsigned)info.face_count, (int)info.genus, tm_status_string(TM_ERROR_TRUNCATED));
   tm_mesh_destroy(mesh);
   tm_context_destroy(ctx);
   return 0;

@@ -12,7 +12,7 @@ from ctypes import (POINTER, Structure, c_char_p, c_double, c_float, c_int32, c_
                     c_uint64, c_void_p, CFUNCTYPE)
 
 # The header this binding was written against (TOPOMATCH_VERSION_MAJOR/MINOR/PATCH).
-HEADER_VERSION = (0, 2, 0)
+HEADER_VERSION = (0, 3, 0)
 
 # ------------------------------------------------------------------------------------------------
 # Constants
@@ -304,6 +304,34 @@ class tm_index_query_stats(Structure):
     ]
 
 
+class tm_capabilities_info(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("version", c_uint32),
+        ("signature_kinds", c_uint64),
+        ("metric_kinds", c_uint64),
+        ("indexable_kinds", c_uint64),
+        ("signature_format_version", c_uint32),
+        ("index_format_version", c_uint32),
+        ("with_flann", c_int32),
+        ("with_assimp", c_int32),
+    ]
+
+
+class tm_signature_kind_info(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("kind", tm_signature_kind),
+        ("name", c_char_p),
+        ("is_metric", c_int32),
+        ("indexable", c_int32),
+        ("has_features", c_int32),
+        ("has_correspondence", c_int32),
+        ("format_version", c_uint32),
+        ("format_versions_read", c_uint32),
+    ]
+
+
 # ------------------------------------------------------------------------------------------------
 # Functions: name -> (restype, argtypes)
 
@@ -363,6 +391,9 @@ FUNCTIONS = {
     "tm_signature_save": (tm_status, [_ctx, _sig, c_char_p]),
     "tm_signature_load": (tm_status, [_ctx, c_char_p, POINTER(_sig)]),
     # metric index
+    "tm_capabilities": (tm_status, [POINTER(tm_capabilities_info)]),
+    "tm_signature_kind_get_info": (tm_status, [tm_signature_kind, POINTER(tm_signature_kind_info)]),
+
     "tm_batch_options_init": (tm_status, [POINTER(tm_batch_options), c_size_t]),
     "tm_signature_compute_batch": (tm_status, [_ctx, POINTER(_mesh), c_size_t, POINTER(tm_describe_options),
                                                POINTER(tm_batch_options), POINTER(_sig)]),

@@ -55,6 +55,48 @@ def version_string():
     return lib().tm_version_string().decode()
 
 
+SignatureKindInfo = namedtuple("SignatureKindInfo", [
+    "kind", "name", "is_metric", "indexable", "has_features", "has_correspondence", "format_version",
+    "format_versions_read"])
+Capabilities = namedtuple("Capabilities", [
+    "version", "kinds", "signature_format_version", "index_format_version", "with_flann", "with_assimp"])
+Capabilities.__doc__ = """What the loaded library has: version (major, minor, patch), kinds (name -> SignatureKindInfo,
+for every signature kind it has, format_versions_read a tuple), the newest saved signature and index
+format versions it reads, and whether it was built with FLANN and with Assimp."""
+
+
+def _check_no_context(status):
+    if status != C.TM_OK:
+        message = lib().tm_context_last_error(None)  # the call takes no context
+        raise Error(status, message.decode("utf-8", "replace") if message else "")
+
+
+def signature_kind_info(kind):
+    """SignatureKindInfo of one kind (a name such as "heat", or its number); Error if the library lacks it."""
+    k = kind if isinstance(kind, int) else _enum(kind, _KINDS, "signature kind")
+    i = C.tm_signature_kind_info()
+    i.struct_size = ctypes.sizeof(i)
+    _check_no_context(lib().tm_signature_kind_get_info(k, ctypes.byref(i)))
+    return SignatureKindInfo(int(i.kind), i.name.decode(), bool(i.is_metric), bool(i.indexable),
+                             bool(i.has_features), bool(i.has_correspondence), int(i.format_version),
+                             tuple(v for v in range(32) if i.format_versions_read >> v & 1))
+
+
+def capabilities():
+    """Capabilities of the loaded library (tm_capabilities and tm_signature_kind_get_info)."""
+    c = C.tm_capabilities_info()
+    c.struct_size = ctypes.sizeof(c)
+    _check_no_context(lib().tm_capabilities(ctypes.byref(c)))
+    kinds = {}
+    for k in range(64):
+        if c.signature_kinds >> k & 1:
+            info = signature_kind_info(k)
+            kinds[info.name] = info
+    v = c.version
+    return Capabilities((v // 10000, v // 100 % 100, v % 100), kinds, int(c.signature_format_version),
+                        int(c.index_format_version), bool(c.with_flann), bool(c.with_assimp))
+
+
 _LOG_LEVELS = {"error": C.TM_LOG_ERROR, "warning": C.TM_LOG_WARNING, "info": C.TM_LOG_INFO,
                "debug": C.TM_LOG_DEBUG}
 _FORMATS = {"auto": C.TM_FORMAT_AUTO, "obj": C.TM_FORMAT_OBJ, "off": C.TM_FORMAT_OFF, "ply": C.TM_FORMAT_PLY,

@@ -100,6 +100,79 @@ pub fn version_string() -> &'static str {
     static_str(unsafe { sys::tm_version_string() })
 }
 
+/// One signature kind as the loaded library has it (`tm_signature_kind_get_info`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SignatureKindInfo {
+    pub kind: i32,
+    pub name: &'static str,
+    pub is_metric: bool,
+    pub indexable: bool,
+    pub has_features: bool,
+    pub has_correspondence: bool,
+    /// The saved-form format version written with the default options.
+    pub format_version: u32,
+    /// The saved-form format versions that load, ascending.
+    pub format_versions_read: Vec<u32>,
+}
+
+/// What the loaded library has (`tm_capabilities`): its version, every signature kind, the newest
+/// saved signature and index format versions it reads, and whether FLANN and Assimp are built in.
+#[derive(Clone, Debug)]
+pub struct Capabilities {
+    pub version: (u32, u32, u32),
+    pub kinds: Vec<SignatureKindInfo>,
+    pub signature_format_version: u32,
+    pub index_format_version: u32,
+    pub with_flann: bool,
+    pub with_assimp: bool,
+}
+
+fn no_context_status(status: sys::tm_status) -> Result<()> {
+    if status == sys::TM_OK {
+        return Ok(());
+    }
+    // These calls take no context: their message is the thread's context-less one.
+    let message = static_str(unsafe { sys::tm_context_last_error(ptr::null()) }).to_owned();
+    Err(Error::new(status, message))
+}
+
+/// The loaded library's description of one signature kind; `TM_ERROR_INVALID_ARGUMENT` for a kind
+/// it does not have.
+pub fn signature_kind_info(kind: i32) -> Result<SignatureKindInfo> {
+    let mut i: sys::tm_signature_kind_info = unsafe { std::mem::zeroed() };
+    i.struct_size = std::mem::size_of::<sys::tm_signature_kind_info>() as u32;
+    no_context_status(unsafe { sys::tm_signature_kind_get_info(kind, &mut i) })?;
+    Ok(SignatureKindInfo {
+        kind: i.kind,
+        name: static_str(i.name),
+        is_metric: i.is_metric != 0,
+        indexable: i.indexable != 0,
+        has_features: i.has_features != 0,
+        has_correspondence: i.has_correspondence != 0,
+        format_version: i.format_version,
+        format_versions_read: (0..32).filter(|v| i.format_versions_read >> v & 1 != 0).collect(),
+    })
+}
+
+/// What the loaded library has (`tm_capabilities`, then `signature_kind_info` for each kind).
+pub fn capabilities() -> Result<Capabilities> {
+    let mut c: sys::tm_capabilities_info = unsafe { std::mem::zeroed() };
+    c.struct_size = std::mem::size_of::<sys::tm_capabilities_info>() as u32;
+    no_context_status(unsafe { sys::tm_capabilities(&mut c) })?;
+    let kinds = (0..64)
+        .filter(|k| c.signature_kinds >> k & 1 != 0)
+        .map(signature_kind_info)
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Capabilities {
+        version: (c.version / 10000, c.version / 100 % 100, c.version % 100),
+        kinds,
+        signature_format_version: c.signature_format_version,
+        index_format_version: c.index_format_version,
+        with_flann: c.with_flann != 0,
+        with_assimp: c.with_assimp != 0,
+    })
+}
+
 fn c_path(path: &Path) -> Result<CString> {
     CString::new(path.as_os_str().as_bytes()).map_err(|_| {
         Error::new(

@@ -7,7 +7,7 @@
 use std::os::raw::{c_char, c_void};
 
 pub const TOPOMATCH_VERSION_MAJOR: u32 = 0;
-pub const TOPOMATCH_VERSION_MINOR: u32 = 2;
+pub const TOPOMATCH_VERSION_MINOR: u32 = 3;
 pub const TOPOMATCH_VERSION_PATCH: u32 = 0;
 
 pub const TM_OK: i32 = 0;
@@ -243,6 +243,34 @@ pub struct tm_batch_options {
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
+pub struct tm_capabilities_info {
+    pub struct_size: u32,
+    pub version: u32,
+    pub signature_kinds: u64,
+    pub metric_kinds: u64,
+    pub indexable_kinds: u64,
+    pub signature_format_version: u32,
+    pub index_format_version: u32,
+    pub with_flann: i32,
+    pub with_assimp: i32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_signature_kind_info {
+    pub struct_size: u32,
+    pub kind: tm_signature_kind,
+    pub name: *const c_char,
+    pub is_metric: i32,
+    pub indexable: i32,
+    pub has_features: i32,
+    pub has_correspondence: i32,
+    pub format_version: u32,
+    pub format_versions_read: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
 pub struct tm_index_info {
     pub struct_size: u32,
     pub entries: u64,
@@ -442,6 +470,8 @@ extern "C" {
         path: *const c_char,
         out_signature: *mut *mut tm_signature,
     ) -> tm_status;
+    pub fn tm_capabilities(out: *mut tm_capabilities_info) -> tm_status;
+    pub fn tm_signature_kind_get_info(kind: tm_signature_kind, out: *mut tm_signature_kind_info) -> tm_status;
     pub fn tm_batch_options_init(options: *mut tm_batch_options, struct_size: usize) -> tm_status;
     pub fn tm_signature_compute_batch(
         context: *mut tm_context,

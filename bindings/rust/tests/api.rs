@@ -50,7 +50,7 @@ fn version_matches_the_declarations() {
             sys::TOPOMATCH_VERSION_PATCH
         )
     );
-    assert_eq!(topomatch::version_string(), "0.2.0");
+    assert_eq!(topomatch::version_string(), "0.3.0");
     assert_eq!(topomatch::status_string(sys::TM_ERROR_TRUNCATED), "TM_ERROR_TRUNCATED");
 }
 
@@ -355,4 +355,23 @@ fn the_log_callback_hears_errors_and_survives_a_panic() {
     assert_eq!(heard.len(), 1);
     assert_eq!(heard[0].0, sys::TM_LOG_ERROR);
     assert!(heard[0].1.contains("TM_ERROR_TRUNCATED"), "{}", heard[0].1);
+}
+
+#[test]
+fn capabilities_list_every_kind_with_its_formats() {
+    let caps = topomatch::capabilities().unwrap();
+    assert_eq!(caps.version, topomatch::version());
+    let names: Vec<&str> = caps.kinds.iter().map(|k| k.name).collect();
+    assert_eq!(names, ["bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat"]);
+    let heat = topomatch::signature_kind_info(sys::TM_SIGNATURE_HEAT).unwrap();
+    assert!(heat.is_metric && !heat.has_features && !heat.has_correspondence);
+    assert_eq!(heat.format_version, 3);
+    assert_eq!(heat.format_versions_read, [1, 3]);
+    let bdla = &caps.kinds[0];
+    assert_eq!(bdla.kind, sys::TM_SIGNATURE_BDLA);
+    assert!(bdla.is_metric && bdla.indexable && bdla.has_features);
+    assert!(caps.signature_format_version >= 3 && caps.index_format_version >= 1);
+    let e = topomatch::signature_kind_info(99).unwrap_err();
+    assert_eq!(e.status, sys::TM_ERROR_INVALID_ARGUMENT);
+    assert!(e.message.contains("tm_signature_kind"), "{}", e.message);
 }
