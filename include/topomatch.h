@@ -9,7 +9,18 @@
  *   retired value stays reserved.
  * - Handles are opaque and typed. tm_X_destroy accepts NULL.
  * - Input pointers are borrowed for the duration of the call; the library copies what it keeps.
- *   Array outputs go into caller buffers whose required size a query function gives.
+ * - Array outputs go into caller buffers: out, capacity (in elements, bytes for byte outputs) and,
+ *   where the function has one, out_count (or out_size). One convention for all of them:
+ *   *out_count is set to the length of the whole result on TM_OK and on
+ *   TM_ERROR_BUFFER_TOO_SMALL; out = NULL with capacity = 0 is a size query (TM_OK, nothing
+ *   written); a capacity below the length is TM_ERROR_BUFFER_TOO_SMALL with nothing written; out =
+ *   NULL with capacity > 0 is TM_ERROR_INVALID_ARGUMENT. A size query does no more work than the
+ *   length needs: tm_index_knn answers min(k, size) without searching, while tm_index_range and
+ *   tm_signature_match must run to know their length, and the serialize functions serialise.
+ *   The functions without out_count (tm_mesh_get_positions, tm_mesh_get_indices,
+ *   tm_mesh_geodesic_distance, tm_signature_get_features, tm_signature_get_vertex_regions) take
+ *   their length from tm_mesh_get_info or tm_signature_feature_count; out = NULL with capacity = 0
+ *   is TM_OK when that length is 0 and TM_ERROR_BUFFER_TOO_SMALL (the message names it) otherwise.
  * - Options structs begin with struct_size. Fill them with the exported init, then change fields:
  *       tm_mesh_options o; tm_mesh_options_init(&o, sizeof o);
  *   Structs only ever grow at the end, and the library knows the layout of every released
@@ -38,7 +49,12 @@
  * - 0.3.0: tm_capabilities and tm_signature_kind_get_info. Every released layout of every struct
  *   is known to the library (the rule above): 0.2.0 read the tail padding of the 112-byte
  *   tm_describe_options (the layout ending at mrg_base_vertices) as heat_eigenpairs, and wrote
- *   tm_centre_result without looking at its struct_size.
+ *   tm_centre_result without looking at its struct_size. One array-output convention:
+ *   tm_index_knn's size query (out = NULL, capacity 0) is TM_OK with the count, as
+ *   tm_index_range's was (it was TM_ERROR_BUFFER_TOO_SMALL); tm_signature_get_features,
+ *   tm_signature_get_vertex_regions and tm_mesh_geodesic_distance take out = NULL with capacity 0
+ *   like the other functions without out_count (TM_ERROR_BUFFER_TOO_SMALL for a non-empty result,
+ *   was TM_ERROR_INVALID_ARGUMENT).
  * - 0.2.0: sized tm_X_options_init (struct_size argument); tm_index_options takes the distance
  *   options by pointer and tm_index_info no longer holds them (0.1.0's layouts of those two are
  *   not accepted); the STRINGS, MRG, FUSED and HEAT kinds, their options appended to
@@ -644,12 +660,13 @@ TM_API tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64
 TM_API tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_t id, char* out,
                                     size_t capacity, size_t* out_size);
 
-/* The k nearest entries, nearest first, into out (capacity >= k, or fewer entries exist);
- * *out_count = min(k, size). stats may be NULL (else set its struct_size). */
+/* The k nearest entries, nearest first, into out (capacity >= min(k, size)); *out_count =
+ * min(k, size). out = NULL with capacity 0: only *out_count, without searching (stats, if given,
+ * are zeros). stats may be NULL (else set its struct_size). */
 TM_API tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_signature* query, size_t k,
                               tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats);
-/* Every entry within radius, nearest first. With out == NULL and capacity 0 only *out_count is set;
- * a too small buffer is TM_ERROR_BUFFER_TOO_SMALL with *out_count the number needed. */
+/* Every entry within radius, nearest first (the array convention of Conventions; a size query runs
+ * the search). */
 TM_API tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_signature* query, double radius,
                                 tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats);
 /* Describes the mesh (options may be NULL: BDLA defaults), then tm_index_knn. */

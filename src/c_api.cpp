@@ -934,7 +934,7 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, sources && source_count > 0, "at least one source vertex is required");
   TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
-  TM_REQUIRE(context, out, "out is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const uint32_t n = mesh->mesh.n_vertices();
   if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need " + std::to_string(n) + " doubles");
   TM_TRY
@@ -1234,7 +1234,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   TM_REQUIRE(context, signature, "signature is NULL");
   const auto& strings = signature->signature.strings;
   if (signature->signature.kind == tp::SignatureKind::kStrings) {
-    TM_REQUIRE(context, out || strings.empty(), "out is NULL");
+    TM_REQUIRE(context, out || capacity == 0, "out is NULL");
     if (capacity < strings.size())
       return report(context, TM_ERROR_BUFFER_TOO_SMALL,
                     "the signature has " + std::to_string(strings.size()) + " strings");
@@ -1252,7 +1252,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   if (signature->signature.kind == tp::SignatureKind::kReeb) {
     const tp::ReebGraph& g = signature->signature.reeb;
     const size_t n = g.levels.empty() ? 0 : g.levels.back().nodes.size();
-    TM_REQUIRE(context, out || n == 0, "out is NULL");
+    TM_REQUIRE(context, out || capacity == 0, "out is NULL");
     if (capacity < n)
       return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has " + std::to_string(n) + " finest nodes");
     for (size_t i = 0; i < n; ++i) {
@@ -1269,7 +1269,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   }
   const auto& points = signature->signature.points;
   if (signature->signature.kind == tp::SignatureKind::kMlsd) {
-    TM_REQUIRE(context, out || points.empty(), "out is NULL");
+    TM_REQUIRE(context, out || capacity == 0, "out is NULL");
     if (capacity < points.size())
       return report(context, TM_ERROR_BUFFER_TOO_SMALL,
                     "the signature has " + std::to_string(points.size()) + " points");
@@ -1285,7 +1285,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
     return TM_OK;
   }
   const auto& f = signature->signature.features;
-  TM_REQUIRE(context, out || f.empty(), "out is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   if (capacity < f.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has " + std::to_string(f.size()) + " features");
   for (size_t i = 0; i < f.size(); ++i) {
     tm_feature& o = out[i];
@@ -1307,7 +1307,7 @@ tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signatur
   const auto& r = signature->region_of_vertex;
   TM_REQUIRE(context, !r.empty(),
              "this signature has no vertex regions (it was loaded, or it is not a BDLA signature)");
-  TM_REQUIRE(context, out, "out is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   if (capacity < r.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "regions need " + std::to_string(r.size()) + " values");
   std::copy(r.begin(), r.end(), out);
   return TM_OK;
@@ -1318,6 +1318,7 @@ tm_status tm_signature_serialize(tm_context* context, const tm_signature* signat
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature && out_size, "NULL argument");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   TM_TRY
   const std::string bytes = tp::serialize_signature(signature->signature);
   *out_size = bytes.size();
@@ -1715,15 +1716,16 @@ tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_sign
   tm_status st;
   if (!check_stats(context, stats, st)) return st;
   TM_TRY
+  if (!out) {
+    // A size query: the count is min(k, live entries), known without searching.
+    *out_count = std::min(k, index->index.size());
+    if (stats) fill_stats(tp::IndexQueryStats{}, stats);
+    return TM_OK;
+  }
   tp::IndexQueryStats s;
   const auto hits = index->index.knn(query->signature, k, &s);
   fill_stats(s, stats);
-  if (!out) {
-    *out_count = hits.size();
-    return hits.empty() ? TM_OK : report(context, TM_ERROR_BUFFER_TOO_SMALL, "out is NULL");
-  }
   return copy_hits(context, hits, out, capacity, out_count);
-  
   TM_CATCH(context)
 }
 
@@ -1762,6 +1764,7 @@ tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* o
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   TM_TRY
   const std::string bytes = tp::serialize_index(index->index);
   *out_size = bytes.size();
