@@ -6,10 +6,12 @@
 //
 //   build/release/bench/bench_index --signatures DIR [--sizes 1000,10000,100000] [--queries 1000]
 //                                   [--brute 20] [--k 10] [--sigma 0.01] [--threads 2] [--flann 0|1]
-//                                   [--file PATH] [--keep 1] [--groups G] [--leaf L]
+//                                   [--file PATH] [--keep 1] [--groups G] [--leaf L] [--method KIND]
 //
-// DIR holds .tms files (`topomatch describe MESHES... -o DIR`); without --signatures the meshes
-// under $TOPOMATCH_DATA_DIR are described first (about a minute).
+// DIR holds .tms files of one kind (`topomatch describe MESHES... -o DIR [--method heat]`), which is
+// the index's kind; without --signatures the meshes under $TOPOMATCH_DATA_DIR are described first
+// with --method (bdla, heat or d2; default bdla), a few minutes. Perturbed copies: BDLA's
+// jitter_signature, the vector kinds' jitter_vector_signature (tests/support/signature_jitter.h).
 #include "core/error.h"
 #include "core/file_io.h"
 #include "index/centroid_prefilter.h"
@@ -52,7 +54,7 @@ std::vector<std::string> list(const std::string& dir, const std::string& ext) {
   return out;
 }
 
-std::vector<Signature> real_signatures(const std::string& dir) {
+std::vector<Signature> real_signatures(const std::string& dir, SignatureKind kind) {
   std::vector<Signature> out;
   if (!dir.empty()) {
     for (const std::string& p : list(dir, ".tms")) {
@@ -66,7 +68,9 @@ std::vector<Signature> real_signatures(const std::string& dir) {
   for (const char* set : {"tosca5k", "shrec07-watertight"})
     for (const std::string& p : list(std::string(data) + "/" + set + "/meshes", ".off")) {
       const SurfaceMesh mesh = repair_mesh(read_mesh_file(p, MeshFormat::kAuto)).mesh;
-      out.push_back(describe_mesh(mesh));
+      DescribeOptions options;
+      options.kind = kind;
+      out.push_back(describe_mesh(mesh, options));
     }
   return out;
 }
@@ -91,8 +95,10 @@ int main(int argc, char** argv) {
   uint32_t threads = 2;
   bool flann = true;
   std::string file = "bench_index.tmi";
-  bool keep = false;  // --keep 1: leave the saved index of the last size there  // where save/load are timed (a disk; /dev/shm for memory)
+  bool keep = false;  // --keep 1: leave the saved index of the last size there  // where save/load are timed (a disk;
+                      // /dev/shm for memory)
   uint32_t groups = IndexOptions{}.bands_per_group, leaf = IndexOptions{}.leaf_size;
+  SignatureKind kind = SignatureKind::kBdla;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--signatures")
@@ -119,34 +125,42 @@ int main(int argc, char** argv) {
       groups = static_cast<uint32_t>(std::stoul(v));
     else if (a == "--leaf")
       leaf = static_cast<uint32_t>(std::stoul(v));
+    else if (a == "--method" && (v == "bdla" || v == "heat" || v == "d2"))
+      kind = v == "bdla" ? SignatureKind::kBdla : v == "heat" ? SignatureKind::kHeat : SignatureKind::kD2;
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
     }
   }
-  const std::vector<Signature> real = real_signatures(sig_dir);
+  const std::vector<Signature> real = real_signatures(sig_dir, kind);
   if (real.empty()) {
     std::fprintf(stderr, "no signatures: give --signatures DIR or set TOPOMATCH_DATA_DIR\n");
     return 2;
   }
-  std::printf("real signatures: %zu; perturbation sigma %.3f; k = %zu; build threads %u; prefilter %s\n", real.size(),
-              sigma, k, threads,
-              flann && CentroidPrefilter::flann_available() ? "FLANN kd-tree" : "scan of 16-bit codes");
+  kind = real[0].kind;
+  const auto jitter = [&](const Signature& s, uint64_t seed) {
+    return kind == SignatureKind::kBdla ? testing::jitter_signature(s, sigma, seed)
+                                        : testing::jitter_vector_signature(s, sigma, seed);
+  };
+  std::printf("real %s signatures: %zu; perturbation sigma %.3f; k = %zu; build threads %u; prefilter %s\n",
+              signature_kind_name(kind), real.size(), sigma, k, threads,
+              kind != SignatureKind::kBdla                    ? "none (group-sum bounds)"
+              : flann && CentroidPrefilter::flann_available() ? "FLANN kd-tree"
+                                                              : "scan of 16-bit codes");
   // Held-out queries: copies with seeds no library entry uses.
   std::vector<Signature> query_set;
-  for (size_t q = 0; q < queries; ++q)
-    query_set.push_back(testing::jitter_signature(real[q % real.size()], sigma, 1000000007ull + q));
+  for (size_t q = 0; q < queries; ++q) query_set.push_back(jitter(real[q % real.size()], 1000000007ull + q));
   std::printf("%8s %9s %8s %10s %10s %10s %8s %9s %9s %8s %8s %8s %6s\n", "N", "build_s", "depth", "evals/N",
               "index_ms", "brute_ms", "ratio", "sig_B/e", "index_B/e", "save_s", "load_s", "file_MB", "same");
   for (size_t n : parse_sizes(sizes_arg)) {
     std::vector<Signature> lib;
     lib.reserve(n);
-    for (size_t i = 0; i < n; ++i)
-      lib.push_back(i < real.size() ? real[i] : testing::jitter_signature(real[i % real.size()], sigma, i));
+    for (size_t i = 0; i < n; ++i) lib.push_back(i < real.size() ? real[i] : jitter(real[i % real.size()], i));
     std::vector<uint64_t> ids(n);
     std::vector<const Signature*> ptrs(n);
     for (size_t i = 0; i < n; ++i) ids[i] = i, ptrs[i] = &lib[i];
     IndexOptions o;
+    o.kind = kind;
     o.num_threads = threads;
     o.use_flann = flann;
     o.bands_per_group = groups;
@@ -188,7 +202,7 @@ int main(int argc, char** argv) {
     std::nth_element(spread.begin(), spread.begin() + spread.size() / 2, spread.end());
     std::printf(
         "# N=%zu: mean 1st-NN distance %.4f, mean %zu-th %.4f, median query-to-library distance %.4f; pruned per "
-        "query: %.0f by the tree, %.0f by the centroid bound\n",
+        "query: %.0f by the tree, %.0f by the lower bound\n",
         n, first / query_set.size(), k, kth / query_set.size(), spread[spread.size() / 2], by_tree / query_set.size(),
         by_lb / query_set.size());
     const IndexMemory mem = index.memory();

@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "index/centroid_prefilter.h"
+#include "match/kind_table.h"
 
 #include <algorithm>
 #include <cmath>
@@ -27,22 +28,13 @@ bool hit_less(const IndexHit& a, const IndexHit& b) {
 }  // namespace
 
 bool index_kind_supported(SignatureKind kind, std::string* why) {
-  if (kind == SignatureKind::kBdla || vector_store_kind(kind)) return true;
-  if (why) {
-    const std::string name = signature_kind_name(kind);
-    switch (kind) {
-      case SignatureKind::kMlsd:
-      case SignatureKind::kStrings:
-      case SignatureKind::kReeb:
-      case SignatureKind::kFused:
-        *why = name +
-               " signatures cannot be indexed: their distance is not a metric (it breaks the triangle "
-               "inequality), so the tree's pruning would lose answers; index the heat, BDLA or D2 kind";
-        break;
-      default:
-        *why = "signature kind " + std::to_string(static_cast<uint32_t>(kind)) + " is unknown";
-    }
-  }
+  const KindEntry* k = find_kind(kind);
+  if (k && k->index != IndexStorage::kNone) return true;
+  if (why)
+    *why = !k ? "signature kind " + std::to_string(static_cast<uint32_t>(kind)) + " is unknown"
+              : std::string(k->label) +
+                    " signatures cannot be indexed: their distance is not a metric (it breaks the triangle "
+                    "inequality), so the tree's pruning would lose answers; index the heat, BDLA or D2 kind";
   return false;
 }
 
@@ -149,7 +141,7 @@ SignatureIndex::SignatureIndex(const IndexOptions& options) : options_(options) 
   if (!(options.max_dead_fraction > 0 && options.max_dead_fraction <= 1))
     fail(ErrorCode::kInvalidArgument, "index: max_dead_fraction must be in (0, 1]");
   if (options.num_threads > 256) fail(ErrorCode::kInvalidArgument, "index: num_threads must be at most 256");
-  if (options.kind == SignatureKind::kBdla) {
+  if (find_kind(options.kind)->index == IndexStorage::kFeatures) {
     bound_ = std::make_unique<CentroidBound>(options.distance.bdla, options.bands_per_group);
     prefilter_ = std::make_unique<CentroidPrefilter>(*bound_, options.use_flann);
   } else {

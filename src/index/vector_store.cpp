@@ -1,6 +1,7 @@
 #include "index/vector_store.h"
 
 #include "core/error.h"
+#include "match/kind_table.h"
 #include "signature/d2_distribution.h"
 #include "signature/heat_kernel.h"
 
@@ -45,7 +46,8 @@ void groups_of(const VectorLayout& l, const float* f, const double* d, double* o
 }  // namespace
 
 bool vector_store_kind(SignatureKind kind) {
-  return kind == SignatureKind::kHeat || kind == SignatureKind::kD2;
+  const KindEntry* k = find_kind(kind);
+  return k && k->index == IndexStorage::kVectors;
 }
 
 VectorStore::VectorStore(SignatureKind kind, const DistanceOptions& options) : options_(options) {

@@ -1,6 +1,7 @@
 #include "match/signature_distance.h"
 
 #include "core/error.h"
+#include "match/kind_table.h"
 #include "signature/d2_distribution.h"
 #include "signature/heat_kernel.h"
 
@@ -51,23 +52,8 @@ double fused_heat_factor(const Signature& a, const Signature& b, const DistanceO
 }  // namespace
 
 const char* signature_kind_name(SignatureKind kind) {
-  switch (kind) {
-    case SignatureKind::kBdla:
-      return "BDLA";
-    case SignatureKind::kD2:
-      return "D2";
-    case SignatureKind::kMlsd:
-      return "MLSD";
-    case SignatureKind::kStrings:
-      return "strings";
-    case SignatureKind::kReeb:
-      return "MRG";
-    case SignatureKind::kFused:
-      return "fused";
-    case SignatureKind::kHeat:
-      return "heat";
-  }
-  return "unknown";
+  const KindEntry* k = find_kind(kind);
+  return k ? k->label : "unknown";
 }
 
 void check_fused_distance_options(const FusedDistanceOptions& options) {
