@@ -54,7 +54,9 @@
  *   tm_index_range's was (it was TM_ERROR_BUFFER_TOO_SMALL); tm_signature_get_features,
  *   tm_signature_get_vertex_regions and tm_mesh_geodesic_distance take out = NULL with capacity 0
  *   like the other functions without out_count (TM_ERROR_BUFFER_TOO_SMALL for a non-empty result,
- *   was TM_ERROR_INVALID_ARGUMENT).
+ *   was TM_ERROR_INVALID_ARGUMENT). Every function is noexcept to C++ (TM_NOEXCEPT); the error
+ *   path allocates nothing and the last-error messages are per-thread fixed buffers, not a map
+ *   behind a mutex.
  * - 0.2.0: sized tm_X_options_init (struct_size argument); tm_index_options takes the distance
  *   options by pointer and tm_index_info no longer holds them (0.1.0's layouts of those two are
  *   not accepted); the STRINGS, MRG, FUSED and HEAT kinds, their options appended to
@@ -71,6 +73,13 @@
 #define TOPOMATCH_VERSION_PATCH 0
 #define TOPOMATCH_VERSION \
   (TOPOMATCH_VERSION_MAJOR * 10000 + TOPOMATCH_VERSION_MINOR * 100 + TOPOMATCH_VERSION_PATCH)
+
+/* Every function is noexcept to C++ callers: no exception leaves the library. */
+#if defined(__cplusplus) && __cplusplus >= 201103L
+#define TM_NOEXCEPT noexcept
+#else
+#define TM_NOEXCEPT
+#endif
 
 #if defined(TOPOMATCH_BUILDING_LIBRARY)
 #define TM_API __attribute__((visibility("default")))
@@ -107,15 +116,15 @@ enum {
 };
 
 /* A static English name of the status ("TM_ERROR_TRUNCATED"); unknown values give "TM_UNKNOWN". */
-TM_API const char* tm_status_string(tm_status status);
+TM_API const char* tm_status_string(tm_status status) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Version                                                                                         */
 
 /* TOPOMATCH_VERSION of the library actually loaded; compare with the header's to catch a mismatch. */
-TM_API uint32_t tm_version(void);
+TM_API uint32_t tm_version(void) TM_NOEXCEPT;
 /* "MAJOR.MINOR.PATCH" of the library actually loaded. */
-TM_API const char* tm_version_string(void);
+TM_API const char* tm_version_string(void) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Context                                                                                         */
@@ -134,15 +143,17 @@ typedef struct tm_context_options {
   void* log_user_data;
 } tm_context_options;
 
-TM_API tm_status tm_context_options_init(tm_context_options* options, size_t struct_size);
+TM_API tm_status tm_context_options_init(tm_context_options* options, size_t struct_size) TM_NOEXCEPT;
 /* options may be NULL. */
-TM_API tm_status tm_context_create(const tm_context_options* options, tm_context** out_context);
+TM_API tm_status tm_context_create(const tm_context_options* options, tm_context** out_context) TM_NOEXCEPT;
 /* Destroy a context only after every object created with it is destroyed. NULL is accepted. */
-TM_API void tm_context_destroy(tm_context* context);
-/* The calling thread's message for its last failed call on this context ("" if none). The pointer
- * stays valid until that thread's next call on the context. context NULL: the message of the
- * thread's last failed call that takes no context (an init function, tm_context_create). */
-TM_API const char* tm_context_last_error(const tm_context* context);
+TM_API void tm_context_destroy(tm_context* context) TM_NOEXCEPT;
+/* The calling thread's message for its last failed call on this context ("" if none), at most 1023
+ * bytes. The pointer stays valid until that thread's next call on the context; a thread keeps the
+ * messages of the 8 contexts it used last (an older one's reads ""). context NULL: the message of
+ * the thread's last failed call that takes no context (an init function, tm_context_create,
+ * tm_capabilities). Failing calls allocate nothing and take no lock to set it. */
+TM_API const char* tm_context_last_error(const tm_context* context) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Meshes                                                                                          */
@@ -174,15 +185,15 @@ typedef struct tm_mesh_options {
   uint64_t max_memory_bytes;
 } tm_mesh_options;
 
-TM_API tm_status tm_mesh_options_init(tm_mesh_options* options, size_t struct_size);
+TM_API tm_status tm_mesh_options_init(tm_mesh_options* options, size_t struct_size) TM_NOEXCEPT;
 
 /* Format from the extension (.obj .off .ply .stl), else sniffed from the content. */
 TM_API tm_status tm_mesh_load(tm_context* context, const char* path, const tm_mesh_options* options,
-                              tm_mesh** out_mesh);
+                              tm_mesh** out_mesh) TM_NOEXCEPT;
 /* The bytes need not be NUL-terminated. format TM_FORMAT_AUTO sniffs the content. */
 TM_API tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size,
                                      tm_mesh_format format, const tm_mesh_options* options,
-                                     tm_mesh** out_mesh);
+                                     tm_mesh** out_mesh) TM_NOEXCEPT;
 
 /* A borrowed view of an engine's vertex and index buffers. Exactly one of positions (float) and
  * positions_f64 (double) is non-NULL; vertex_stride is in bytes (0 means tightly packed).
@@ -197,10 +208,10 @@ typedef struct tm_mesh_view {
   size_t index_count;
 } tm_mesh_view;
 
-TM_API tm_status tm_mesh_view_init(tm_mesh_view* view, size_t struct_size);
+TM_API tm_status tm_mesh_view_init(tm_mesh_view* view, size_t struct_size) TM_NOEXCEPT;
 TM_API tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view,
-                                const tm_mesh_options* options, tm_mesh** out_mesh);
-TM_API void tm_mesh_destroy(tm_mesh* mesh);
+                                const tm_mesh_options* options, tm_mesh** out_mesh) TM_NOEXCEPT;
+TM_API void tm_mesh_destroy(tm_mesh* mesh) TM_NOEXCEPT;
 
 typedef struct tm_mesh_info {
   uint32_t struct_size;
@@ -232,19 +243,19 @@ typedef struct tm_mesh_info {
 
 /* Set info->struct_size (sizeof(tm_mesh_info)) before the call; the library fills the fields of
  * that layout (see Conventions). */
-TM_API tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_info* info);
+TM_API tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_info* info) TM_NOEXCEPT;
 /* Repaired positions, 3 doubles per vertex; capacity counts doubles (>= 3 * vertex_count). */
 TM_API tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double* out,
-                                       size_t capacity);
+                                       size_t capacity) TM_NOEXCEPT;
 /* Repaired triangles, 3 indices each; capacity counts indices (>= 3 * face_count). */
 TM_API tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t* out,
-                                     size_t capacity);
+                                     size_t capacity) TM_NOEXCEPT;
 
 /* Writes the repaired mesh. format TM_FORMAT_AUTO takes it from the extension; binary applies to
  * PLY and STL. The file is written to a temporary name and renamed over path, so a failed save
  * never leaves a half-written file. */
 TM_API tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* path,
-                              tm_mesh_format format, int32_t binary);
+                              tm_mesh_format format, int32_t binary) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Geodesics                                                                                       */
@@ -262,14 +273,14 @@ enum {
  * operators on each call (see tm_mesh_get_info for the size it works on). */
 TM_API tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, const uint32_t* sources,
                                            size_t source_count, tm_geodesic_method method, double* out,
-                                           size_t capacity);
+                                           size_t capacity) TM_NOEXCEPT;
 /* The two mutually farthest vertices of the largest component by repeated Dijkstra sweeps (the
  * diameter heuristic of Lazarus's level set diagram) and their edge-path distance. */
 TM_API tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32_t out_vertices[2],
-                                       double* out_distance);
+                                       double* out_distance) TM_NOEXCEPT;
 /* Integral geodesic G(v) = sum_q g(v,q) area(q) (thesis Eq. 4.1) at each of count vertices. */
 TM_API tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, const uint32_t* vertices,
-                                           size_t count, tm_geodesic_method method, double* out);
+                                           size_t count, tm_geodesic_method method, double* out) TM_NOEXCEPT;
 
 typedef struct tm_centre_result {
   uint32_t struct_size;
@@ -282,7 +293,7 @@ typedef struct tm_centre_result {
  * evaluations); exact = 1: the argmin over all vertices (one field per vertex: slow). Set
  * result->struct_size before the call. */
 TM_API tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_geodesic_method method,
-                                        int32_t exact, tm_centre_result* result);
+                                        int32_t exact, tm_centre_result* result) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Synthetic articulated shapes (for tests, demos and benchmarks)                                  */
@@ -307,13 +318,13 @@ typedef struct tm_creature_options {
   double noise;                /* [0, 0.5] times the mean edge length along the normal, default 0 */
 } tm_creature_options;
 
-TM_API tm_status tm_creature_options_init(tm_creature_options* options, size_t struct_size);
+TM_API tm_status tm_creature_options_init(tm_creature_options* options, size_t struct_size) TM_NOEXCEPT;
 /* A closed, genus-0, articulated creature made as the iso-surface of a smooth union of capsules
  * around a posed skeleton, then passed through the same repair as loaded meshes. */
 TM_API tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options* creature,
-                                         const tm_mesh_options* options, tm_mesh** out_mesh);
+                                         const tm_mesh_options* options, tm_mesh** out_mesh) TM_NOEXCEPT;
 /* "biped", "quadruped", ... for a tm_creature_class; NULL for an unknown value. */
-TM_API const char* tm_creature_class_name(tm_creature_class creature);
+TM_API const char* tm_creature_class_name(tm_creature_class creature) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Signatures (thesis chapter 5: Bi-Directional LSD Analysis features, compared by EMD)            */
@@ -437,17 +448,17 @@ typedef struct tm_distance_options {
   double heat_spectrum_weight;
 } tm_distance_options;
 
-TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size);
-TM_API tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size);
+TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) TM_NOEXCEPT;
 
 /* Describe a mesh. Deterministic: the same mesh and options give a byte-identical signature. */
 TM_API tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const tm_describe_options* options,
-                                      tm_signature** out_signature);
-TM_API void tm_signature_destroy(tm_signature* signature);
+                                      tm_signature** out_signature) TM_NOEXCEPT;
+TM_API void tm_signature_destroy(tm_signature* signature) TM_NOEXCEPT;
 
 /* EMD between two signatures (a metric). options may be NULL. */
 TM_API tm_status tm_signature_distance(tm_context* context, const tm_signature* a, const tm_signature* b,
-                                       const tm_distance_options* options, double* out_distance);
+                                       const tm_distance_options* options, double* out_distance) TM_NOEXCEPT;
 
 /* One entry of a correspondence: mass moved from feature `from` of a to feature `to` of b. */
 typedef struct tm_flow {
@@ -470,7 +481,7 @@ typedef struct tm_flow {
  * D2 has no correspondence: TM_ERROR_INVALID_ARGUMENT. */
 TM_API tm_status tm_signature_match(tm_context* context, const tm_signature* a, const tm_signature* b,
                                     const tm_distance_options* options, tm_flow* out, size_t capacity,
-                                    size_t* out_count, double* out_distance);
+                                    size_t* out_count, double* out_distance) TM_NOEXCEPT;
 
 typedef int32_t tm_feature_kind;
 enum { TM_FEATURE_POINT = 0, TM_FEATURE_RING = 1 };
@@ -494,25 +505,25 @@ typedef struct tm_feature {
  * TM_FEATURE_POINT, vertex = UINT32_MAX (a node is a region, not a vertex), region = its mu
  * interval, position = the region's area-weighted centroid, weight = its share of the area,
  * geodesic_sum = the middle of its mu extent. D2: no features (count 0). */
-TM_API tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature, tm_signature_kind* out_kind);
-TM_API tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count);
+TM_API tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature, tm_signature_kind* out_kind) TM_NOEXCEPT;
+TM_API tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count) TM_NOEXCEPT;
 TM_API tm_status tm_signature_get_features(tm_context* context, const tm_signature* signature, tm_feature* out,
-                                           size_t capacity);
+                                           size_t capacity) TM_NOEXCEPT;
 /* The region of every vertex of the described mesh (capacity >= vertex count). Only for a
  * BDLA signature computed in this process: a deserialised one, D2, MLSD and STRINGS have no regions
  * (TM_ERROR_INVALID_ARGUMENT). */
 TM_API tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,
-                                                 size_t capacity);
+                                                 size_t capacity) TM_NOEXCEPT;
 
 /* Serialised form: self-describing, versioned, checksummed, little-endian. With out == NULL only
  * *out_size is set (the bytes needed). */
 TM_API tm_status tm_signature_serialize(tm_context* context, const tm_signature* signature, void* out, size_t capacity,
-                                        size_t* out_size);
+                                        size_t* out_size) TM_NOEXCEPT;
 TM_API tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t size,
-                                          tm_signature** out_signature);
+                                          tm_signature** out_signature) TM_NOEXCEPT;
 /* Written to a temporary file, flushed and renamed over path: a failure never leaves half a file. */
-TM_API tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path);
-TM_API tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature);
+TM_API tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path) TM_NOEXCEPT;
+TM_API tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Batch description on several threads                                                           */
@@ -524,14 +535,14 @@ typedef struct tm_batch_options {
   void* progress_user_data;
 } tm_batch_options;
 
-TM_API tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size);
+TM_API tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size) TM_NOEXCEPT;
 /* Describes count meshes into out_signatures[0..count) (each as tm_signature_compute would; the
  * describe options' own progress callback, if any, is not called). All or nothing: on the first
  * error, or TM_ERROR_CANCELLED, every signature made is freed, out_signatures are all NULL, and the
  * status and message are those of the first failure (with the mesh's position). */
 TM_API tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* meshes, size_t count,
                                             const tm_describe_options* describe, const tm_batch_options* batch,
-                                            tm_signature** out_signatures);
+                                            tm_signature** out_signatures) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Capabilities: what this build of the library has                                               */
@@ -551,7 +562,7 @@ typedef struct tm_capabilities_info {
 
 /* Fills out (set out->struct_size first; the struct_size rule of Conventions). Takes no context:
  * a failure's message is tm_context_last_error(NULL). */
-TM_API tm_status tm_capabilities(tm_capabilities_info* out);
+TM_API tm_status tm_capabilities(tm_capabilities_info* out) TM_NOEXCEPT;
 
 /* One signature kind as this build has it. */
 typedef struct tm_signature_kind_info {
@@ -568,7 +579,7 @@ typedef struct tm_signature_kind_info {
 
 /* TM_ERROR_INVALID_ARGUMENT for a kind this build does not have (tm_capabilities lists them);
  * takes no context: the message is tm_context_last_error(NULL). */
-TM_API tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out);
+TM_API tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
 /* Metric index (thesis Sec. 7.2): exact k-nearest and range search over BDLA signatures            */
@@ -612,21 +623,21 @@ typedef struct tm_index_query_stats {
   uint64_t nodes_visited;
 } tm_index_query_stats;
 
-TM_API tm_status tm_index_options_init(tm_index_options* options, size_t struct_size);
-TM_API tm_status tm_index_create(tm_context* context, const tm_index_options* options, tm_index** out_index);
-TM_API void tm_index_destroy(tm_index* index);
+TM_API tm_status tm_index_options_init(tm_index_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_index_create(tm_context* context, const tm_index_options* options, tm_index** out_index) TM_NOEXCEPT;
+TM_API void tm_index_destroy(tm_index* index) TM_NOEXCEPT;
 
 /* Adds a copy of a BDLA signature under a user id (TM_ERROR_INVALID_ARGUMENT if the id is present). */
-TM_API tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature);
+TM_API tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature) TM_NOEXCEPT;
 /* Adds count signatures and rebuilds the tree once, with the options' threads and progress.
  * All or nothing: on any error, or TM_ERROR_CANCELLED, the index is as before. */
 TM_API tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_t* ids,
-                                    const tm_signature* const* signatures, size_t count);
+                                    const tm_signature* const* signatures, size_t count) TM_NOEXCEPT;
 /* TM_ERROR_OUT_OF_RANGE if the id is not present. */
-TM_API tm_status tm_index_remove(tm_context* context, tm_index* index, uint64_t id);
+TM_API tm_status tm_index_remove(tm_context* context, tm_index* index, uint64_t id) TM_NOEXCEPT;
 /* Drops removed entries and rebalances (also done automatically when the tree degrades). */
-TM_API tm_status tm_index_rebuild(tm_context* context, tm_index* index);
-TM_API tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_size);
+TM_API tm_status tm_index_rebuild(tm_context* context, tm_index* index) TM_NOEXCEPT;
+TM_API tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_size) TM_NOEXCEPT;
 
 /* What an index holds and costs. Set struct_size before the call. */
 typedef struct tm_index_info {
@@ -639,49 +650,49 @@ typedef struct tm_index_info {
   int32_t uses_flann;        /* the centroid prefilter is FLANN's kd-tree (1) or a scan (0) */
 } tm_index_info;
 /* info->struct_size bytes at most are written (any size from the first release's on). */
-TM_API tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info);
+TM_API tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) TM_NOEXCEPT;
 /* The index's ground distance (its W1..W4; the other fields the library's defaults). Set
  * out->struct_size first (tm_distance_options_init does); at most that many bytes are written. */
-TM_API tm_status tm_index_get_distance_options(tm_context* context, const tm_index* index, tm_distance_options* out);
+TM_API tm_status tm_index_get_distance_options(tm_context* context, const tm_index* index, tm_distance_options* out) TM_NOEXCEPT;
 /* Recomputes every distance the index's tree stores from its signatures and fails with
  * TM_ERROR_CORRUPT_DATA, naming the first that disagrees. The saved form's checksum catches
  * corruption, not a file rewritten with a fresh checksum: an index from an untrusted source whose
  * tree ranges were altered loads and then answers wrongly, unless verified. Costs about
  * entries x tree depth EMDs, on the index's num_threads threads. */
-TM_API tm_status tm_index_verify(tm_context* context, const tm_index* index);
-TM_API tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t id, int32_t* out_contains);
+TM_API tm_status tm_index_verify(tm_context* context, const tm_index* index) TM_NOEXCEPT;
+TM_API tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t id, int32_t* out_contains) TM_NOEXCEPT;
 /* The live ids, ascending: out may be NULL with capacity 0 to ask for the count (*out_count). */
 TM_API tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out, size_t capacity,
-                              size_t* out_count);
+                              size_t* out_count) TM_NOEXCEPT;
 
 /* An optional label per entry (a path, an asset name), saved with the index. get_label writes a
  * NUL-terminated string; *out_size is the bytes needed including the NUL. */
-TM_API tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, const char* label);
+TM_API tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, const char* label) TM_NOEXCEPT;
 TM_API tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_t id, char* out,
-                                    size_t capacity, size_t* out_size);
+                                    size_t capacity, size_t* out_size) TM_NOEXCEPT;
 
 /* The k nearest entries, nearest first, into out (capacity >= min(k, size)); *out_count =
  * min(k, size). out = NULL with capacity 0: only *out_count, without searching (stats, if given,
  * are zeros). stats may be NULL (else set its struct_size). */
 TM_API tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_signature* query, size_t k,
-                              tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats);
+                              tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) TM_NOEXCEPT;
 /* Every entry within radius, nearest first (the array convention of Conventions; a size query runs
  * the search). */
 TM_API tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_signature* query, double radius,
-                                tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats);
+                                tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) TM_NOEXCEPT;
 /* Describes the mesh (options may be NULL: BDLA defaults), then tm_index_knn. */
 TM_API tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const tm_mesh* mesh,
                                      const tm_describe_options* describe, size_t k, tm_index_hit* out,
-                                     size_t capacity, size_t* out_count, tm_index_query_stats* stats);
+                                     size_t capacity, size_t* out_count, tm_index_query_stats* stats) TM_NOEXCEPT;
 
 /* Saved form: magic, version, byte order, kind, distance parameters, counts, CRC-32C. save writes
  * a temporary file, syncs it and renames it over path. load rejects corrupt, truncated or
  * incompatible data with a status. */
 TM_API tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* out, size_t capacity,
-                                    size_t* out_size);
-TM_API tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index);
-TM_API tm_status tm_index_save(tm_context* context, const tm_index* index, const char* path);
-TM_API tm_status tm_index_load(tm_context* context, const char* path, tm_index** out_index);
+                                    size_t* out_size) TM_NOEXCEPT;
+TM_API tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index) TM_NOEXCEPT;
+TM_API tm_status tm_index_save(tm_context* context, const tm_index* index, const char* path) TM_NOEXCEPT;
+TM_API tm_status tm_index_load(tm_context* context, const char* path, tm_index** out_index) TM_NOEXCEPT;
 
 #ifdef __cplusplus
 }

@@ -25,10 +25,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdarg>
 #include <cstddef>
 #include <cstdio>
-#include <fstream>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -62,23 +63,62 @@ static_assert(TM_FORMAT_OBJ == static_cast<int>(tp::MeshFormat::kObj) &&
                   TM_FORMAT_ASSIMP == static_cast<int>(tp::MeshFormat::kAssimp),
               "format values");
 
+namespace {
+
+// The error path allocates nothing and takes no lock: each thread keeps, in fixed buffers, the last
+// message of each of the last kErrorSlots contexts it used (a context is known by an id never
+// reused, so a new context at a freed one's address starts empty), and the message of its last
+// failed call without a context. Longer messages are cut to kMessageBytes - 1 bytes.
+constexpr size_t kMessageBytes = 1024;
+constexpr size_t kErrorSlots = 8;
+
+struct ErrorSlot {
+  uint64_t context;  // 0: free
+  uint64_t used;     // the thread's clock at its last use
+  char message[kMessageBytes];
+};
+
+struct ThreadErrors {
+  ErrorSlot slots[kErrorSlots];
+  uint64_t clock;
+  char no_context[kMessageBytes];
+};
+
+thread_local ThreadErrors t_errors;  // trivial, so zero-initialised without a constructor or guard
+std::atomic<uint64_t> g_next_context_id{1};
+
+ErrorSlot* find_slot(uint64_t context) noexcept {
+  for (ErrorSlot& s : t_errors.slots)
+    if (s.context == context) return &s;
+  return nullptr;
+}
+
+// The calling thread's slot for a context, taking the least recently used one if it has none.
+ErrorSlot& claim_slot(uint64_t context) noexcept {
+  ErrorSlot* slot = find_slot(context);
+  if (!slot) {
+    slot = &t_errors.slots[0];
+    for (ErrorSlot& s : t_errors.slots)
+      if (s.used < slot->used) slot = &s;
+    slot->context = context;
+    slot->message[0] = '\0';
+  }
+  slot->used = ++t_errors.clock;
+  return *slot;
+}
+
+}  // namespace
+
 struct tm_context_s {
   tm_context_options options;
-  mutable std::mutex mutex;
-  mutable std::unordered_map<std::thread::id, std::string> last_error;
+  const uint64_t id = g_next_context_id.fetch_add(1, std::memory_order_relaxed);
 
-  void set_error(const std::string& message) const {
-    std::lock_guard<std::mutex> lock(mutex);
-    last_error[std::this_thread::get_id()] = message;
+  void clear_error() const noexcept {
+    if (ErrorSlot* s = find_slot(id)) s->message[0] = '\0';
   }
-  void clear_error() const {
-    std::lock_guard<std::mutex> lock(mutex);
-    auto it = last_error.find(std::this_thread::get_id());
-    if (it != last_error.end()) it->second.clear();
-  }
-  void log(int32_t level, const std::string& message) const {
-    if (options.log_callback && level <= options.log_level)
-      options.log_callback(options.log_user_data, level, message.c_str());
+  bool logs(int32_t level) const noexcept { return options.log_callback && level <= options.log_level; }
+  void log(int32_t level, const char* message) const noexcept {
+    if (logs(level)) options.log_callback(options.log_user_data, level, message);
   }
 };
 
@@ -98,46 +138,50 @@ struct tm_mesh_s {
 
 namespace {
 
-// The message of the calling thread's last failed call that has no context (the *_init functions,
-// tm_context_create); tm_context_last_error(NULL) returns it.
-thread_local std::string t_no_context_error;
+void clear_no_context_error() noexcept {
+  t_errors.no_context[0] = '\0';
+}
 
-tm_status report(const tm_context* ctx, tm_status status, const std::string& message) {
-  if (ctx) {
-    ctx->set_error(message);
-    ctx->log(TM_LOG_ERROR, std::string(tm_status_string(status)) + ": " + message);
-  } else {
-    try {
-      t_no_context_error = message;
-    } catch (...) {
-      t_no_context_error.clear();  // out of memory for the message: the status still says why
-    }
+// Sets the calling thread's message for ctx (NULL: its context-less one, which tm_context_last_error
+// (NULL) returns for the *_init functions and tm_context_create) from a printf format, logs it, and
+// returns status. Allocates nothing, so it is safe in a handler of std::bad_alloc.
+__attribute__((format(printf, 3, 4))) tm_status report(const tm_context* ctx, tm_status status, const char* format,
+                                                       ...) noexcept {
+  char* message = ctx ? claim_slot(ctx->id).message : t_errors.no_context;
+  va_list args;
+  va_start(args, format);
+  std::vsnprintf(message, kMessageBytes, format, args);
+  va_end(args);
+  if (ctx && ctx->logs(TM_LOG_ERROR)) {
+    char line[kMessageBytes + 40];
+    std::snprintf(line, sizeof line, "%s: %s", tm_status_string(status), message);
+    ctx->log(TM_LOG_ERROR, line);
   }
   return status;
 }
 
 #define TM_TRY try {
-#define TM_CATCH(ctx)                                                                       \
-  }                                                                                         \
-  catch (const tp::Error& e) {                                                              \
-    return report(ctx, static_cast<tm_status>(e.code()), e.what());                         \
-  }                                                                                         \
-  catch (const std::bad_alloc&) {                                                           \
-    return report(ctx, TM_ERROR_OUT_OF_MEMORY, "out of memory");                            \
-  }                                                                                         \
-  catch (const std::length_error& e) {                                                      \
-    return report(ctx, TM_ERROR_OUT_OF_MEMORY, std::string("allocation too large: ") + e.what()); \
-  }                                                                                         \
-  catch (const std::exception& e) {                                                         \
-    return report(ctx, TM_ERROR_INTERNAL, std::string("internal error: ") + e.what());      \
-  }                                                                                         \
-  catch (...) {                                                                             \
-    return report(ctx, TM_ERROR_INTERNAL, "internal error: unknown exception");             \
+#define TM_CATCH(ctx)                                                                 \
+  }                                                                                   \
+  catch (const tp::Error& e) {                                                        \
+    return report(ctx, static_cast<tm_status>(e.code()), "%s", e.what());             \
+  }                                                                                   \
+  catch (const std::bad_alloc&) {                                                     \
+    return report(ctx, TM_ERROR_OUT_OF_MEMORY, "out of memory");                      \
+  }                                                                                   \
+  catch (const std::length_error& e) {                                                \
+    return report(ctx, TM_ERROR_OUT_OF_MEMORY, "allocation too large: %s", e.what()); \
+  }                                                                                   \
+  catch (const std::exception& e) {                                                   \
+    return report(ctx, TM_ERROR_INTERNAL, "internal error: %s", e.what());            \
+  }                                                                                   \
+  catch (...) {                                                                       \
+    return report(ctx, TM_ERROR_INTERNAL, "internal error: unknown exception");       \
   }
 
-#define TM_REQUIRE(ctx, cond, message) \
-  do {                                 \
-    if (!(cond)) return report(ctx, TM_ERROR_INVALID_ARGUMENT, message); \
+#define TM_REQUIRE(ctx, cond, ...)                                           \
+  do {                                                                       \
+    if (!(cond)) return report(ctx, TM_ERROR_INVALID_ARGUMENT, __VA_ARGS__); \
   } while (0)
 
 // ---------------------------------------------------------------------------------------------
@@ -385,14 +429,13 @@ void write_result(T* out, const T& value) {
 // tail padding), and one compiled against a newer (larger) header keeps the bytes past ours.
 template <class T>
 tm_status write_defaults(T* out, size_t struct_size, const T& defaults, const char* name) {
-  t_no_context_error.clear();
-  if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, std::string(name) + " is NULL");
+  clear_no_context_error();
+  if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "%s is NULL", name);
   const size_t end = caller_end<T>(struct_size);
   if (end == 0)
     return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
-                  std::string(name) + ": struct_size " + std::to_string(struct_size) +
-                      " is below the first release's " + std::to_string(first_release_size<T>()) +
-                      " (pass sizeof the struct)");
+                  "%s: struct_size %zu is below the first release's %zu (pass sizeof the struct)", name, struct_size,
+                  first_release_size<T>());
   std::memcpy(out, &defaults, end);
   const uint32_t size = static_cast<uint32_t>(std::min(struct_size, sizeof(T)));
   std::memcpy(out, &size, sizeof size);
@@ -557,14 +600,16 @@ tp::GeodesicSolver to_solver(tm_geodesic_method method) {
 
 void log_repair(const tm_context* ctx, const tm_mesh* m) {
   const tp::RepairReport& r = m->report;
-  if (r.vertices_welded || r.degenerate_faces_removed || r.duplicate_faces_removed || r.non_manifold_edges_split ||
-      r.non_manifold_vertices_split || r.faces_flipped || r.components_removed)
-    ctx->log(TM_LOG_INFO, "repair: welded " + std::to_string(r.vertices_welded) + " vertices, removed " +
-                              std::to_string(r.degenerate_faces_removed) + " degenerate and " +
-                              std::to_string(r.duplicate_faces_removed) + " duplicate faces, split " +
-                              std::to_string(r.non_manifold_edges_split) + " edges and " +
-                              std::to_string(r.non_manifold_vertices_split) + " vertices, flipped " +
-                              std::to_string(r.faces_flipped) + " faces");
+  if (ctx->logs(TM_LOG_INFO) &&
+      (r.vertices_welded || r.degenerate_faces_removed || r.duplicate_faces_removed || r.non_manifold_edges_split ||
+       r.non_manifold_vertices_split || r.faces_flipped || r.components_removed))
+    ctx->log(TM_LOG_INFO, ("repair: welded " + std::to_string(r.vertices_welded) + " vertices, removed " +
+                           std::to_string(r.degenerate_faces_removed) + " degenerate and " +
+                           std::to_string(r.duplicate_faces_removed) + " duplicate faces, split " +
+                           std::to_string(r.non_manifold_edges_split) + " edges and " +
+                           std::to_string(r.non_manifold_vertices_split) + " vertices, flipped " +
+                           std::to_string(r.faces_flipped) + " faces")
+                              .c_str());
 }
 
 // What each signature kind is, for tm_capabilities and tm_signature_kind_get_info. A new kind adds
@@ -606,7 +651,7 @@ uint64_t kind_mask(bool KindRow::*flag) {
 
 extern "C" {
 
-const char* tm_status_string(tm_status status) {
+const char* tm_status_string(tm_status status) noexcept {
   switch (status) {
     case TM_OK: return "TM_OK";
     case TM_ERROR_INVALID_ARGUMENT: return "TM_ERROR_INVALID_ARGUMENT";
@@ -629,9 +674,11 @@ const char* tm_status_string(tm_status status) {
   }
 }
 
-uint32_t tm_version(void) { return TOPOMATCH_VERSION; }
+uint32_t tm_version(void) noexcept {
+  return TOPOMATCH_VERSION;
+}
 
-const char* tm_version_string(void) {
+const char* tm_version_string(void) noexcept {
 #define TM_STR2(x) #x
 #define TM_STR(x) TM_STR2(x)
   return TM_STR(TOPOMATCH_VERSION_MAJOR) "." TM_STR(TOPOMATCH_VERSION_MINOR) "." TM_STR(TOPOMATCH_VERSION_PATCH);
@@ -639,8 +686,8 @@ const char* tm_version_string(void) {
 #undef TM_STR2
 }
 
-tm_status tm_capabilities(tm_capabilities_info* out) {
-  t_no_context_error.clear();
+tm_status tm_capabilities(tm_capabilities_info* out) noexcept {
+  clear_no_context_error();
   if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "tm_capabilities: out is NULL");
   if (caller_end<tm_capabilities_info>(out->struct_size) == 0)
     return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
@@ -664,8 +711,8 @@ tm_status tm_capabilities(tm_capabilities_info* out) {
   return TM_OK;
 }
 
-tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out) {
-  t_no_context_error.clear();
+tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out) noexcept {
+  clear_no_context_error();
   if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "tm_signature_kind_get_info: out is NULL");
   if (caller_end<tm_signature_kind_info>(out->struct_size) == 0)
     return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
@@ -687,14 +734,14 @@ tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_i
   return TM_OK;
 }
 
-tm_status tm_context_options_init(tm_context_options* options, size_t struct_size) {
+tm_status tm_context_options_init(tm_context_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, context_defaults(), "tm_context_options");
   TM_CATCH(nullptr)
 }
 
-tm_status tm_context_create(const tm_context_options* options, tm_context** out_context) {
-  t_no_context_error.clear();
+tm_status tm_context_create(const tm_context_options* options, tm_context** out_context) noexcept {
+  clear_no_context_error();
   if (!out_context) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "out_context is NULL");
   *out_context = nullptr;
   tm_context_options o = context_defaults();
@@ -709,31 +756,30 @@ tm_status tm_context_create(const tm_context_options* options, tm_context** out_
   TM_CATCH(nullptr)
 }
 
-void tm_context_destroy(tm_context* context) { delete context; }
-
-const char* tm_context_last_error(const tm_context* context) {
-  if (!context) return t_no_context_error.c_str();
-  try {
-    std::lock_guard<std::mutex> lock(context->mutex);
-    return context->last_error[std::this_thread::get_id()].c_str();
-  } catch (...) {
-    return "";
-  }
+void tm_context_destroy(tm_context* context) noexcept {
+  delete context;
 }
 
-tm_status tm_mesh_options_init(tm_mesh_options* options, size_t struct_size) {
+const char* tm_context_last_error(const tm_context* context) noexcept {
+  if (!context) return t_errors.no_context;
+  const ErrorSlot* s = find_slot(context->id);
+  return s ? s->message : "";
+}
+
+tm_status tm_mesh_options_init(tm_mesh_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, mesh_defaults(), "tm_mesh_options");
   TM_CATCH(nullptr)
 }
 
-tm_status tm_mesh_view_init(tm_mesh_view* view, size_t struct_size) {
+tm_status tm_mesh_view_init(tm_mesh_view* view, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(view, struct_size, view_defaults(), "tm_mesh_view");
   TM_CATCH(nullptr)
 }
 
-tm_status tm_mesh_load(tm_context* context, const char* path, const tm_mesh_options* options, tm_mesh** out_mesh) {
+tm_status tm_mesh_load(tm_context* context, const char* path, const tm_mesh_options* options,
+                       tm_mesh** out_mesh) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
@@ -751,7 +797,7 @@ tm_status tm_mesh_load(tm_context* context, const char* path, const tm_mesh_opti
 }
 
 tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size, tm_mesh_format format,
-                              const tm_mesh_options* options, tm_mesh** out_mesh) {
+                              const tm_mesh_options* options, tm_mesh** out_mesh) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
@@ -771,7 +817,7 @@ tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size
 }
 
 tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const tm_mesh_options* options,
-                         tm_mesh** out_mesh) {
+                         tm_mesh** out_mesh) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
@@ -798,10 +844,9 @@ tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const
     return report(context, TM_ERROR_LIMIT_EXCEEDED, "index_count / 3 exceeds max_faces");
   if (s.limits.max_memory_bytes != 0 &&
       tp::io_detail::load_memory_estimate(view->vertex_count, view->index_count / 3) > s.limits.max_memory_bytes)
-    return report(context, TM_ERROR_LIMIT_EXCEEDED, "the mesh needs about " +
-                                                        std::to_string(tp::io_detail::load_memory_estimate(
-                                                            view->vertex_count, view->index_count / 3)) +
-                                                        " bytes to repair, over max_memory_bytes");
+    return report(context, TM_ERROR_LIMIT_EXCEEDED, "the mesh needs about %llu bytes to repair, over max_memory_bytes",
+                  static_cast<unsigned long long>(
+                      tp::io_detail::load_memory_estimate(view->vertex_count, view->index_count / 3)));
   TM_TRY
   tp::TriangleSoup soup;
   soup.positions.resize(view->vertex_count);
@@ -826,9 +871,8 @@ tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const
     for (int k = 0; k < 3; ++k) {
       const uint32_t v = view->indices[3 * t + k];
       if (v >= view->vertex_count)
-        return report(context, TM_ERROR_OUT_OF_RANGE,
-                      "index " + std::to_string(3 * t + k) + " is " + std::to_string(v) + ", not below vertex_count " +
-                          std::to_string(view->vertex_count));
+        return report(context, TM_ERROR_OUT_OF_RANGE, "index %zu is %u, not below vertex_count %zu", 3 * t + k, v,
+                      view->vertex_count);
       soup.triangles[t][k] = v;
     }
   *out_mesh = make_mesh(soup, s);
@@ -837,9 +881,11 @@ tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const
   TM_CATCH(context)
 }
 
-void tm_mesh_destroy(tm_mesh* mesh) { delete mesh; }
+void tm_mesh_destroy(tm_mesh* mesh) noexcept {
+  delete mesh;
+}
 
-tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_info* info) {
+tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_info* info) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
@@ -880,34 +926,32 @@ tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_inf
   TM_CATCH(context)
 }
 
-tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double* out, size_t capacity) {
+tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double* out, size_t capacity) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_vertices());
-  if (capacity < need)
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "positions need " + std::to_string(need) + " doubles");
+  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "positions need %zu doubles", need);
   for (uint32_t v = 0; v < mesh->mesh.n_vertices(); ++v)
     for (int k = 0; k < 3; ++k) out[3 * v + k] = mesh->mesh.position(tp::Vertex(v))[k];
   return TM_OK;
 }
 
-tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t* out, size_t capacity) {
+tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t* out, size_t capacity) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_faces());
-  if (capacity < need)
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "indices need " + std::to_string(need) + " values");
+  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "indices need %zu values", need);
   for (uint32_t f = 0; f < mesh->mesh.n_faces(); ++f)
     for (int k = 0; k < 3; ++k) out[3 * f + k] = mesh->mesh.triangles()[f][k];
   return TM_OK;
 }
 
 tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* path, tm_mesh_format format,
-                       int32_t binary) {
+                       int32_t binary) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
@@ -916,7 +960,7 @@ tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* pat
   TM_TRY
   tp::MeshFormat f = static_cast<tp::MeshFormat>(format);
   if (f == tp::MeshFormat::kAuto) f = tp::format_from_path(path);
-  if (f == tp::MeshFormat::kAuto) return report(context, TM_ERROR_UNKNOWN_FORMAT, std::string("no mesh format for ") + path);
+  if (f == tp::MeshFormat::kAuto) return report(context, TM_ERROR_UNKNOWN_FORMAT, "no mesh format for %s", path);
   tp::TriangleSoup soup;
   soup.positions.reserve(mesh->mesh.n_vertices());
   for (const tp::Vec3& p : mesh->mesh.positions()) soup.positions.push_back({p.x(), p.y(), p.z()});
@@ -928,7 +972,8 @@ tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* pat
 }
 
 tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, const uint32_t* sources,
-                                    size_t source_count, tm_geodesic_method method, double* out, size_t capacity) {
+                                    size_t source_count, tm_geodesic_method method, double* out,
+                                    size_t capacity) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
@@ -936,13 +981,12 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
   TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const uint32_t n = mesh->mesh.n_vertices();
-  if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need " + std::to_string(n) + " doubles");
+  if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need %u doubles", n);
   TM_TRY
   std::vector<tp::Vertex> src;
   src.reserve(source_count);
   for (size_t i = 0; i < source_count; ++i) {
-    if (sources[i] >= n)
-      return report(context, TM_ERROR_OUT_OF_RANGE, "source " + std::to_string(i) + " is not a vertex");
+    if (sources[i] >= n) return report(context, TM_ERROR_OUT_OF_RANGE, "source %zu is not a vertex", i);
     src.emplace_back(sources[i]);
   }
   const std::vector<double> d = method == TM_GEODESIC_DIJKSTRA ? tp::dijkstra_distances(mesh->mesh, src)
@@ -954,7 +998,7 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
 }
 
 tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32_t out_vertices[2],
-                                double* out_distance) {
+                                double* out_distance) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
@@ -974,7 +1018,7 @@ tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32
 }
 
 tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, const uint32_t* vertices, size_t count,
-                                    tm_geodesic_method method, double* out) {
+                                    tm_geodesic_method method, double* out) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
@@ -983,7 +1027,7 @@ tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, co
   TM_TRY
   for (size_t i = 0; i < count; ++i)
     if (vertices[i] >= mesh->mesh.n_vertices())
-      return report(context, TM_ERROR_OUT_OF_RANGE, "vertex " + std::to_string(i) + " is out of range");
+      return report(context, TM_ERROR_OUT_OF_RANGE, "vertex %zu is out of range", i);
   tp::IntegralGeodesicOptions o;
   o.solver = to_solver(method);
   tp::IntegralGeodesicSolver solver(mesh->mesh, o);
@@ -993,7 +1037,7 @@ tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, co
 }
 
 tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_geodesic_method method, int32_t exact,
-                                 tm_centre_result* result) {
+                                 tm_centre_result* result) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
@@ -1016,19 +1060,19 @@ tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_ge
   TM_CATCH(context)
 }
 
-tm_status tm_creature_options_init(tm_creature_options* options, size_t struct_size) {
+tm_status tm_creature_options_init(tm_creature_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, creature_defaults(), "tm_creature_options");
   TM_CATCH(nullptr)
 }
 
-const char* tm_creature_class_name(tm_creature_class creature) {
+const char* tm_creature_class_name(tm_creature_class creature) noexcept {
   if (creature < 0 || creature >= tp::kCreatureClassCount) return nullptr;
   return tp::creature_class_name(static_cast<tp::CreatureClass>(creature));
 }
 
 tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options* creature,
-                                  const tm_mesh_options* options, tm_mesh** out_mesh) {
+                                  const tm_mesh_options* options, tm_mesh** out_mesh) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
@@ -1053,13 +1097,13 @@ tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options
   TM_CATCH(context)
 }
 
-tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) {
+tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, describe_defaults(), "tm_describe_options");
   TM_CATCH(nullptr)
 }
 
-tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) {
+tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, distance_defaults(), "tm_distance_options");
   TM_CATCH(nullptr)
@@ -1090,7 +1134,7 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
   try {
     tp::check_distance_options(out);
   } catch (const tp::Error& e) {
-    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, e.what());
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s", e.what());
     return false;
   }
   return true;
@@ -1099,7 +1143,7 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
 }  // namespace
 
 tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const tm_describe_options* options,
-                               tm_signature** out_signature) {
+                               tm_signature** out_signature) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_signature, "out_signature is NULL");
@@ -1167,10 +1211,12 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   TM_CATCH(context)
 }
 
-void tm_signature_destroy(tm_signature* signature) { delete signature; }
+void tm_signature_destroy(tm_signature* signature) noexcept {
+  delete signature;
+}
 
 tm_status tm_signature_distance(tm_context* context, const tm_signature* a, const tm_signature* b,
-                                const tm_distance_options* options, double* out_distance) {
+                                const tm_distance_options* options, double* out_distance) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, a && b, "signature is NULL");
@@ -1186,7 +1232,7 @@ tm_status tm_signature_distance(tm_context* context, const tm_signature* a, cons
 
 tm_status tm_signature_match(tm_context* context, const tm_signature* a, const tm_signature* b,
                              const tm_distance_options* options, tm_flow* out, size_t capacity, size_t* out_count,
-                             double* out_distance) {
+                             double* out_distance) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, a && b, "signature is NULL");
@@ -1201,13 +1247,13 @@ tm_status tm_signature_match(tm_context* context, const tm_signature* a, const t
   if (out_distance) *out_distance = m.distance;
   if (!out) return TM_OK;
   if (capacity < m.flow.size())
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the flow has " + std::to_string(m.flow.size()) + " entries");
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the flow has %zu entries", m.flow.size());
   for (size_t i = 0; i < m.flow.size(); ++i) out[i] = {m.flow[i].from, m.flow[i].to, m.flow[i].mass, m.cost[i]};
   return TM_OK;
   TM_CATCH(context)
 }
 
-tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count) {
+tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature && out_count, "NULL argument");
@@ -1219,7 +1265,8 @@ tm_status tm_signature_feature_count(tm_context* context, const tm_signature* si
   return TM_OK;
 }
 
-tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature, tm_signature_kind* out_kind) {
+tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature,
+                                tm_signature_kind* out_kind) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature && out_kind, "NULL argument");
@@ -1228,7 +1275,7 @@ tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signatu
 }
 
 tm_status tm_signature_get_features(tm_context* context, const tm_signature* signature, tm_feature* out,
-                                    size_t capacity) {
+                                    size_t capacity) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature, "signature is NULL");
@@ -1236,8 +1283,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   if (signature->signature.kind == tp::SignatureKind::kStrings) {
     TM_REQUIRE(context, out || capacity == 0, "out is NULL");
     if (capacity < strings.size())
-      return report(context, TM_ERROR_BUFFER_TOO_SMALL,
-                    "the signature has " + std::to_string(strings.size()) + " strings");
+      return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu strings", strings.size());
     for (size_t i = 0; i < strings.size(); ++i) {
       tm_feature& o = out[i];
       o.kind = TM_FEATURE_POINT;
@@ -1253,8 +1299,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
     const tp::ReebGraph& g = signature->signature.reeb;
     const size_t n = g.levels.empty() ? 0 : g.levels.back().nodes.size();
     TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-    if (capacity < n)
-      return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has " + std::to_string(n) + " finest nodes");
+    if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu finest nodes", n);
     for (size_t i = 0; i < n; ++i) {
       const tp::ReebNode& node = g.levels.back().nodes[i];
       tm_feature& o = out[i];
@@ -1271,8 +1316,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   if (signature->signature.kind == tp::SignatureKind::kMlsd) {
     TM_REQUIRE(context, out || capacity == 0, "out is NULL");
     if (capacity < points.size())
-      return report(context, TM_ERROR_BUFFER_TOO_SMALL,
-                    "the signature has " + std::to_string(points.size()) + " points");
+      return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu points", points.size());
     for (size_t i = 0; i < points.size(); ++i) {
       tm_feature& o = out[i];
       o.kind = TM_FEATURE_POINT;
@@ -1286,7 +1330,8 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   }
   const auto& f = signature->signature.features;
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  if (capacity < f.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has " + std::to_string(f.size()) + " features");
+  if (capacity < f.size())
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu features", f.size());
   for (size_t i = 0; i < f.size(); ++i) {
     tm_feature& o = out[i];
     o.kind = f[i].kind == tp::FeatureKind::kRing ? TM_FEATURE_RING : TM_FEATURE_POINT;
@@ -1300,7 +1345,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
 }
 
 tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,
-                                          size_t capacity) {
+                                          size_t capacity) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature, "signature is NULL");
@@ -1308,13 +1353,13 @@ tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signatur
   TM_REQUIRE(context, !r.empty(),
              "this signature has no vertex regions (it was loaded, or it is not a BDLA signature)");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  if (capacity < r.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "regions need " + std::to_string(r.size()) + " values");
+  if (capacity < r.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "regions need %zu values", r.size());
   std::copy(r.begin(), r.end(), out);
   return TM_OK;
 }
 
 tm_status tm_signature_serialize(tm_context* context, const tm_signature* signature, void* out, size_t capacity,
-                                 size_t* out_size) {
+                                 size_t* out_size) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature && out_size, "NULL argument");
@@ -1324,13 +1369,14 @@ tm_status tm_signature_serialize(tm_context* context, const tm_signature* signat
   *out_size = bytes.size();
   if (!out) return TM_OK;
   if (capacity < bytes.size())
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature needs " + std::to_string(bytes.size()) + " bytes");
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature needs %zu bytes", bytes.size());
   std::memcpy(out, bytes.data(), bytes.size());
   return TM_OK;
   TM_CATCH(context)
 }
 
-tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t size, tm_signature** out_signature) {
+tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t size,
+                                   tm_signature** out_signature) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_signature, "out_signature is NULL");
@@ -1344,7 +1390,7 @@ tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t
   TM_CATCH(context)
 }
 
-tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path) {
+tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature, "signature is NULL");
@@ -1356,7 +1402,7 @@ tm_status tm_signature_save(tm_context* context, const tm_signature* signature, 
   TM_CATCH(context)
 }
 
-tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature) {
+tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_signature, "out_signature is NULL");
@@ -1374,7 +1420,6 @@ tm_status tm_signature_load(tm_context* context, const char* path, tm_signature*
   return TM_OK;
   TM_CATCH(context)
 }
-
 
 // ---------------------------------------------------------------------------------------------
 // Metric index
@@ -1405,8 +1450,7 @@ tm_status copy_hits(tm_context* ctx, const std::vector<tp::IndexHit>& hits, tm_i
   *out_count = hits.size();
   if (!out && capacity == 0) return TM_OK;
   if (capacity < hits.size())
-    return report(ctx, TM_ERROR_BUFFER_TOO_SMALL, std::to_string(hits.size()) + " hits do not fit a buffer of " +
-                                                      std::to_string(capacity));
+    return report(ctx, TM_ERROR_BUFFER_TOO_SMALL, "%zu hits do not fit a buffer of %zu", hits.size(), capacity);
   for (size_t i = 0; i < hits.size(); ++i) out[i] = {hits[i].id, hits[i].distance};
   return TM_OK;
 }
@@ -1421,7 +1465,7 @@ bool check_stats(tm_context* ctx, tm_index_query_stats* stats, tm_status& st) {
 
 }  // namespace
 
-tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size) {
+tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, batch_defaults(), "tm_batch_options");
   TM_CATCH(nullptr)
@@ -1429,7 +1473,7 @@ tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size) {
 
 tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* meshes, size_t count,
                                      const tm_describe_options* describe, const tm_batch_options* batch,
-                                     tm_signature** out_signatures) {
+                                     tm_signature** out_signatures) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, count == 0 || (meshes && out_signatures), "meshes or out_signatures is NULL");
@@ -1438,8 +1482,7 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
              "tm_batch_options.struct_size is below the first release's (use tm_batch_options_init)");
   TM_REQUIRE(context, b.num_threads <= 256, "num_threads must be at most 256");
   for (size_t i = 0; i < count; ++i) out_signatures[i] = nullptr;
-  for (size_t i = 0; i < count; ++i)
-    TM_REQUIRE(context, meshes[i], "mesh " + std::to_string(i) + " is NULL");
+  for (size_t i = 0; i < count; ++i) TM_REQUIRE(context, meshes[i], "mesh %zu is NULL", i);
   // The describe options without their own progress callback (workers must not call into the host).
   tm_describe_options d = describe_defaults();
   TM_REQUIRE(context, read_options(describe, d),
@@ -1498,19 +1541,19 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
       out_signatures[i] = nullptr;
     }
     if (cancelled && first_status == TM_OK) return report(context, TM_ERROR_CANCELLED, "batch description cancelled");
-    return report(context, first_status, "mesh " + std::to_string(first_at) + ": " + first_message);
+    return report(context, first_status, "mesh %zu: %s", first_at, first_message.c_str());
   }
   return TM_OK;
   TM_CATCH(context)
 }
 
-tm_status tm_index_options_init(tm_index_options* options, size_t struct_size) {
+tm_status tm_index_options_init(tm_index_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, index_defaults(), "tm_index_options");
   TM_CATCH(nullptr)
 }
 
-tm_status tm_index_create(tm_context* context, const tm_index_options* options, tm_index** out_index) {
+tm_status tm_index_create(tm_context* context, const tm_index_options* options, tm_index** out_index) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_index, "out_index is NULL");
@@ -1537,9 +1580,11 @@ tm_status tm_index_create(tm_context* context, const tm_index_options* options, 
   TM_CATCH(context)
 }
 
-void tm_index_destroy(tm_index* index) { delete index; }
+void tm_index_destroy(tm_index* index) noexcept {
+  delete index;
+}
 
-tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature) {
+tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && signature, "index or signature is NULL");
@@ -1550,7 +1595,7 @@ tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const 
 }
 
 tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_t* ids,
-                             const tm_signature* const* signatures, size_t count) {
+                             const tm_signature* const* signatures, size_t count) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index, "index is NULL");
@@ -1559,7 +1604,7 @@ tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_
   std::vector<uint64_t> id_list(ids, ids + count);
   std::vector<const tp::Signature*> list(count);
   for (size_t i = 0; i < count; ++i) {
-    if (!signatures[i]) return report(context, TM_ERROR_INVALID_ARGUMENT, "signature " + std::to_string(i) + " is NULL");
+    if (!signatures[i]) return report(context, TM_ERROR_INVALID_ARGUMENT, "signature %zu is NULL", i);
     list[i] = &signatures[i]->signature;
   }
   tp::SignatureIndex::Progress progress;
@@ -1575,17 +1620,18 @@ tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_
   TM_CATCH(context)
 }
 
-tm_status tm_index_remove(tm_context* context, tm_index* index, uint64_t id) {
+tm_status tm_index_remove(tm_context* context, tm_index* index, uint64_t id) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index, "index is NULL");
   TM_TRY
-  if (!index->index.remove(id)) return report(context, TM_ERROR_OUT_OF_RANGE, "id " + std::to_string(id) + " is not in the index");
+  if (!index->index.remove(id))
+    return report(context, TM_ERROR_OUT_OF_RANGE, "id %llu is not in the index", static_cast<unsigned long long>(id));
   return TM_OK;
   TM_CATCH(context)
 }
 
-tm_status tm_index_rebuild(tm_context* context, tm_index* index) {
+tm_status tm_index_rebuild(tm_context* context, tm_index* index) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index, "index is NULL");
@@ -1595,7 +1641,7 @@ tm_status tm_index_rebuild(tm_context* context, tm_index* index) {
   TM_CATCH(context)
 }
 
-tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_size) {
+tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_size) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
@@ -1605,7 +1651,7 @@ tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_
   TM_CATCH(context)
 }
 
-tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) {
+tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && info, "index or info is NULL");
@@ -1628,7 +1674,7 @@ tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index
   TM_CATCH(context)
 }
 
-tm_status tm_index_get_distance_options(tm_context* context, const tm_index* index, tm_distance_options* out) {
+tm_status tm_index_get_distance_options(tm_context* context, const tm_index* index, tm_distance_options* out) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out, "index or out is NULL");
@@ -1646,7 +1692,7 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
   TM_CATCH(context)
 }
 
-tm_status tm_index_verify(tm_context* context, const tm_index* index) {
+tm_status tm_index_verify(tm_context* context, const tm_index* index) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index, "index is NULL");
@@ -1656,7 +1702,7 @@ tm_status tm_index_verify(tm_context* context, const tm_index* index) {
   TM_CATCH(context)
 }
 
-tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t id, int32_t* out_contains) {
+tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t id, int32_t* out_contains) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out_contains, "index or out_contains is NULL");
@@ -1666,7 +1712,8 @@ tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t
   TM_CATCH(context)
 }
 
-tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out, size_t capacity, size_t* out_count) {
+tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out, size_t capacity,
+                       size_t* out_count) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out_count, "index or out_count is NULL");
@@ -1681,7 +1728,7 @@ tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out
   TM_CATCH(context)
 }
 
-tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, const char* label) {
+tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, const char* label) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && label, "index or label is NULL");
@@ -1692,7 +1739,7 @@ tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, 
 }
 
 tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_t id, char* out, size_t capacity,
-                             size_t* out_size) {
+                             size_t* out_size) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
@@ -1708,7 +1755,7 @@ tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_
 }
 
 tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_signature* query, size_t k,
-                       tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) {
+                       tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && query && out_count, "index, query or out_count is NULL");
@@ -1730,7 +1777,7 @@ tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_sign
 }
 
 tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_signature* query, double radius,
-                         tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) {
+                         tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && query && out_count, "index, query or out_count is NULL");
@@ -1748,7 +1795,7 @@ tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_si
 
 tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const tm_mesh* mesh,
                               const tm_describe_options* describe, size_t k, tm_index_hit* out, size_t capacity,
-                              size_t* out_count, tm_index_query_stats* stats) {
+                              size_t* out_count, tm_index_query_stats* stats) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && mesh && out_count, "index, mesh or out_count is NULL");
@@ -1760,7 +1807,8 @@ tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const 
   return r;
 }
 
-tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* out, size_t capacity, size_t* out_size) {
+tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* out, size_t capacity,
+                             size_t* out_size) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
@@ -1770,13 +1818,13 @@ tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* o
   *out_size = bytes.size();
   if (!out) return TM_OK;
   if (capacity < bytes.size())
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs " + std::to_string(bytes.size()) + " bytes");
+    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs %zu bytes", bytes.size());
   std::memcpy(out, bytes.data(), bytes.size());
   return TM_OK;
   TM_CATCH(context)
 }
 
-tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index) {
+tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_index, "out_index is NULL");
@@ -1789,7 +1837,7 @@ tm_status tm_index_deserialize(tm_context* context, const void* data, size_t siz
   TM_CATCH(context)
 }
 
-tm_status tm_index_save(tm_context* context, const tm_index* index, const char* path) {
+tm_status tm_index_save(tm_context* context, const tm_index* index, const char* path) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index, "index is NULL");
@@ -1800,7 +1848,7 @@ tm_status tm_index_save(tm_context* context, const tm_index* index, const char* 
   TM_CATCH(context)
 }
 
-tm_status tm_index_load(tm_context* context, const char* path, tm_index** out_index) {
+tm_status tm_index_load(tm_context* context, const char* path, tm_index** out_index) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, out_index, "out_index is NULL");

@@ -63,6 +63,7 @@ def parse(text):
     body = _strip_comments(text.replace("\\\n", " "))
     body = re.sub(r"^\s*#.*$", " ", body, flags=re.M)
     body = body.replace('extern "C" {', " ")
+    body = re.sub(r"\bTM_NOEXCEPT\b", " ", body)  # noexcept for C++ callers; not part of the C signature
     open_struct = None  # (name, fields) while inside typedef struct name { ... } name;
     for stmt in body.split(";"):
         s = " ".join(stmt.split())

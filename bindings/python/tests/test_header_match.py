@@ -183,7 +183,7 @@ def test_check_catches_a_changed_argument_type():
 
 
 def test_check_catches_an_added_argument_and_a_new_function():
-    h = _altered("TM_API uint32_t tm_version(void);", "TM_API uint32_t tm_version(int32_t x);\n"
+    h = _altered("TM_API uint32_t tm_version(void) TM_NOEXCEPT;", "TM_API uint32_t tm_version(int32_t x) TM_NOEXCEPT;\n"
                  "TM_API void tm_new_thing(void);")
     problems = function_problems(h)
     assert any("tm_version takes 1 arguments" in p for p in problems)
