@@ -25,6 +25,29 @@ constexpr int kExitFailed = 2;  // the operation failed: unreadable input, inval
 
 // --json given anywhere after the command: results as JSON on stdout, errors as JSON on stderr.
 // Set once by main before the command runs.
+// --method NAME -> signature kind, from the kinds the library reports (tm_signature_kind_get_info);
+// false for a name it does not have.
+inline bool parse_method(const std::string& name, tm_signature_kind* kind) {
+  for (tm_signature_kind k = 0; k < 64; ++k) {
+    tm_signature_kind_info info;
+    std::memset(&info, 0, sizeof info);
+    info.struct_size = sizeof info;
+    if (tm_signature_kind_get_info(k, &info) == TM_OK && name == info.name) {
+      *kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+// The kind's --method name ("heat", "bdla", ...), or "unknown".
+inline const char* kind_name(tm_signature_kind kind) {
+  tm_signature_kind_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  return tm_signature_kind_get_info(kind, &info) == TM_OK ? info.name : "unknown";
+}
+
 inline bool& json_mode() {
   static bool on = false;
   return on;

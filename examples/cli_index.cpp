@@ -20,30 +20,34 @@
 namespace {
 
 const char* kIndexUsage =
-    "usage: topomatch index build INPUT... -o LIBRARY.tmi [--threads N] [--leaf N] [--json]\n"
+    "usage: topomatch index build INPUT... -o LIBRARY.tmi [--method heat|bdla|d2] [--threads N] [--leaf N] [--json]\n"
     "       topomatch index add LIBRARY.tmi INPUT... [--first-id N] [--json]\n"
     "       topomatch index info LIBRARY.tmi [--verify] [--json]\n"
     "  INPUT is a mesh (.obj .off .ply .stl), a signature (.tms), or a folder: a dataset folder\n"
     "  with labels.csv (path,class) gives its rows in order, any other folder its mesh and .tms\n"
     "  files in name order. Entries get ids 0, 1, 2, ... in input order (add: after the largest\n"
     "  id, or from --first-id) and their path as label. build describes every mesh with the\n"
-    "  default BDLA options, then builds the tree once (--threads for the build, default 1).\n"
+    "  kind of --method (default heat, the library's default kind; any kind whose distance is a\n"
+    "  metric: heat, bdla, d2) and its default options, then builds the tree once (--threads for\n"
+    "  the build, default 1); .tms inputs must be of that kind. add and query describe with the\n"
+    "  library's kind.\n"
     "  The library file is replaced atomically. info --verify recomputes every distance the tree\n"
     "  stores (for a library from an untrusted source: the checksum does not catch a forged file).\n"
     "  --json  one object: build {\"library\", \"entries\", \"ids\": [first, last]}; add the same\n"
-    "          with \"added\"; info {\"path\", \"entries\", \"file_bytes\", \"tree_depth\", ...}\n";
+    "          with \"added\"; info {\"path\", \"kind\", \"entries\", \"file_bytes\", \"tree_depth\", ...}\n";
 
 const char* kQueryUsage =
     "usage: topomatch query LIBRARY.tmi INPUT [-k K] [--radius R] [--json]\n"
     "  The K (default 10) nearest entries of the library to a mesh or .tms signature, nearest\n"
-    "  first, with id, label and EMD; or, with --radius, every entry within R. Also prints how\n"
-    "  many exact EMD evaluations the search needed out of the library's size.\n"
+    "  first, with id, label and distance (the library's kind: a mesh is described with it); or,\n"
+    "  with --radius, every entry within R. Also prints how many exact distance evaluations the\n"
+    "  search needed out of the library's size.\n"
     "  --json  {\"query\", \"entries\", \"exact_evaluations\", \"hits\": [{\"rank\", \"id\", \"label\",\n"
     "          \"distance\"}]}\n";
 
+using cli::bad_number;
 using cli::fail;
 using cli::json_string;
-using cli::bad_number;
 using cli::parse_real;
 using cli::parse_u32;
 using cli::parse_u64;
@@ -104,17 +108,30 @@ int32_t build_progress(void* user, double fraction, const char*) {
   return 0;
 }
 
-tm_status signature_of(tm_context* ctx, const std::string& path, tm_signature** out) {
+// A .tms file as it is, or a mesh described with the given kind's default options.
+tm_status signature_of(tm_context* ctx, const std::string& path, tm_signature_kind kind, tm_signature** out) {
   if (has_suffix(path, ".tms")) return tm_signature_load(ctx, path.c_str(), out);
   tm_mesh* mesh = nullptr;
   tm_status st = tm_mesh_load(ctx, path.c_str(), nullptr, &mesh);
-  if (st == TM_OK) st = tm_signature_compute(ctx, mesh, nullptr, out);
+  tm_describe_options d;
+  if (st == TM_OK) st = tm_describe_options_init(&d, sizeof d);
+  d.kind = kind;
+  if (st == TM_OK) st = tm_signature_compute(ctx, mesh, &d, out);
   tm_mesh_destroy(mesh);
   return st;
 }
 
+tm_signature_kind kind_of(tm_context* ctx, const tm_index* index) {
+  tm_index_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  tm_index_get_info(ctx, index, &info);
+  return info.kind;
+}
+
 // Describes (or loads) every input and adds them with ids from first_id, labelled by path.
 int add_inputs(tm_context* ctx, tm_index* index, const std::vector<std::string>& inputs, uint64_t first_id) {
+  const tm_signature_kind kind = kind_of(ctx, index);
   Bar bar;
   std::vector<tm_signature*> sigs;
   std::vector<uint64_t> ids;
@@ -122,7 +139,7 @@ int add_inputs(tm_context* ctx, tm_index* index, const std::vector<std::string>&
   for (size_t i = 0; i < inputs.size() && rc == 0; ++i) {
     bar.show(i, inputs.size(), "describing");
     tm_signature* s = nullptr;
-    const tm_status st = signature_of(ctx, inputs[i], &s);
+    const tm_status st = signature_of(ctx, inputs[i], kind, &s);
     if (st != TM_OK) {
       bar.interrupt();
       rc = fail(ctx, st, inputs[i]);
@@ -166,6 +183,9 @@ int index_build(tm_context* ctx, int argc, char** argv) {
       if (!parse_u32(argv[++i], o.num_threads)) return bad_number(a, argv[i], kIndexUsage);
     } else if (a == "--leaf" && i + 1 < argc) {
       if (!parse_u32(argv[++i], o.leaf_size)) return bad_number(a, argv[i], kIndexUsage);
+    } else if (a == "--method" && i + 1 < argc) {
+      const std::string m = argv[++i];
+      if (!cli::parse_method(m, &o.kind)) return usage_error("unknown --method " + m, kIndexUsage);
     } else if (a == "--json") {
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + a, kIndexUsage);
@@ -188,10 +208,10 @@ int index_build(tm_context* ctx, int argc, char** argv) {
     if (st != TM_OK)
       rc = fail(ctx, st, out);
     else if (cli::json_mode())
-      std::printf("{\"library\":%s,\"entries\":%zu,\"ids\":[0,%zu]}\n", json_string(out).c_str(), inputs.size(),
-                  inputs.size() - 1);
+      std::printf("{\"library\":%s,\"kind\":%s,\"entries\":%zu,\"ids\":[0,%zu]}\n", json_string(out).c_str(),
+                  json_string(cli::kind_name(o.kind)).c_str(), inputs.size(), inputs.size() - 1);
     else
-      std::printf("%s: %zu entries\n", out.c_str(), inputs.size());
+      std::printf("%s: %zu entries (%s signatures)\n", out.c_str(), inputs.size(), cli::kind_name(o.kind));
   }
   tm_index_destroy(index);
   return rc;
@@ -282,24 +302,36 @@ int index_info(tm_context* ctx, int argc, char** argv) {
   struct stat fst;
   const long long file_bytes = ::stat(argv[0], &fst) == 0 ? static_cast<long long>(fst.st_size) : -1;
   const double per = info.entries ? 1.0 / static_cast<double>(info.entries) : 0.0;
+  const bool bdla = info.kind == TM_SIGNATURE_BDLA;
+  const char* prefilter = !bdla ? "none" : info.uses_flann ? "flann" : "scan";
+  char distance[160];
+  if (bdla)
+    std::snprintf(distance, sizeof distance, "Eq. 5.18 weights W1..W4 = %.3g %.3g %.3g %.3g", w.w_geodesic,
+                  w.w_curvature, w.w_area, w.w_distance);
+  else if (info.kind == TM_SIGNATURE_HEAT)
+    std::snprintf(distance, sizeof distance, "mean |quantile difference| + %.3g x ShapeDNA L2", w.heat_spectrum_weight);
+  else
+    std::snprintf(distance, sizeof distance, "L1 between the histograms");
   if (json) {
     std::printf(
-        "{\"path\":%s,\"entries\":%llu,\"file_bytes\":%lld,\"tree_depth\":%llu,\"leaf_size\":%u,"
+        "{\"path\":%s,\"kind\":%s,\"entries\":%llu,\"file_bytes\":%lld,\"tree_depth\":%llu,\"leaf_size\":%u,"
         "\"signature_bytes\":%llu,\"index_bytes\":%llu,\"prefilter\":\"%s\","
-        "\"weights\":[%.9g,%.9g,%.9g,%.9g],\"verified\":%s}\n",
-        json_string(argv[0]).c_str(), (unsigned long long)info.entries, file_bytes, (unsigned long long)info.tree_depth,
-        info.leaf_size, (unsigned long long)info.signature_bytes, (unsigned long long)info.index_bytes,
-        info.uses_flann ? "flann" : "scan", w.w_geodesic, w.w_curvature, w.w_area, w.w_distance, verify ? "true" : "false");
+        "\"weights\":[%.9g,%.9g,%.9g,%.9g],\"heat_spectrum_weight\":%.9g,\"verified\":%s}\n",
+        json_string(argv[0]).c_str(), json_string(cli::kind_name(info.kind)).c_str(), (unsigned long long)info.entries,
+        file_bytes, (unsigned long long)info.tree_depth, info.leaf_size, (unsigned long long)info.signature_bytes,
+        (unsigned long long)info.index_bytes, prefilter, w.w_geodesic, w.w_curvature, w.w_area, w.w_distance,
+        w.heat_spectrum_weight, verify ? "true" : "false");
   } else {
     std::printf(
-        "%s\n  entries      %llu (file %lld bytes)\n  tree         depth %llu, leaves of up to %u\n"
+        "%s\n  kind         %s\n  entries      %llu (file %lld bytes)\n  tree         depth %llu, leaves of up to %u\n"
         "  memory       signatures %.0f B/entry, index %.1f B/entry beyond them\n"
-        "  prefilter    %s\n  distance     Eq. 5.18 weights W1..W4 = %.3g %.3g %.3g %.3g\n%s",
-        argv[0], (unsigned long long)info.entries, file_bytes, (unsigned long long)info.tree_depth, info.leaf_size,
-        info.signature_bytes * per, info.index_bytes * per,
-        info.uses_flann ? "FLANN kd-tree over the centroids" : "scan of the 16-bit centroid codes",
-        w.w_geodesic, w.w_curvature, w.w_area, w.w_distance,
-        verify ? "  verified     every stored tree distance matches the signatures\n" : "");
+        "  prefilter    %s\n  distance     %s\n%s",
+        argv[0], cli::kind_name(info.kind), (unsigned long long)info.entries, file_bytes,
+        (unsigned long long)info.tree_depth, info.leaf_size, info.signature_bytes * per, info.index_bytes * per,
+        !bdla             ? "none (per-entry group sums bound the distance)"
+        : info.uses_flann ? "FLANN kd-tree over the centroids"
+                          : "scan of the 16-bit centroid codes",
+        distance, verify ? "  verified     every stored tree distance matches the signatures\n" : "");
   }
   tm_index_destroy(index);
   return 0;
@@ -350,7 +382,7 @@ int cmd_query(tm_context* ctx, int argc, char** argv) {
   tm_status st = tm_index_load(ctx, pos[0].c_str(), &index);
   if (st != TM_OK) return fail(ctx, st, pos[0]);
   tm_signature* q = nullptr;
-  st = signature_of(ctx, pos[1], &q);
+  st = signature_of(ctx, pos[1], kind_of(ctx, index), &q);
   if (st != TM_OK) {
     tm_index_destroy(index);
     return fail(ctx, st, pos[1]);
@@ -386,8 +418,8 @@ int cmd_query(tm_context* ctx, int argc, char** argv) {
       for (size_t i = 0; i < hits.size(); ++i)
         std::printf("%4zu %8llu %12.6f  %s\n", i + 1, (unsigned long long)hits[i].id, hits[i].distance,
                     label_of(ctx, index, hits[i].id).c_str());
-      std::printf("%llu exact EMD evaluations for %llu entries (%.1f%%)\n", (unsigned long long)stats.exact_evaluations,
-                  (unsigned long long)stats.entries,
+      std::printf("%llu exact distance evaluations for %llu entries (%.1f%%)\n",
+                  (unsigned long long)stats.exact_evaluations, (unsigned long long)stats.entries,
                   stats.entries ? 100.0 * stats.exact_evaluations / stats.entries : 0.0);
     }
   }

@@ -180,12 +180,17 @@ static const char* base_name(const char* path) {
 
 static int describe_asset(tm_context* ctx, tm_mesh* mesh, const char* name, Asset* asset) {
   tm_mesh_info info;
+  tm_describe_options describe;
   memset(asset, 0, sizeof *asset);
   snprintf(asset->name, sizeof asset->name, "%s", name);
   memset(&info, 0, sizeof info);
   info.struct_size = sizeof info;
   CHECK(ctx, tm_mesh_get_info(ctx, mesh, &info));
-  CHECK(ctx, tm_signature_compute(ctx, mesh, NULL, &asset->signature));
+  /* BDLA, the kind with a correspondence (which tip or ring went where, step 4). The library's
+   * default kind, heat, ranks better on new data but has only a distance. */
+  CHECK(ctx, tm_describe_options_init(&describe, sizeof describe));
+  describe.kind = TM_SIGNATURE_BDLA;
+  CHECK(ctx, tm_signature_compute(ctx, mesh, &describe, &asset->signature));
   /* Store the signature's bytes (an asset database column), then describe from what was stored:
    * exactly what a host that describes at import time and searches later does. */
   CHECK(ctx, tm_signature_serialize(ctx, asset->signature, NULL, 0, &asset->stored_size));
@@ -315,6 +320,7 @@ int main(int argc, char** argv) {
     uint64_t ids[kMaxAssets];
     const tm_signature* signatures[kMaxAssets];
     tm_index_hit hits[3];
+    tm_index_options index_options;
     tm_index_query_stats stats;
     size_t hit_count = 0, k = asset_count < 3 ? asset_count : 3;
     char label[96];
@@ -323,7 +329,9 @@ int main(int argc, char** argv) {
       ids[i] = 1000 + i; /* the host's own asset ids */
       signatures[i] = assets[i].signature;
     }
-    CHECK(ctx, tm_index_create(ctx, NULL, &index));
+    CHECK(ctx, tm_index_options_init(&index_options, sizeof index_options));
+    index_options.kind = TM_SIGNATURE_BDLA; /* the kind of the signatures above */
+    CHECK(ctx, tm_index_create(ctx, &index_options, &index));
     CHECK(ctx, tm_index_add_batch(ctx, index, ids, signatures, asset_count));
     for (i = 0; i < asset_count; ++i) CHECK(ctx, tm_index_set_label(ctx, index, ids[i], assets[i].name));
     /* Persist and reopen, as an editor does between sessions. */

@@ -6,9 +6,9 @@
 //   topomatch describe MESH... -o OUT
 //   topomatch distance A B        topomatch match A B
 //   topomatch export-features MESH -o OUT.ply
-//   topomatch eval DATASET_DIR [--matrix FILE] [--classes a,b] [--method bdla|d2|mlsd|strings|mrg|fused|heat] [--out DIR]
-//   topomatch index build|add|info ...   topomatch query LIBRARY.tmi INPUT [-k K]  (cli_index.cpp)
-//   topomatch demo [MESH...]
+//   topomatch eval DATASET_DIR [--matrix FILE] [--classes a,b] [--method bdla|d2|mlsd|strings|mrg|fused|heat] [--out
+//   DIR] topomatch index build|add|info ...   topomatch query LIBRARY.tmi INPUT [-k K]  (cli_index.cpp) topomatch demo
+//   [MESH...]
 // Every command takes --json (cli_common.h: JSON on stdout, errors as JSON on stderr).
 #include "topomatch.h"
 
@@ -108,14 +108,14 @@ struct InfoSettings {
   bool keep_largest = false;
 };
 
+using cli::bad_number;
 using cli::fail;
 using cli::has_help;
 using cli::json_string;
-using cli::Progress;
-using cli::bad_number;
 using cli::parse_real;
 using cli::parse_u32;
 using cli::parse_u64;
+using cli::Progress;
 using cli::usage_error;
 
 int info_one(tm_context* ctx, const char* path, const InfoSettings& s) {
@@ -181,7 +181,9 @@ int info_one(tm_context* ctx, const char* path, const InfoSettings& s) {
       return fail(ctx, st, path);
     }
   }
-  const char* method = s.method == TM_GEODESIC_HEAT ? "heat" : s.method == TM_GEODESIC_DIJKSTRA ? "dijkstra" : "fast-marching";
+  const char* method = s.method == TM_GEODESIC_HEAT       ? "heat"
+                       : s.method == TM_GEODESIC_DIJKSTRA ? "dijkstra"
+                                                          : "fast-marching";
   if (s.json) {
     std::printf(
         "{\"path\":%s,\"vertices\":%llu,\"faces\":%llu,\"edges\":%llu,\"components\":%u,\"boundary_loops\":%u,"
@@ -219,9 +221,10 @@ int info_one(tm_context* ctx, const char* path, const InfoSettings& s) {
         info.polygons_triangulated, info.vertices_welded, info.degenerate_faces_removed, info.duplicate_faces_removed,
         info.non_manifold_edges_split, info.non_manifold_vertices_split, info.faces_flipped, info.components_removed,
         info.orientable ? "" : "; not orientable (cut)");
-    std::printf("  geodesic  farthest pair %u - %u, edge distance %.6g  (%.1f ms)\n", pair[0], pair[1], diameter, pair_ms);
-    std::printf("            %s field from %u: max %.6g, mean %.6g over %zu vertices  (%.1f ms)\n", method, pair[0], far,
-                mean, reached, field_ms);
+    std::printf("  geodesic  farthest pair %u - %u, edge distance %.6g  (%.1f ms)\n", pair[0], pair[1], diameter,
+                pair_ms);
+    std::printf("            %s field from %u: max %.6g, mean %.6g over %zu vertices  (%.1f ms)\n", method, pair[0],
+                far, mean, reached, field_ms);
     std::printf("            surface centre %u, integral geodesic %.6g, %u evaluations  (%.1f ms)\n", centre.vertex,
                 centre.integral_geodesic, centre.evaluations, centre_ms);
     if (s.exact_centre)
@@ -341,16 +344,15 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
   return 0;
 }
 
-
-
 // ---- signatures ---------------------------------------------------------------------------
 
 const char* kDescribeUsage =
-    "usage: topomatch describe MESH... -o OUT [--method bdla|d2|mlsd|strings|mrg|fused|heat] [--seeds N]\n"
+    "usage: topomatch describe MESH... -o OUT [--method heat|bdla|d2|mlsd|strings|mrg|fused] [--seeds N]\n"
     "                          [--exact-integral] [--mrg-resolution R] [--spectrum N] [--json]\n"
     "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
     "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
-    "  --method M  bdla: thesis ch. 5, Bi-Directional LSD Analysis + EMD (default);\n"
+    "  --method M  heat (the default: the kind that does best held out, docs/HELD_OUT.md);\n"
+    "              bdla: thesis ch. 5, Bi-Directional LSD Analysis + EMD;\n"
     "              d2: Osada 2001 shape distribution; mlsd: thesis ch. 4, Modified LSD points +\n"
     "              bipartite matching; strings: Hong & Kim, topological strings of Shape\n"
     "              Diameter Function values + Hungarian matching; mrg: Hilaga 2001\n"
@@ -370,11 +372,13 @@ const char* kDescribeUsage =
     "              \"features\", \"ms\"}; a failed input is an error object on stderr\n";
 const char* kDistanceUsage =
     "usage: topomatch distance A B [--json]\n"
-    "  A and B are signature files (.tms) or meshes (described on the fly). Prints the EMD.\n"
+    "  A and B are signature files (.tms) or meshes, described on the fly with the other's kind\n"
+    "  (both meshes: the default kind, heat). Prints the kind's distance.\n"
     "  --json  {\"a\", \"b\", \"distance\"}\n";
 const char* kMatchUsage =
     "usage: topomatch match A B [--json]\n"
     "  The EMD and the flow that realises it: which topological points and rings of A were\n"
+    "  (a mesh is described as BDLA unless the other argument is a signature of another kind)\n"
     "  matched to which of B, with how much mass (largest first) and at what ground distance.\n"
     "  --json  {\"a\", \"b\", \"distance\", \"flow\": [{\"from\", \"from_kind\", \"from_vertex\", \"to\", ...}]}\n";
 const char* kExportUsage =
@@ -385,7 +389,7 @@ const char* kExportUsage =
     "          \"features\": [{\"kind\", \"vertex\", \"region\", \"position\", \"weight\"}]}\n";
 const char* kEvalUsage =
     "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...]\n"
-    "                      [--method bdla|d2|mlsd|strings|mrg|fused|heat]\n"
+    "                      [--method heat|bdla|d2|mlsd|strings|mrg|fused]\n"
     "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
     "                      [--mrg-resolution R] [--spectrum N] [--spectrum-weight W]\n"
     "  Reads DATASET_DIR/labels.csv (path,class), describes every model, ranks every model\n"
@@ -396,9 +400,9 @@ const char* kEvalUsage =
     "  --baseline F   add the curves of a baselines JSON file to the plot\n"
     "  --curves F     add the curves of an earlier eval's pr.csv to the plot (repeatable)\n"
     "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n"
-    "  --method M     bdla (default), d2 (Osada 2001), mlsd (thesis ch. 4), strings (Hong & Kim)\n"
-    "                 mrg (Hilaga 2001), fused (bdla + strings + heat) or heat (heat kernel\n"
-    "                 signature, Sun 2009); see describe --help\n"
+    "  --method M     heat (heat kernel signature, Sun 2009; the default), bdla (thesis ch. 5),\n"
+    "                 d2 (Osada 2001), mlsd (thesis ch. 4), strings (Hong & Kim), mrg (Hilaga\n"
+    "                 2001) or fused (bdla + strings + heat); see describe --help\n"
     "  --seeds N      Modified LSD seeds (bdla; default 4)\n"
     "  --exact-integral  strings: the exact integral geodesic instead of the sampled one\n"
     "  --alpha A      strings: Eq. 4 penalty slope (default 0.2)\n"
@@ -421,26 +425,17 @@ std::string stem(const std::string& path) {
   return dot == std::string::npos ? b : b.substr(0, dot);
 }
 
-// --method NAME -> signature kind; false for an unknown name.
-bool parse_method(const std::string& name, tm_signature_kind* kind) {
-  if (name == "bdla") *kind = TM_SIGNATURE_BDLA;
-  else if (name == "d2") *kind = TM_SIGNATURE_D2;
-  else if (name == "mlsd") *kind = TM_SIGNATURE_MLSD;
-  else if (name == "strings") *kind = TM_SIGNATURE_STRINGS;
-  else if (name == "mrg") *kind = TM_SIGNATURE_MRG;
-  else if (name == "fused") *kind = TM_SIGNATURE_FUSED;
-  else if (name == "heat") *kind = TM_SIGNATURE_HEAT;
-  else return false;
-  return true;
-}
-
-// A signature from a .tms file, or by describing a mesh.
-tm_status obtain_signature(tm_context* ctx, const std::string& path, tm_signature** out, tm_mesh** mesh_out = nullptr) {
+// A signature from a .tms file, or by describing a mesh with the kind's default options.
+tm_status obtain_signature(tm_context* ctx, const std::string& path, tm_signature_kind kind, tm_signature** out,
+                           tm_mesh** mesh_out = nullptr) {
   if (ends_with(path, ".tms")) return tm_signature_load(ctx, path.c_str(), out);
   tm_mesh* mesh = nullptr;
   tm_status st = tm_mesh_load(ctx, path.c_str(), nullptr, &mesh);
   if (st != TM_OK) return st;
-  st = tm_signature_compute(ctx, mesh, nullptr, out);
+  tm_describe_options o;
+  tm_describe_options_init(&o, sizeof o);
+  o.kind = kind;
+  st = tm_signature_compute(ctx, mesh, &o, out);
   if (mesh_out && st == TM_OK) {
     *mesh_out = mesh;
   } else {
@@ -455,9 +450,9 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
     return 0;
   }
   std::vector<std::string> inputs;
-  std::string out, method = "bdla";
   tm_describe_options o;
   tm_describe_options_init(&o, sizeof o);
+  std::string out, method = cli::kind_name(o.kind);  // the library's default kind
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "-o" && i + 1 < argc) {
@@ -472,8 +467,9 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
       if (!parse_u32(argv[++i], o.heat_spectrum)) return bad_number(a, argv[i], kDescribeUsage);
     } else if (a == "--method" && i + 1 < argc) {
       method = argv[++i];
-      if (!parse_method(method, &o.kind))
-        return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg, fused or heat)", kDescribeUsage);
+      if (!cli::parse_method(method, &o.kind))
+        return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg, fused or heat)",
+                           kDescribeUsage);
     } else if (a == "--json") {
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + a, kDescribeUsage);
@@ -518,15 +514,22 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
 }
 
 // The two signatures named by argv[0] and argv[1]; on failure nothing is left allocated and the
-// exit code is returned.
-int obtain_pair(tm_context* ctx, char** argv, tm_signature** a, tm_signature** b) {
-  tm_status st = obtain_signature(ctx, argv[0], a);
-  if (st != TM_OK) return fail(ctx, st, argv[0]);
-  st = obtain_signature(ctx, argv[1], b);
+// exit code is returned. A mesh is described with the kind of the other argument when that is a
+// signature file, else with `kind`.
+int obtain_pair(tm_context* ctx, char** argv, tm_signature_kind kind, tm_signature** a, tm_signature** b) {
+  const bool second_first = !ends_with(argv[0], ".tms") && ends_with(argv[1], ".tms");
+  tm_signature** first = second_first ? b : a;
+  tm_signature** second = second_first ? a : b;
+  const char* first_path = argv[second_first ? 1 : 0];
+  const char* second_path = argv[second_first ? 0 : 1];
+  tm_status st = obtain_signature(ctx, first_path, kind, first);
+  if (st != TM_OK) return fail(ctx, st, first_path);
+  if (ends_with(first_path, ".tms")) tm_signature_get_kind(ctx, *first, &kind);
+  st = obtain_signature(ctx, second_path, kind, second);
   if (st != TM_OK) {
-    tm_signature_destroy(*a);
-    *a = nullptr;
-    return fail(ctx, st, argv[1]);
+    tm_signature_destroy(*first);
+    *first = nullptr;
+    return fail(ctx, st, second_path);
   }
   return 0;
 }
@@ -552,7 +555,9 @@ int cmd_distance(tm_context* ctx, int argc, char** argv) {
   argv = pair.data();
   const bool json = cli::json_mode();
   tm_signature *a = nullptr, *b = nullptr;
-  if (const int rc = obtain_pair(ctx, argv, &a, &b)) return rc;
+  tm_describe_options defaults;
+  tm_describe_options_init(&defaults, sizeof defaults);
+  if (const int rc = obtain_pair(ctx, argv, defaults.kind, &a, &b)) return rc;
   tm_status st = TM_OK;
   double d = 0;
   st = tm_signature_distance(ctx, a, b, nullptr, &d);
@@ -578,7 +583,8 @@ int cmd_match(tm_context* ctx, int argc, char** argv) {
   argv = pair.data();
   const bool json = cli::json_mode();
   tm_signature *a = nullptr, *b = nullptr;
-  if (const int rc = obtain_pair(ctx, argv, &a, &b)) return rc;
+  // Meshes are described as BDLA, the default kind with a correspondence.
+  if (const int rc = obtain_pair(ctx, argv, TM_SIGNATURE_BDLA, &a, &b)) return rc;
   size_t n = 0, na = 0, nb = 0;
   double d = 0;
   tm_status st = tm_signature_match(ctx, a, b, nullptr, nullptr, 0, &n, &d);
@@ -605,10 +611,10 @@ int cmd_match(tm_context* ctx, int argc, char** argv) {
                 json_string(argv[1]).c_str(), d);
     for (size_t i = 0; i < n; ++i) {
       const tm_feature &x = fa[flow[i].from], &y = fb[flow[i].to];
-      std::printf("%s{\"from\":%u,\"from_kind\":\"%s\",\"from_vertex\":%u,\"to\":%u,\"to_kind\":\"%s\",\"to_vertex\":%u,"
-                  "\"mass\":%.9g,\"cost\":%.9g}",
-                  i ? "," : "", flow[i].from, kind(x), x.vertex, flow[i].to, kind(y), y.vertex, flow[i].mass,
-                  flow[i].cost);
+      std::printf(
+          "%s{\"from\":%u,\"from_kind\":\"%s\",\"from_vertex\":%u,\"to\":%u,\"to_kind\":\"%s\",\"to_vertex\":%u,"
+          "\"mass\":%.9g,\"cost\":%.9g}",
+          i ? "," : "", flow[i].from, kind(x), x.vertex, flow[i].to, kind(y), y.vertex, flow[i].mass, flow[i].cost);
     }
     std::printf("]}\n");
   } else {
@@ -617,8 +623,9 @@ int cmd_match(tm_context* ctx, int argc, char** argv) {
                        : sig_kind == TM_SIGNATURE_MLSD    ? "MLSD distance (1 - Eq. 4.11)"
                        : sig_kind == TM_SIGNATURE_STRINGS ? "strings distance (Eq. 5)"
                        : sig_kind == TM_SIGNATURE_MRG     ? "MRG distance (1 - SIM)"
-                       : sig_kind == TM_SIGNATURE_FUSED   ? "fused distance (EMD + w x strings distance; the flow is the EMD's)"
-                                                          : "distance";
+                       : sig_kind == TM_SIGNATURE_FUSED
+                           ? "fused distance (EMD + w x strings distance; the flow is the EMD's)"
+                           : "distance";
     std::printf("%s %.9g over %zu matched pairs (A: %zu features, B: %zu)\n", what, d, n, na, nb);
     std::printf("  %-22s    %-22s %8s %8s\n", "A feature", "B feature", "mass", "cost");
     for (size_t i = 0; i < n; ++i) {
@@ -626,8 +633,10 @@ int cmd_match(tm_context* ctx, int argc, char** argv) {
       char l[64], r[64];
       // An MRG node is a region, not a vertex (vertex UINT32_MAX): its mu interval instead.
       auto label = [&](char* out, size_t size, uint32_t index, const tm_feature& f) {
-        if (f.vertex == UINT32_MAX) std::snprintf(out, size, "#%u node mu[%u]", index, f.region);
-        else std::snprintf(out, size, "#%u %s @v%u", index, kind(f), f.vertex);
+        if (f.vertex == UINT32_MAX)
+          std::snprintf(out, size, "#%u node mu[%u]", index, f.region);
+        else
+          std::snprintf(out, size, "#%u %s @v%u", index, kind(f), f.vertex);
       };
       label(l, sizeof l, flow[i].from, x);
       label(r, sizeof r, flow[i].to, y);
@@ -660,7 +669,7 @@ int cmd_export_features(tm_context* ctx, int argc, char** argv) {
   if (ends_with(in, ".tms")) return usage_error("export-features needs a mesh, not a signature: " + in, kExportUsage);
   tm_signature* sig = nullptr;
   tm_mesh* mesh = nullptr;
-  tm_status st = obtain_signature(ctx, in, &sig, &mesh);
+  tm_status st = obtain_signature(ctx, in, TM_SIGNATURE_BDLA, &sig, &mesh);  // the kind with regions
   if (st != TM_OK || !mesh) {
     tm_signature_destroy(sig);
     return fail(ctx, st, in);
@@ -695,8 +704,8 @@ int cmd_export_features(tm_context* ctx, int argc, char** argv) {
     }
   for (const tm_feature& f : features)
     if (f.kind == TM_FEATURE_POINT && f.vertex < info.vertex_count) tip[f.vertex] = 1;
-  static const unsigned char palette[12][3] = {{230, 159, 0},  {86, 180, 233}, {0, 158, 115},  {240, 228, 66},
-                                               {0, 114, 178},  {213, 94, 0},   {204, 121, 167}, {153, 153, 153},
+  static const unsigned char palette[12][3] = {{230, 159, 0},   {86, 180, 233},  {0, 158, 115},   {240, 228, 66},
+                                               {0, 114, 178},   {213, 94, 0},    {204, 121, 167}, {153, 153, 153},
                                                {166, 206, 227}, {178, 223, 138}, {251, 154, 153}, {202, 178, 214}};
   std::ostringstream ply;
   ply << "ply\nformat ascii 1.0\ncomment topomatch export-features: colour = bounded region, dark = ring, white = "
@@ -712,7 +721,8 @@ int cmd_export_features(tm_context* ctx, int argc, char** argv) {
     ply << static_cast<float>(pos[3 * v]) << ' ' << static_cast<float>(pos[3 * v + 1]) << ' '
         << static_cast<float>(pos[3 * v + 2]) << ' ' << r << ' ' << g << ' ' << b << ' ' << region[v] << '\n';
   }
-  for (size_t f = 0; f < info.face_count; ++f) ply << "3 " << idx[3 * f] << ' ' << idx[3 * f + 1] << ' ' << idx[3 * f + 2] << '\n';
+  for (size_t f = 0; f < info.face_count; ++f)
+    ply << "3 " << idx[3 * f] << ' ' << idx[3 * f + 1] << ' ' << idx[3 * f + 2] << '\n';
   std::ofstream file(out, std::ios::binary);
   file << ply.str();
   file.close();
@@ -806,11 +816,12 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     std::printf("%s", kEvalUsage);
     return 0;
   }
-  std::string dir, matrix_path, out_dir, baseline, method = "bdla";
+  std::string dir, matrix_path, out_dir, baseline;
   std::vector<std::string> classes, curve_files;
   const bool json = cli::json_mode();
   tm_describe_options describe;
   tm_describe_options_init(&describe, sizeof describe);
+  std::string method = cli::kind_name(describe.kind);  // the library's default kind
   tm_distance_options distance;
   tm_distance_options_init(&distance, sizeof distance);
   for (int i = 0; i < argc; ++i) {
@@ -850,7 +861,7 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     }
   }
   if (dir.empty()) return usage_error("", kEvalUsage);
-  if (!parse_method(method, &describe.kind))
+  if (!cli::parse_method(method, &describe.kind))
     return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg, fused or heat)", kEvalUsage);
   std::ifstream labels_file(dir + "/labels.csv");
   if (!labels_file) return fail("cannot read " + dir + "/labels.csv");
@@ -937,7 +948,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   }
   std::ofstream(out_dir + "/pr.csv") << topomatch::precision_recall_csv(curves);
   std::ofstream(out_dir + "/pr.svg") << topomatch::precision_recall_svg(
-      curves, "Precision-recall: " + stem(dir) + (classes.empty() ? "" : " (" + std::to_string(classes.size()) + " classes)"));
+      curves,
+      "Precision-recall: " + stem(dir) + (classes.empty() ? "" : " (" + std::to_string(classes.size()) + " classes)"));
   const double med_load = median(load_ms), med_describe = median(describe_ms), med_compare = median(compare_ms);
   if (json) {
     std::printf(
@@ -951,14 +963,15 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     std::printf("]}\n");
   } else {
     std::printf("%s: %zu models, %zu classes, method %s\n", dir.c_str(), n, scores.classes.size(), method.c_str());
-    std::printf("  NN %.3f  FT %.3f  ST %.3f  E %.3f  DCG %.3f\n", scores.nn, scores.ft, scores.st, scores.e, scores.dcg);
-    std::printf("  median per mesh: load + repair %.1f ms, describe %.1f ms; per comparison %.4f ms (all %zu pairs: %.2f s)\n",
-                med_load, med_describe, med_compare, n * (n - 1) / 2, all_ms / 1000);
+    std::printf("  NN %.3f  FT %.3f  ST %.3f  E %.3f  DCG %.3f\n", scores.nn, scores.ft, scores.st, scores.e,
+                scores.dcg);
+    std::printf(
+        "  median per mesh: load + repair %.1f ms, describe %.1f ms; per comparison %.4f ms (all %zu pairs: %.2f s)\n",
+        med_load, med_describe, med_compare, n * (n - 1) / 2, all_ms / 1000);
     std::printf("  precision-recall: %s/pr.csv, %s/pr.svg\n", out_dir.c_str(), out_dir.c_str());
   }
   return 0;
 }
-
 
 // The main job: a library of synthetic creatures (several poses of every class), each described
 // once; then held-out poses query it and the ranked results are printed.
@@ -1012,49 +1025,83 @@ int demo_retrieval(tm_context* ctx, const InfoSettings& s) {
   } else {
     std::printf("%zu models described, median %.0f ms each\n\n", library.size(), median(describe_ms));
   }
+  // The library goes into the metric index (the default kind's, as the signatures are), and each
+  // query is a k-nearest search: exact answers, with the distances evaluated counted.
+  tm_index_options io;
+  tm_index_options_init(&io, sizeof io);
+  tm_index* index = nullptr;
+  std::vector<uint64_t> ids;
+  std::vector<const tm_signature*> sigs;
+  for (size_t i = 0; i < library.size(); ++i) ids.push_back(i), sigs.push_back(library[i].sig);
+  tm_status ist = tm_index_create(ctx, &io, &index);
+  if (ist == TM_OK) ist = tm_index_add_batch(ctx, index, ids.data(), sigs.data(), sigs.size());
+  if (ist != TM_OK) {
+    if (json) std::printf("]}\n");
+    tm_index_destroy(index);
+    for (Item& it : library) tm_signature_destroy(it.sig);
+    return fail(ctx, ist, "index");
+  }
   int correct = 0;
+  uint64_t evaluations = 0;
   for (tm_creature_class c = 0; c < classes; ++c) {
     tm_signature* q = nullptr;
     double ms = 0;
-    const tm_status st = make(c, 90000 + static_cast<uint64_t>(c), &q, &ms);
+    tm_status st = make(c, 90000 + static_cast<uint64_t>(c), &q, &ms);
+    tm_index_hit hits[5];
+    size_t found = 0;
+    tm_index_query_stats stats;
+    std::memset(&stats, 0, sizeof stats);
+    stats.struct_size = sizeof stats;
+    if (st == TM_OK) st = tm_index_knn(ctx, index, q, 5, hits, 5, &found, &stats);
     if (st != TM_OK) {
       if (json) std::printf("]}\n");  // stdout stays one parseable object
+      tm_signature_destroy(q);
+      tm_index_destroy(index);
       for (Item& it : library) tm_signature_destroy(it.sig);
       return fail(ctx, st, "query");
     }
-    std::vector<std::pair<double, size_t>> ranked;
-    for (size_t i = 0; i < library.size(); ++i) {
-      double d = 0;
-      tm_signature_distance(ctx, q, library[i].sig, nullptr, &d);
-      ranked.push_back({d, i});
-    }
-    std::sort(ranked.begin(), ranked.end());
-    correct += library[ranked[0].second].creature == c;
+    evaluations += stats.exact_evaluations;
+    correct += found > 0 && library[hits[0].id].creature == c;
+    const std::string name = tm_creature_class_name(c);
     if (json) {
-      std::printf("%s{\"class\":%s,\"describe_ms\":%.3f,\"nearest\":[", c ? "," : "",
-                  json_string(tm_creature_class_name(c)).c_str(), ms);
-      for (int r = 0; r < 5; ++r) {
-        const Item& it = library[ranked[r].second];
-        std::printf("%s{\"rank\":%d,\"name\":%s,\"class\":%s,\"distance\":%.17g}", r ? "," : "", r + 1,
+      std::printf("%s{\"class\":%s,\"describe_ms\":%.3f,\"exact_evaluations\":%llu,\"nearest\":[", c ? "," : "",
+                  json_string(name).c_str(), ms, static_cast<unsigned long long>(stats.exact_evaluations));
+      for (size_t r = 0; r < found; ++r) {
+        const Item& it = library[hits[r].id];
+        std::printf("%s{\"rank\":%zu,\"name\":%s,\"class\":%s,\"distance\":%.17g}", r ? "," : "", r + 1,
                     json_string(it.name).c_str(), json_string(tm_creature_class_name(it.creature)).c_str(),
-                    ranked[r].first);
+                    hits[r].distance);
       }
       std::printf("]}");
     } else {
-      std::printf("query: a new pose of a %s (described in %.0f ms)\n", tm_creature_class_name(c), ms);
-      for (int r = 0; r < 5; ++r) {
-        const Item& it = library[ranked[r].second];
-        std::printf("  %d. %-14s distance %.4f %s\n", r + 1, it.name.c_str(), ranked[r].first,
+      const bool vowel = !name.empty() && std::strchr("aeiou", name[0]) != nullptr;
+      std::printf("query: a new pose of %s %s (described in %.0f ms; %llu of %zu distances evaluated)\n",
+                  vowel ? "an" : "a", name.c_str(), ms, static_cast<unsigned long long>(stats.exact_evaluations),
+                  library.size());
+      for (size_t r = 0; r < found; ++r) {
+        const Item& it = library[hits[r].id];
+        std::printf("  %zu. %-14s distance %.4f %s\n", r + 1, it.name.c_str(), hits[r].distance,
                     it.creature == c ? "" : "  <- other class");
       }
     }
     tm_signature_destroy(q);
   }
+  tm_index_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  tm_index_get_info(ctx, index, &info);
+  const char* kind_name = cli::kind_name(info.kind);
   if (json) {
-    std::printf("],\"nearest_in_class\":%d,\"query_count\":%d}\n", correct, classes);
+    std::printf("],\"kind\":%s,\"nearest_in_class\":%d,\"query_count\":%d,\"exact_evaluations\":%llu}\n",
+                json_string(kind_name).c_str(), correct, classes, static_cast<unsigned long long>(evaluations));
   } else {
-    std::printf("\nnearest neighbour in the query's class for %d of %d queries\n", correct, classes);
+    std::printf(
+        "\nnearest neighbour in the query's class for %d of %d queries (%s signatures, index: %llu of %zu "
+        "distances evaluated)\n",
+        correct, classes, kind_name, static_cast<unsigned long long>(evaluations),
+        static_cast<size_t>(classes) * library.size());
   }
+  tm_index_destroy(index);
   for (Item& it : library) tm_signature_destroy(it.sig);
   (void)s;
   return 0;

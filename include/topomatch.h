@@ -46,7 +46,13 @@
  *
  * Changes (pre-1.0: the minor version marks an ABI change; compare tm_version() with
  * TOPOMATCH_VERSION)
- * - 0.3.0: tm_capabilities and tm_signature_kind_get_info. Every released layout of every struct
+ * - 0.3.0: the index holds any metric kind (tm_index_options.kind, tm_index_info.kind; the saved
+ *   index format version 2 for HEAT and D2, BDLA indexes are still written as version 1); the
+ *   default kind is TM_SIGNATURE_HEAT (tm_describe_options_init, a NULL tm_describe_options,
+ *   tm_index_options_init): a caller that relied on the BDLA default without setting kind now
+ *   gets heat signatures, whatever its layout (set kind = TM_SIGNATURE_BDLA to keep them), while
+ *   tm_index_options of the 0.2 layout (48 bytes) still make a BDLA index. tm_index_query_mesh with NULL describe options
+ *   describes with the index's kind. tm_capabilities and tm_signature_kind_get_info. Every released layout of every struct
  *   is known to the library (the rule above): 0.2.0 read the tail padding of the 112-byte
  *   tm_describe_options (the layout ending at mrg_base_vertices) as heat_eigenpairs, and wrote
  *   tm_centre_result without looking at its struct_size. One array-output convention:
@@ -582,12 +588,15 @@ typedef struct tm_signature_kind_info {
 TM_API tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out) TM_NOEXCEPT;
 
 /* ---------------------------------------------------------------------------------------------- */
-/* Metric index (thesis Sec. 7.2): exact k-nearest and range search over BDLA signatures            */
+/* Metric index (thesis Sec. 7.2): exact k-nearest and range search over one metric kind           */
 /*
- * EMD between signatures of total mass 1 under the Eq. 5.18 norm is a metric, so a vantage-point
- * tree prunes by the triangle inequality and the weighted-centroid bound skips most other EMDs.
- * Results are exactly those of a brute-force scan: same ids, same distances (bit for bit what
- * tm_signature_distance(query, entry) returns with the index's distance options), ties by id.
+ * An index holds signatures of one kind whose distance is a metric (tm_signature_kind_info's
+ * indexable: HEAT, the default, BDLA and D2), so a vantage-point tree prunes by the triangle
+ * inequality, and a per-kind lower bound (BDLA: the weighted-centroid bound; HEAT and D2: sums of
+ * groups of values) skips most other evaluations. Results are exactly those of a brute-force
+ * scan: same ids, same distances (bit for bit what tm_signature_distance(query, entry) returns with
+ * the index's distance options), ties by id. A signature or query of another kind is refused
+ * (TM_ERROR_INVALID_ARGUMENT), and so is an index of a kind that is not a metric.
  *
  * Thread safety: queries (knn, range, query_mesh, size, contains, get_label, save, serialize) may
  * run from many threads at once on one index; add, add_batch, remove and rebuild take a writer
@@ -607,6 +616,9 @@ typedef struct tm_index_options {
   uint64_t seed;                /* vantage-point sampling, default 1: same input, same index */
   tm_progress_fn progress;      /* tm_index_add_batch progress; nonzero return cancels */
   void* progress_user_data;
+  /* 0.3.0: the kind every entry and query is; default TM_SIGNATURE_HEAT (tm_index_options_init).
+   * A caller of an older layout (struct_size 48) gets TM_SIGNATURE_BDLA, what its index held. */
+  tm_signature_kind kind;
 } tm_index_options;
 
 typedef struct tm_index_hit {
@@ -648,6 +660,7 @@ typedef struct tm_index_info {
   uint64_t index_bytes;      /* everything else: ids, centroid codes, tree, id table, labels, prefilter */
   uint32_t leaf_size;
   int32_t uses_flann;        /* the centroid prefilter is FLANN's kd-tree (1) or a scan (0) */
+  tm_signature_kind kind;    /* 0.3.0: the kind of every entry */
 } tm_index_info;
 /* info->struct_size bytes at most are written (any size from the first release's on). */
 TM_API tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) TM_NOEXCEPT;

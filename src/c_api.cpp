@@ -15,6 +15,7 @@
 #include "index/index_io.h"
 #include "index/signature_index.h"
 #include "io/mesh_io.h"
+#include "match/kind_table.h"
 #include "match/signature_distance.h"
 #include "mesh/repair.h"
 #include "mesh/topology.h"
@@ -327,10 +328,12 @@ static_assert(Layouts<tm_batch_options>::ends[0] == TM_FIELD_END(tm_batch_option
 template <>
 struct Layouts<tm_index_options> {
   static constexpr size_t ends[] = {
-      48,  // 0.2.0 (767ba85) .. 0.3.0: progress_user_data
+      48,  // 0.2.0 (767ba85): progress_user_data
+      52,  // 0.3.0: kind
   };
 };
 static_assert(Layouts<tm_index_options>::ends[0] == TM_FIELD_END(tm_index_options, progress_user_data), "layout");
+static_assert(Layouts<tm_index_options>::ends[1] == TM_FIELD_END(tm_index_options, kind), "layout");
 
 // tm_index_query_stats (written)
 template <>
@@ -345,10 +348,12 @@ static_assert(Layouts<tm_index_query_stats>::ends[0] == TM_FIELD_END(tm_index_qu
 template <>
 struct Layouts<tm_index_info> {
   static constexpr size_t ends[] = {
-      48,  // 0.2.0 (767ba85) .. 0.3.0: uses_flann
+      48,  // 0.2.0 (767ba85): uses_flann
+      52,  // 0.3.0: kind
   };
 };
 static_assert(Layouts<tm_index_info>::ends[0] == TM_FIELD_END(tm_index_info, uses_flann), "layout");
+static_assert(Layouts<tm_index_info>::ends[1] == TM_FIELD_END(tm_index_info, kind), "layout");
 
 // tm_capabilities_info (written)
 template <>
@@ -495,7 +500,7 @@ tm_describe_options describe_defaults() {
   std::memset(&o, 0, sizeof o);
   const tp::DescribeOptions d;
   o.struct_size = sizeof o;
-  o.kind = TM_SIGNATURE_BDLA;
+  o.kind = static_cast<tm_signature_kind>(tp::kDefaultSignatureKind);
   o.seed_count = d.topology.seed_count;
   o.normal_angle_threshold_deg = d.topology.normal_angle_threshold_deg;
   o.d2_sample_pairs = d.d2.sample_pairs;
@@ -548,6 +553,7 @@ tm_index_options index_defaults() {
   o.leaf_size = d.leaf_size;
   o.num_threads = 0;
   o.seed = d.seed;
+  o.kind = static_cast<tm_signature_kind>(tp::kDefaultSignatureKind);
   return o;
 }
 
@@ -612,38 +618,13 @@ void log_repair(const tm_context* ctx, const tm_mesh* m) {
                               .c_str());
 }
 
-// What each signature kind is, for tm_capabilities and tm_signature_kind_get_info. A new kind adds
-// its row. Versions: the saved form of each kind (signature/signature_io.h) is written as version
-// 1 unless named here; HEAT and FUSED changed in versions 2 and 3. indexable: what tm_index_create
-// can make an index of, BDLA only until tm_index_options names a kind (then index_kind_supported).
-struct KindRow {
-  tm_signature_kind kind;
-  const char* name;
-  bool metric, indexable, features, correspondence;
-  uint32_t format_version, versions_read;
-};
-constexpr uint32_t kV1 = 1u << 1, kV2 = 1u << 2, kV3 = 1u << 3;
-constexpr KindRow kKinds[] = {
-    {TM_SIGNATURE_BDLA, "bdla", true, true, true, true, 1, kV1},
-    {TM_SIGNATURE_D2, "d2", true, false, false, false, 1, kV1},
-    {TM_SIGNATURE_MLSD, "mlsd", false, false, true, true, 1, kV1},
-    {TM_SIGNATURE_STRINGS, "strings", false, false, true, true, 1, kV1},
-    {TM_SIGNATURE_MRG, "mrg", false, false, true, true, 1, kV1},
-    {TM_SIGNATURE_FUSED, "fused", false, false, true, true, 3, kV1 | kV2 | kV3},
-    {TM_SIGNATURE_HEAT, "heat", true, false, false, false, 3, kV1 | kV3},
-};
-static_assert(tp::kSignatureFormatVersion == 3, "a new signature format version: update kKinds' versions");
-
-const KindRow* find_kind(tm_signature_kind kind) {
-  for (const KindRow& k : kKinds)
-    if (k.kind == kind) return &k;
-  return nullptr;
-}
-
-uint64_t kind_mask(bool KindRow::*flag) {
+// A mask of the kinds of match/kind_table.h for which `has` holds (every kind when it is null).
+uint64_t kind_mask(bool (*has)(const tp::KindEntry&)) {
+  size_t n = 0;
+  const tp::KindEntry* kinds = tp::kind_entries(&n);
   uint64_t m = 0;
-  for (const KindRow& k : kKinds)
-    if (!flag || k.*flag) m |= uint64_t{1} << k.kind;
+  for (size_t i = 0; i < n; ++i)
+    if (!has || has(kinds[i])) m |= uint64_t{1} << static_cast<uint32_t>(kinds[i].kind);
   return m;
 }
 
@@ -653,24 +634,42 @@ extern "C" {
 
 const char* tm_status_string(tm_status status) noexcept {
   switch (status) {
-    case TM_OK: return "TM_OK";
-    case TM_ERROR_INVALID_ARGUMENT: return "TM_ERROR_INVALID_ARGUMENT";
-    case TM_ERROR_OUT_OF_MEMORY: return "TM_ERROR_OUT_OF_MEMORY";
-    case TM_ERROR_IO: return "TM_ERROR_IO";
-    case TM_ERROR_UNKNOWN_FORMAT: return "TM_ERROR_UNKNOWN_FORMAT";
-    case TM_ERROR_MALFORMED: return "TM_ERROR_MALFORMED";
-    case TM_ERROR_TRUNCATED: return "TM_ERROR_TRUNCATED";
-    case TM_ERROR_OUT_OF_RANGE: return "TM_ERROR_OUT_OF_RANGE";
-    case TM_ERROR_NON_FINITE: return "TM_ERROR_NON_FINITE";
-    case TM_ERROR_EMPTY_MESH: return "TM_ERROR_EMPTY_MESH";
-    case TM_ERROR_LIMIT_EXCEEDED: return "TM_ERROR_LIMIT_EXCEEDED";
-    case TM_ERROR_INVALID_MESH: return "TM_ERROR_INVALID_MESH";
-    case TM_ERROR_BUFFER_TOO_SMALL: return "TM_ERROR_BUFFER_TOO_SMALL";
-    case TM_ERROR_CANCELLED: return "TM_ERROR_CANCELLED";
-    case TM_ERROR_VERSION_MISMATCH: return "TM_ERROR_VERSION_MISMATCH";
-    case TM_ERROR_CORRUPT_DATA: return "TM_ERROR_CORRUPT_DATA";
-    case TM_ERROR_INTERNAL: return "TM_ERROR_INTERNAL";
-    default: return "TM_UNKNOWN";
+    case TM_OK:
+      return "TM_OK";
+    case TM_ERROR_INVALID_ARGUMENT:
+      return "TM_ERROR_INVALID_ARGUMENT";
+    case TM_ERROR_OUT_OF_MEMORY:
+      return "TM_ERROR_OUT_OF_MEMORY";
+    case TM_ERROR_IO:
+      return "TM_ERROR_IO";
+    case TM_ERROR_UNKNOWN_FORMAT:
+      return "TM_ERROR_UNKNOWN_FORMAT";
+    case TM_ERROR_MALFORMED:
+      return "TM_ERROR_MALFORMED";
+    case TM_ERROR_TRUNCATED:
+      return "TM_ERROR_TRUNCATED";
+    case TM_ERROR_OUT_OF_RANGE:
+      return "TM_ERROR_OUT_OF_RANGE";
+    case TM_ERROR_NON_FINITE:
+      return "TM_ERROR_NON_FINITE";
+    case TM_ERROR_EMPTY_MESH:
+      return "TM_ERROR_EMPTY_MESH";
+    case TM_ERROR_LIMIT_EXCEEDED:
+      return "TM_ERROR_LIMIT_EXCEEDED";
+    case TM_ERROR_INVALID_MESH:
+      return "TM_ERROR_INVALID_MESH";
+    case TM_ERROR_BUFFER_TOO_SMALL:
+      return "TM_ERROR_BUFFER_TOO_SMALL";
+    case TM_ERROR_CANCELLED:
+      return "TM_ERROR_CANCELLED";
+    case TM_ERROR_VERSION_MISMATCH:
+      return "TM_ERROR_VERSION_MISMATCH";
+    case TM_ERROR_CORRUPT_DATA:
+      return "TM_ERROR_CORRUPT_DATA";
+    case TM_ERROR_INTERNAL:
+      return "TM_ERROR_INTERNAL";
+    default:
+      return "TM_UNKNOWN";
   }
 }
 
@@ -697,8 +696,8 @@ tm_status tm_capabilities(tm_capabilities_info* out) noexcept {
   c.struct_size = sizeof c;
   c.version = TOPOMATCH_VERSION;
   c.signature_kinds = kind_mask(nullptr);
-  c.metric_kinds = kind_mask(&KindRow::metric);
-  c.indexable_kinds = kind_mask(&KindRow::indexable);
+  c.metric_kinds = kind_mask([](const tp::KindEntry& k) { return k.metric; });
+  c.indexable_kinds = kind_mask([](const tp::KindEntry& k) { return k.index != tp::IndexStorage::kNone; });
   c.signature_format_version = tp::kSignatureFormatVersion;
   c.index_format_version = tp::kIndexFormatVersion;
 #ifdef TOPOMATCH_HAVE_FLANN
@@ -717,15 +716,15 @@ tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_i
   if (caller_end<tm_signature_kind_info>(out->struct_size) == 0)
     return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
                   "tm_signature_kind_info.struct_size is below the first release's (set it to sizeof)");
-  const KindRow* k = find_kind(kind);
+  const tp::KindEntry* k = kind >= 0 ? tp::find_kind(static_cast<tp::SignatureKind>(kind)) : nullptr;
   if (!k) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "unknown tm_signature_kind (see tm_capabilities)");
   tm_signature_kind_info i;
   std::memset(&i, 0, sizeof i);
   i.struct_size = sizeof i;
-  i.kind = k->kind;
+  i.kind = static_cast<tm_signature_kind>(k->kind);
   i.name = k->name;
   i.is_metric = k->metric;
-  i.indexable = k->indexable;
+  i.indexable = k->index != tp::IndexStorage::kNone;
   i.has_features = k->features;
   i.has_correspondence = k->correspondence;
   i.format_version = k->format_version;
@@ -808,8 +807,8 @@ tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size
   tm_status st;
   if (!to_settings(context, options, s, st)) return st;
   TM_TRY
-  const tp::TriangleSoup soup = tp::read_mesh(static_cast<const uint8_t*>(data), size,
-                                              static_cast<tp::MeshFormat>(format), s.limits);
+  const tp::TriangleSoup soup =
+      tp::read_mesh(static_cast<const uint8_t*>(data), size, static_cast<tp::MeshFormat>(format), s.limits);
   *out_mesh = make_mesh(soup, s);
   log_repair(context, *out_mesh);
   return TM_OK;
@@ -978,7 +977,8 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, sources && source_count > 0, "at least one source vertex is required");
-  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
+  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING,
+             "unknown tm_geodesic_method");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const uint32_t n = mesh->mesh.n_vertices();
   if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need %u doubles", n);
@@ -1007,9 +1007,9 @@ tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32
   const std::vector<tp::FarthestPair> pairs = tp::farthest_pairs(mesh->mesh);
   if (pairs.empty()) return report(context, TM_ERROR_INVALID_MESH, "the mesh has no vertices");
   // The component of largest extent stands for the mesh.
-  const auto best = std::max_element(pairs.begin(), pairs.end(), [](const tp::FarthestPair& a, const tp::FarthestPair& b) {
-    return a.distance < b.distance;
-  });
+  const auto best =
+      std::max_element(pairs.begin(), pairs.end(),
+                       [](const tp::FarthestPair& a, const tp::FarthestPair& b) { return a.distance < b.distance; });
   out_vertices[0] = best->a.idx;
   out_vertices[1] = best->b.idx;
   *out_distance = best->distance;
@@ -1023,7 +1023,8 @@ tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, co
   context->clear_error();
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, (vertices && out) || count == 0, "vertices or out is NULL");
-  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
+  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING,
+             "unknown tm_geodesic_method");
   TM_TRY
   for (size_t i = 0; i < count; ++i)
     if (vertices[i] >= mesh->mesh.n_vertices())
@@ -1044,11 +1045,13 @@ tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_ge
   TM_REQUIRE(context, result, "result is NULL");
   TM_REQUIRE(context, caller_end<tm_centre_result>(result->struct_size) != 0,
              "tm_centre_result.struct_size is below the first release's (set it to sizeof)");
-  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING, "unknown tm_geodesic_method");
+  TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING,
+             "unknown tm_geodesic_method");
   TM_TRY
   tp::SurfaceCentreOptions o;
   o.integral.solver = to_solver(method);
-  const tp::SurfaceCentre c = exact ? tp::exact_surface_centre(mesh->mesh, o) : tp::hierarchical_surface_centre(mesh->mesh, o);
+  const tp::SurfaceCentre c =
+      exact ? tp::exact_surface_centre(mesh->mesh, o) : tp::hierarchical_surface_centre(mesh->mesh, o);
   tm_centre_result r;
   std::memset(&r, 0, sizeof r);
   r.struct_size = sizeof r;
@@ -1152,10 +1155,7 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   tm_describe_options o = describe_defaults();
   TM_REQUIRE(context, read_options(options, o),
              "tm_describe_options.struct_size is below the first release's (use tm_describe_options_init)");
-  TM_REQUIRE(context,
-             o.kind == TM_SIGNATURE_BDLA || o.kind == TM_SIGNATURE_D2 || o.kind == TM_SIGNATURE_MLSD ||
-                 o.kind == TM_SIGNATURE_STRINGS || o.kind == TM_SIGNATURE_MRG || o.kind == TM_SIGNATURE_FUSED ||
-                 o.kind == TM_SIGNATURE_HEAT,
+  TM_REQUIRE(context, o.kind >= 0 && tp::find_kind(static_cast<tp::SignatureKind>(o.kind)),
              "unknown tm_signature_kind (TM_SIGNATURE_BDLA, TM_SIGNATURE_D2, TM_SIGNATURE_MLSD, "
              "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG, TM_SIGNATURE_FUSED or TM_SIGNATURE_HEAT)");
   TM_REQUIRE(context, o.strings_sdf_rays >= 1 && o.strings_sdf_rays <= 1024, "strings_sdf_rays must be in [1, 1024]");
@@ -1167,7 +1167,8 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
              "strings_base_vertices must be in [1, 65536]");
   TM_REQUIRE(context, o.mrg_resolution >= 1 && o.mrg_resolution <= tp::kMaxReebResolution,
              "mrg_resolution must be in [1, 10]");
-  TM_REQUIRE(context, o.mrg_base_vertices >= 1 && o.mrg_base_vertices <= 65536, "mrg_base_vertices must be in [1, 65536]");
+  TM_REQUIRE(context, o.mrg_base_vertices >= 1 && o.mrg_base_vertices <= 65536,
+             "mrg_base_vertices must be in [1, 65536]");
   TM_REQUIRE(context, o.heat_eigenpairs >= 1 && o.heat_eigenpairs <= tp::kMaxHeatEigenpairs,
              "heat_eigenpairs must be in [1, 1000]");
   TM_REQUIRE(context, o.heat_spectrum < o.heat_eigenpairs, "heat_spectrum must be below heat_eigenpairs");
@@ -1175,8 +1176,9 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
              "d2_sample_pairs must be in [1, 1e7]");
   TM_REQUIRE(context, o.d2_bins >= 1 && o.d2_bins <= tp::kMaxD2Bins, "d2_bins must be in [1, 4096]");
   TM_REQUIRE(context, o.seed_count >= 2 && o.seed_count <= 64, "seed_count must be in [2, 64]");
-  TM_REQUIRE(context, std::isfinite(o.normal_angle_threshold_deg) && o.normal_angle_threshold_deg >= 0 &&
-                          o.normal_angle_threshold_deg <= 180,
+  TM_REQUIRE(context,
+             std::isfinite(o.normal_angle_threshold_deg) && o.normal_angle_threshold_deg >= 0 &&
+                 o.normal_angle_threshold_deg <= 180,
              "normal_angle_threshold_deg must be in [0, 180]");
   TM_TRY
   tp::DescribeOptions d;
@@ -1561,11 +1563,19 @@ tm_status tm_index_create(tm_context* context, const tm_index_options* options, 
   tm_index_options o = index_defaults();
   TM_REQUIRE(context, read_options(options, o),
              "tm_index_options.struct_size is below the first release's (use tm_index_options_init)");
+  // A caller of the 0.2 layout made BDLA indexes (the only kind then).
+  if (options && caller_end<tm_index_options>(options->struct_size) < TM_FIELD_END(tm_index_options, kind))
+    o.kind = TM_SIGNATURE_BDLA;
+  {
+    std::string why;
+    TM_REQUIRE(context, tp::index_kind_supported(static_cast<tp::SignatureKind>(o.kind), &why), "%s", why.c_str());
+  }
   tp::IndexOptions io;
   tm_status st;
   tp::DistanceOptions distance;
   if (!to_distance(context, o.distance, distance, st)) return st;
-  io.distance = distance.bdla;  // the index holds BDLA signatures only
+  io.kind = static_cast<tp::SignatureKind>(o.kind);
+  io.distance = distance;
   TM_REQUIRE(context, o.leaf_size >= 1 && o.leaf_size <= 4096, "leaf_size must be in [1, 4096]");
   TM_REQUIRE(context, o.num_threads <= 256, "num_threads must be at most 256");
   io.leaf_size = o.leaf_size;
@@ -1669,6 +1679,7 @@ tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index
   out.index_bytes = m.index_bytes;
   out.leaf_size = o.leaf_size;
   out.uses_flann = index->index.uses_flann() ? 1 : 0;
+  out.kind = static_cast<tm_signature_kind>(o.kind);
   write_result(info, out);
   return TM_OK;
   TM_CATCH(context)
@@ -1681,12 +1692,19 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
   TM_REQUIRE(context, caller_end<tm_distance_options>(out->struct_size) != 0,
              "tm_distance_options.struct_size is below the first release's (use tm_distance_options_init)");
   TM_TRY
-  const tp::GroundDistanceOptions& g = index->index.options().distance;
+  const tp::DistanceOptions& x = index->index.options().distance;
   tm_distance_options d = distance_defaults();
-  d.w_geodesic = g.w_geodesic;
-  d.w_curvature = g.w_curvature;
-  d.w_area = g.w_area;
-  d.w_distance = g.w_distance;
+  d.w_geodesic = x.bdla.w_geodesic;
+  d.w_curvature = x.bdla.w_curvature;
+  d.w_area = x.bdla.w_area;
+  d.w_distance = x.bdla.w_distance;
+  d.mlsd_w_t = x.mlsd.w_t;
+  d.mlsd_w_s = x.mlsd.w_s;
+  d.strings_alpha = x.strings.alpha;
+  d.mrg_weight = x.reeb.weight;
+  d.fused_strings_weight = x.fused.strings_weight;
+  d.fused_heat_exponent = x.fused.heat_exponent;
+  d.heat_spectrum_weight = x.heat.spectrum_weight;
   write_result(out, d);
   return TM_OK;
   TM_CATCH(context)
@@ -1800,7 +1818,10 @@ tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const 
   context->clear_error();
   TM_REQUIRE(context, index && mesh && out_count, "index, mesh or out_count is NULL");
   tm_signature* sig = nullptr;
-  const tm_status st = tm_signature_compute(context, mesh, describe, &sig);
+  // Without describe options, the index's kind with its defaults.
+  tm_describe_options d = describe_defaults();
+  d.kind = static_cast<tm_signature_kind>(index->index.kind());
+  const tm_status st = tm_signature_compute(context, mesh, describe ? describe : &d, &sig);
   if (st != TM_OK) return st;
   const tm_status r = tm_index_knn(context, index, sig, k, out, capacity, out_count, stats);
   tm_signature_destroy(sig);

@@ -150,8 +150,9 @@ TEST(CApi, create_from_strided_float_view_welds_and_reports) {
   struct V {
     float p[3], n[3], uv[2];
   };
-  std::vector<V> verts = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}},
-                          {{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}}, {{0, 1, 0}, {0, 0, 1}, {0, 1}}};
+  std::vector<V> verts = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}},
+                          {{1, 1, 0}, {0, 0, 1}, {1, 1}}, {{0, 0, 0}, {0, 0, 1}, {0, 0}},
+                          {{1, 1, 0}, {0, 0, 1}, {1, 1}}, {{0, 1, 0}, {0, 0, 1}, {0, 1}}};
   const uint32_t idx[6] = {0, 1, 2, 3, 4, 5};
   tm_mesh_view view;
   tm_mesh_view_init(&view, sizeof view);
@@ -224,13 +225,16 @@ TEST(CApi, bad_options_are_rejected) {
   tm_mesh_options_init(&o, sizeof o);
   tm_mesh* m = nullptr;
   o.struct_size = 8;
-  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m),
+            TM_ERROR_INVALID_ARGUMENT);
   tm_mesh_options_init(&o, sizeof o);
   o.weld_tolerance = -1;
-  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m),
+            TM_ERROR_INVALID_ARGUMENT);
   tm_mesh_options_init(&o, sizeof o);
   o.max_vertices = 3;
-  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m), TM_ERROR_LIMIT_EXCEEDED);
+  EXPECT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, &o, &m),
+            TM_ERROR_LIMIT_EXCEEDED);
   EXPECT_EQ(m, nullptr);
 }
 
@@ -364,15 +368,18 @@ TEST(CApi, geodesic_entry_points_agree_with_their_bounds) {
   ASSERT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, TM_GEODESIC_HEAT, heat.data(), heat.size()), TM_OK);
   EXPECT_NEAR(dj[pair[1]], diameter, 1e-9 * diameter);
   for (size_t v = 0; v < info.vertex_count; ++v) {
-    const double e = std::sqrt(std::pow(pos[3 * v] - pos[3 * pair[0]], 2) + std::pow(pos[3 * v + 1] - pos[3 * pair[0] + 1], 2) +
-                               std::pow(pos[3 * v + 2] - pos[3 * pair[0] + 2], 2));
+    const double e =
+        std::sqrt(std::pow(pos[3 * v] - pos[3 * pair[0]], 2) + std::pow(pos[3 * v + 1] - pos[3 * pair[0] + 1], 2) +
+                  std::pow(pos[3 * v + 2] - pos[3 * pair[0] + 2], 2));
     EXPECT_GE(fm[v], e * (1 - 1e-9));
     EXPECT_LE(fm[v], dj[v] * (1 + 1e-9));
   }
   EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, 7, fm.data(), fm.size()), TM_ERROR_INVALID_ARGUMENT);
-  EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, TM_GEODESIC_DIJKSTRA, fm.data(), 3), TM_ERROR_BUFFER_TOO_SMALL);
+  EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, pair, 1, TM_GEODESIC_DIJKSTRA, fm.data(), 3),
+            TM_ERROR_BUFFER_TOO_SMALL);
   const uint32_t bad = static_cast<uint32_t>(info.vertex_count);
-  EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, &bad, 1, TM_GEODESIC_DIJKSTRA, fm.data(), fm.size()), TM_ERROR_OUT_OF_RANGE);
+  EXPECT_EQ(tm_mesh_geodesic_distance(c.ctx, m, &bad, 1, TM_GEODESIC_DIJKSTRA, fm.data(), fm.size()),
+            TM_ERROR_OUT_OF_RANGE);
   tm_centre_result h, e;
   std::memset(&h, 0, sizeof h);
   std::memset(&e, 0, sizeof e);
@@ -393,7 +400,8 @@ TEST(CApi, save_writes_a_mesh_that_loads_back) {
   ASSERT_EQ(tm_mesh_load_memory(c.ctx, kTetraOff, sizeof kTetraOff - 1, TM_FORMAT_OFF, nullptr, &m), TM_OK);
   for (const char* ext : {".off", ".ply", ".stl", ".obj"}) {
     const std::string path = ::testing::TempDir() + "/capi_save" + ext;
-    ASSERT_EQ(tm_mesh_save(c.ctx, m, path.c_str(), TM_FORMAT_AUTO, 1 - (ext[1] == 'o')), TM_OK) << ext << tm_context_last_error(c.ctx);
+    ASSERT_EQ(tm_mesh_save(c.ctx, m, path.c_str(), TM_FORMAT_AUTO, 1 - (ext[1] == 'o')), TM_OK)
+        << ext << tm_context_last_error(c.ctx);
     tm_mesh* back = nullptr;
     ASSERT_EQ(tm_mesh_load(c.ctx, path.c_str(), nullptr, &back), TM_OK) << ext;
     EXPECT_EQ(info_of(c.ctx, back).face_count, 4u);
@@ -480,7 +488,8 @@ TEST(CApiSizedInit, every_init_writes_at_most_struct_size_bytes) {
   check_init<tm_distance_options>(
       {tm_distance_options_init, offsetof(tm_distance_options, mlsd_w_t), "tm_distance_options"});
   check_init<tm_batch_options>({tm_batch_options_init, sizeof(tm_batch_options), "tm_batch_options"});
-  check_init<tm_index_options>({tm_index_options_init, sizeof(tm_index_options), "tm_index_options"});
+  check_init<tm_index_options>({tm_index_options_init, offsetof(tm_index_options, kind), "tm_index_options",
+                                offsetof(tm_index_options, kind) + sizeof(tm_signature_kind)});
 }
 
 TEST(CApiSizedInit, message_is_per_thread) {
@@ -520,10 +529,12 @@ TEST(CApiSizedInit, first_release_describe_options_describe_with_library_default
   std::memset(buf, sized_init::kCanary, sizeof buf);
   auto* v1 = reinterpret_cast<tm_describe_options*>(buf);
   ASSERT_EQ(tm_describe_options_init(v1, offsetof(tm_describe_options, d2_sample_pairs)), TM_OK);
-  v1->seed_count = 3;  // a first-release field the host changes
+  v1->kind = TM_SIGNATURE_BDLA;  // first-release fields the host sets
+  v1->seed_count = 3;
 
   tm_describe_options full;
   ASSERT_EQ(tm_describe_options_init(&full, sizeof full), TM_OK);
+  full.kind = TM_SIGNATURE_BDLA;
   full.seed_count = 3;
 
   tm_signature *a = nullptr, *b = nullptr;

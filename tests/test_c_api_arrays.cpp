@@ -4,6 +4,7 @@
 #include "topomatch.h"
 
 #include <gtest/gtest.h>
+#include "support/c_describe.h"
 
 #include <cstring>
 #include <string>
@@ -27,12 +28,16 @@ struct Fixture {
       tm_mesh* m = nullptr;
       EXPECT_EQ(tm_mesh_create_creature(ctx, &o, nullptr, &m), TM_OK) << tm_context_last_error(ctx);
       tm_signature* s = nullptr;
-      EXPECT_EQ(tm_signature_compute(ctx, m, nullptr, &s), TM_OK) << tm_context_last_error(ctx);
+      EXPECT_EQ(tm_signature_compute(ctx, m, topomatch::testing::bdla_describe(), &s), TM_OK)
+          << tm_context_last_error(ctx);
       meshes.push_back(m);
       sigs.push_back(s);
       ids.push_back(10u + c);
     }
-    EXPECT_EQ(tm_index_create(ctx, nullptr, &index), TM_OK);
+    tm_index_options io;
+    tm_index_options_init(&io, sizeof io);
+    io.kind = TM_SIGNATURE_BDLA;
+    EXPECT_EQ(tm_index_create(ctx, &io, &index), TM_OK);
     EXPECT_EQ(tm_index_add_batch(ctx, index, ids.data(), sigs.data(), sigs.size()), TM_OK);
   }
   ~Fixture() {

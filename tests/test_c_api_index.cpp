@@ -171,7 +171,8 @@ TEST(CApiIndex, bad_calls_get_statuses) {
   tm_distance_options_init(&bad_weights, sizeof bad_weights);
   bad_weights.strings_alpha = -1;
   EXPECT_EQ(tm_index_create(lib.ctx, &o, &ix), TM_ERROR_INVALID_ARGUMENT);
-  EXPECT_NE(std::string(tm_context_last_error(lib.ctx)).find("alpha"), std::string::npos) << tm_context_last_error(lib.ctx);
+  EXPECT_NE(std::string(tm_context_last_error(lib.ctx)).find("alpha"), std::string::npos)
+      << tm_context_last_error(lib.ctx);
   tm_index_options_init(&o, sizeof o);
   o.progress = cancel_at_once;
   ix = lib.build(nullptr);
@@ -294,10 +295,14 @@ TEST(CApiIndex, distance_options_and_verify_of_a_forged_library) {
     for (int b = 7; b >= 0; --b) v = v << 8 | bytes[at + b];
     return v;
   };
-  // The layout of src/index/index_io.h: 144-byte header, 16-byte slots, 138-byte features, then
-  // 28-byte nodes (vantage, inner, outer, lo[2], hi[2]). Node 0's inner range shrunk to its low end,
-  // and the checksum recomputed: a valid file that prunes wrongly.
-  const size_t nodes_at = 144 + 16 * u64(80) + 138 * u64(88);
+  const auto u32 = [&](size_t at) { return static_cast<uint32_t>(u64(at) & 0xffffffffu); };
+  // The layout of src/index/index_io.h: 144-byte header, (version 2: T times,) 16-byte slots,
+  // 138-byte features (version 2: Q floats and S doubles an entry), then 28-byte nodes (vantage,
+  // inner, outer, lo[2], hi[2]). Node 0's inner range shrunk to its low end, and the checksum
+  // recomputed: a valid file that prunes wrongly.
+  const bool v2 = (u32(4) & 0xffff) == 2;
+  const size_t nodes_at = v2 ? 144 + 8 * u32(20) + 16 * u64(80) + u64(80) * (4 * u32(12) + 8 * u32(16))
+                             : 144 + 16 * u64(80) + 138 * u64(88);
   ASSERT_GT(u64(96), 1u);
   std::memcpy(bytes.data() + nodes_at + 20, bytes.data() + nodes_at + 12, 4);
   const uint32_t crc = crc32c_bytes(bytes.data(), bytes.size() - 4);

@@ -2,6 +2,7 @@
 #include "topomatch.h"
 
 #include <gtest/gtest.h>
+#include "support/c_describe.h"
 
 #include <cstdio>
 #include <cstring>
@@ -23,7 +24,8 @@ struct Fixture {
       o.creature = i == 0 ? TM_CREATURE_HAND : TM_CREATURE_QUADRUPED;
       o.resolution = 48;
       EXPECT_EQ(tm_mesh_create_creature(ctx, &o, nullptr, &mesh[i]), TM_OK) << tm_context_last_error(ctx);
-      EXPECT_EQ(tm_signature_compute(ctx, mesh[i], nullptr, &sig[i]), TM_OK) << tm_context_last_error(ctx);
+      EXPECT_EQ(tm_signature_compute(ctx, mesh[i], topomatch::testing::bdla_describe(), &sig[i]), TM_OK)
+          << tm_context_last_error(ctx);
     }
   }
   ~Fixture() {

@@ -15,6 +15,7 @@
 #include "signature/signature_io.h"
 #include "signature/topological_strings.h"
 #include "support/c_creature.h"
+#include "support/c_describe.h"
 #include "support/error_code.h"
 #include "support/invariance.h"
 #include "support/mesh_variants.h"
@@ -431,7 +432,7 @@ TEST(TopologicalStrings, kind_through_the_c_abi) {
     EXPECT_EQ(none, nullptr);
   }
   tm_signature* bdla = nullptr;
-  ASSERT_EQ(tm_signature_compute(ctx, mesh, nullptr, &bdla), TM_OK);
+  ASSERT_EQ(tm_signature_compute(ctx, mesh, topomatch::testing::bdla_describe(), &bdla), TM_OK);
   EXPECT_EQ(tm_signature_distance(ctx, sig, bdla, nullptr, &d), TM_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(tm_context_last_error(ctx)).find("strings"), std::string::npos);
   uint32_t region = 0;

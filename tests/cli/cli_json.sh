@@ -65,9 +65,11 @@ printf 'path,class\nhand_1.off,hand\nhand_2.off,hand\ntable_1.off,table\ntable_2
 check "info (JSON Lines, one per mesh)" 0 "$no_err and [l['path'] for l in lines] == [D + '/hand_1.off', D + '/table_1.off'] and lines[0]['genus'] == 0" -- \
   info "$dir/hand_1.off" "$dir/table_1.off" --json
 check "describe one mesh" 0 "$no_err and d['input'] == D + '/hand_1.off' and d['output'] == D + '/h1.tms' and d['method'] == 'bdla' and d['features'] > 0" -- \
-  describe "$dir/hand_1.off" -o "$dir/h1.tms" --json
+  describe "$dir/hand_1.off" -o "$dir/h1.tms" --json --method bdla
+check "describe: heat is the default kind" 0 "$no_err and d['method'] == 'heat' and d['features'] == 0" -- \
+  describe "$dir/hand_1.off" -o "$dir/h1-heat.tms" --json
 check "describe several (JSON Lines)" 0 "$no_err and len(lines) == 2 and lines[1]['output'] == D + '/sigs/table_1.tms'" -- \
-  describe --json "$dir/hand_2.off" "$dir/table_1.off" -o "$dir/sigs"
+  describe --json "$dir/hand_2.off" "$dir/table_1.off" -o "$dir/sigs" --method bdla
 check "distance" 0 "$no_err and d['a'] == D + '/h1.tms' and d['b'] == D + '/sigs/hand_2.tms' and d['distance'] > 0" -- \
   distance "$dir/h1.tms" "$dir/sigs/hand_2.tms" --json
 check "match" 0 "$no_err and d['distance'] > 0 and len(d['flow']) > 0 and abs(sum(f['mass'] for f in d['flow']) - 1) < 1e-6" -- \
@@ -80,17 +82,27 @@ check "eval --method heat --spectrum-weight 0 (the quantiles alone)" 0 "$no_err 
   eval "$dir" --json --out "$dir/eval-heat" --method heat --spectrum-weight 0 --matrix "$dir/heat0.csv"
 check "eval --spectrum-weight -1: the library's message" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'spectrum_weight' in err['error']" -- \
   eval "$dir" --json --out "$dir/eval-heat" --method heat --spectrum-weight -1
-check "index build" 0 "$no_err and d == {'library': D + '/lib.tmi', 'entries': 2, 'ids': [0, 1]}" -- \
-  index build "$dir/h1.tms" "$dir/table_2.off" -o "$dir/lib.tmi" --json
+check "index build" 0 "$no_err and d == {'library': D + '/lib.tmi', 'kind': 'bdla', 'entries': 2, 'ids': [0, 1]}" -- \
+  index build "$dir/h1.tms" "$dir/table_2.off" -o "$dir/lib.tmi" --json --method bdla
 check "index add" 0 "$no_err and d == {'library': D + '/lib.tmi', 'added': 2, 'ids': [2, 3], 'entries': 4}" -- \
   index add "$dir/lib.tmi" "$dir/sigs" --json
-check "index info" 0 "$no_err and d['path'] == D + '/lib.tmi' and d['entries'] == 4 and d['file_bytes'] > 0" -- \
+check "index info" 0 "$no_err and d['path'] == D + '/lib.tmi' and d['kind'] == 'bdla' and d['entries'] == 4 and d['file_bytes'] > 0" -- \
   index info "$dir/lib.tmi" --json
+check "index build of the default kind (heat) from a dataset folder" 0 "$no_err and d['kind'] == 'heat' and d['entries'] == 4" -- \
+  index build "$dir" -o "$dir/heat.tmi" --json
+check "index info: heat" 0 "$no_err and d['kind'] == 'heat' and d['prefilter'] == 'none' and d['heat_spectrum_weight'] > 0" -- \
+  index info "$dir/heat.tmi" --json --verify
+check "query a heat library: the mesh itself first, at distance 0" 0 "$no_err and d['hits'][0]['label'].endswith('hand_1.off') and d['hits'][0]['distance'] == 0 and d['hits'][1]['label'].endswith('hand_2.off')" -- \
+  query "$dir/heat.tmi" "$dir/hand_1.off" -k 4 --json
+check "index add: a signature of another kind is refused" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'heat' in err['error'] and 'BDLA' in err['error']" -- \
+  index add "$dir/heat.tmi" "$dir/h1.tms" --json
+check "index build --method mlsd: not a metric" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'not a metric' in err['error']" -- \
+  index build "$dir/hand_1.off" -o "$dir/mlsd.tmi" --method mlsd --json
 check "query" 0 "$no_err and d['query'] == D + '/hand_1.off' and d['hits'][0]['label'] == D + '/h1.tms' and d['hits'][0]['distance'] < 1e-9" -- \
   query "$dir/lib.tmi" "$dir/hand_1.off" -k 3 --json
 check "demo MESH (as info)" 0 "$no_err and lines[0]['path'] == D + '/table_1.off'" -- \
   demo "$dir/table_1.off" --json
-check "demo" 0 "$no_err and d['library']['models'] == 36 and len(d['queries']) == 6 and all(len(q['nearest']) == 5 for q in d['queries']) and 0 <= d['nearest_in_class'] <= 6" -- \
+check "demo" 0 "$no_err and d['library']['models'] == 36 and len(d['queries']) == 6 and all(len(q['nearest']) == 5 for q in d['queries']) and 0 <= d['nearest_in_class'] <= 6 and d['kind'] == 'heat' and 0 < d['exact_evaluations'] <= 6 * 36" -- \
   demo --json
 check "--version" 0 "$no_err and d['header_version'] == d['library_version']" -- --version --json
 

@@ -263,6 +263,7 @@ class tm_index_options(Structure):
         ("seed", c_uint64),
         ("progress", tm_progress_fn),
         ("progress_user_data", c_void_p),
+        ("kind", tm_signature_kind),
     ]
 
 
@@ -284,6 +285,7 @@ class tm_index_info(Structure):
         ("index_bytes", c_uint64),
         ("leaf_size", c_uint32),
         ("uses_flann", c_int32),
+        ("kind", tm_signature_kind),
     ]
 
 

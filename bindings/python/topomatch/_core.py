@@ -310,12 +310,14 @@ class Context:
         h.check(lib().tm_signature_load(h.ptr, _path(path), byref(out)))
         return Signature(h, out, None)
 
-    def index(self, weights=None, leaf_size=None, num_threads=None, seed=None, progress=None):
-        """An empty metric index of BDLA signatures (exact k-nearest and range search). weights: the
-        distance weights, fixed for the index's life; num_threads: threads for add_batch's build;
-        progress: callable(fraction, stage) for add_batch, returning True to cancel."""
+    def index(self, kind="heat", weights=None, leaf_size=None, num_threads=None, seed=None, progress=None):
+        """An empty metric index (exact k-nearest and range search) of signatures of one kind whose
+        distance is a metric: "heat" (the default), "bdla" or "d2". weights: the distance options
+        (as for Signature.distance), fixed for the index's life; num_threads: threads for
+        add_batch's build; progress: callable(fraction, stage) for add_batch, returning True to cancel."""
         h = self._h()
         o = _defaults(C.tm_index_options, "tm_index_options_init")
+        o.kind = _enum(kind, _KINDS, "signature kind")
         distance = _distance_struct(weights) if weights is not None else None
         if distance is not None:
             o.distance = ctypes.pointer(distance)  # borrowed by tm_index_create only
@@ -468,9 +470,9 @@ class Mesh(_Owned):
         self._call("tm_mesh_surface_centre", _enum(method, _METHODS, "method"), 1 if exact else 0, byref(r))
         return CentreResult(r.vertex, r.integral_geodesic, r.evaluations)
 
-    def describe(self, kind="bdla", **options):
-        """The mesh's signature (deterministic for the same mesh and options). kind: "bdla" (the
-        default), "d2", "mlsd", "strings", "mrg", "fused" (bdla + strings + heat) or "heat"; options:
+    def describe(self, kind="heat", **options):
+        """The mesh's signature (deterministic for the same mesh and options). kind: "heat" (the
+        default), "bdla", "d2", "mlsd", "strings", "mrg" or "fused" (bdla + strings + heat); options:
         tm_describe_options fields (seed_count, normal_angle_threshold_deg, d2_sample_pairs,
         d2_bins, d2_seed, max_vertices, max_faces, max_memory_bytes, strings_sdf_rays,
         strings_exact_integral, strings_cone_angle_deg, strings_base_vertices, mrg_resolution,
@@ -638,8 +640,8 @@ def _id(value):
 
 
 class Index(_Owned):
-    """A metric index over BDLA signatures: k-nearest and range queries give exactly a brute-force
-    scan's ids and distances. Queries may run from many threads at once; add, remove and rebuild
+    """A metric index over signatures of one metric kind (heat, bdla or d2): k-nearest and range
+    queries give exactly a brute-force scan's ids and distances. Queries may run from many threads at once; add, remove and rebuild
     wait for them (the library's writer lock)."""
 
     _destroy_name = "tm_index_destroy"
@@ -707,16 +709,19 @@ class Index(_Owned):
             return np.array(values, dtype=np.uint64) if np is not None else values
 
     def info(self):
-        """What the index holds and costs: a dict of entries, tree_depth, signature_bytes,
-        index_bytes (beyond the signatures), leaf_size, uses_flann and the four weights."""
+        """What the index holds and costs: a dict of kind, entries, tree_depth, signature_bytes,
+        index_bytes (beyond the signatures), leaf_size, uses_flann, the four BDLA weights and the
+        heat kind's spectrum weight."""
         i = C.tm_index_info()
         i.struct_size = ctypes.sizeof(i)
         self._call("tm_index_get_info", byref(i))
         d = _defaults(C.tm_distance_options, "tm_distance_options_init")
         self._call("tm_index_get_distance_options", byref(d))
-        return {"entries": i.entries, "tree_depth": i.tree_depth, "signature_bytes": i.signature_bytes,
+        return {"kind": {v: n for n, v in _KINDS.items()}.get(i.kind, i.kind), "entries": i.entries,
+                "tree_depth": i.tree_depth, "signature_bytes": i.signature_bytes,
                 "index_bytes": i.index_bytes, "leaf_size": i.leaf_size, "uses_flann": bool(i.uses_flann),
-                "weights": (d.w_geodesic, d.w_curvature, d.w_area, d.w_distance)}
+                "weights": (d.w_geodesic, d.w_curvature, d.w_area, d.w_distance),
+                "heat_spectrum_weight": d.heat_spectrum_weight}
 
     def verify(self):
         """Recomputes every distance the tree stores from the signatures; raises TopomatchError
@@ -779,11 +784,11 @@ class Index(_Owned):
             return self._result(buf, count.value, st, stats)
 
     def query_mesh(self, mesh, k, stats=False, **describe):
-        """Describes the mesh (BDLA; describe options as for Mesh.describe), then knn."""
+        """Describes the mesh with the index's kind (describe options as for Mesh.describe), then knn."""
         if not isinstance(mesh, Mesh):
             raise TypeError("expected a Mesh, not %s" % type(mesh).__name__)
         o = _defaults(C.tm_describe_options, "tm_describe_options_init")
-        _describe_fields(o, describe.pop("kind", "bdla"), describe)
+        _describe_fields(o, describe.pop("kind", self.info()["kind"]), describe)
         buf = (C.tm_index_hit * max(k, 1))()
         count = c_size_t()
         st = self._stats()
