@@ -173,7 +173,7 @@ def test_index_outlives_a_closed_context(library):
 def test_progress_callback_of_describe_can_cancel(ctx):
     stages = []
     with ctx.creature("hand", resolution=40) as m:
-        s = m.describe(progress=lambda f, stage: stages.append(stage) and False)
+        s = m.describe("bdla", progress=lambda f, stage: stages.append(stage) and False)
         assert len(s) > 0 and stages
         with pytest.raises(tm.Error) as e:
             m.describe(progress=lambda f, stage: True)

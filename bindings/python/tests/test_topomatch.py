@@ -39,7 +39,7 @@ def creatures(ctx):
     """Two poses of a biped and one table, described once for the module."""
     meshes = [ctx.creature("biped", seed=1, resolution=48), ctx.creature("biped", seed=2, resolution=48),
               ctx.creature("table", seed=1, resolution=48)]
-    return meshes, [m.describe() for m in meshes]
+    return meshes, [m.describe("bdla") for m in meshes]  # the kind with features and a flow
 
 
 def test_library_version_is_the_bindings_header_version():
@@ -69,7 +69,7 @@ def test_options_init_is_told_the_bindings_sizeof_and_writes_nothing_past_it():
                                         ctypes.sizeof(V1)) == _capi.TM_OK
     assert buf.raw[ctypes.sizeof(V1):] == b"\xab" * (256 - ctypes.sizeof(V1))
     v1 = V1.from_buffer_copy(buf.raw[:ctypes.sizeof(V1)])
-    assert (v1.struct_size, v1.kind, v1.seed_count) == (ctypes.sizeof(V1), _capi.TM_SIGNATURE_BDLA, 4)
+    assert (v1.struct_size, v1.kind, v1.seed_count) == (ctypes.sizeof(V1), _capi.TM_SIGNATURE_HEAT, 4)
 
     # Too small: refused, nothing written, the message is the context-free one.
     buf = ctypes.create_string_buffer(b"\xab" * 64, 64)

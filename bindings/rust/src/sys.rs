@@ -279,7 +279,7 @@ pub struct tm_index_info {
     pub index_bytes: u64,
     pub leaf_size: u32,
     pub uses_flann: i32,
-    pub kind: i32,
+    pub kind: tm_signature_kind,
 }
 
 #[repr(C)]
@@ -292,7 +292,7 @@ pub struct tm_index_options {
     pub seed: u64,
     pub progress: Option<unsafe extern "C" fn(*mut c_void, f64, *const c_char) -> i32>,
     pub progress_user_data: *mut c_void,
-    pub kind: i32,
+    pub kind: tm_signature_kind,
 }
 
 #[repr(C)]

@@ -151,7 +151,9 @@ fn bad_input_is_an_error_with_status_and_message() {
 #[test]
 fn same_class_is_nearer_and_the_flow_realises_the_distance() {
     let ctx = Context::new().unwrap();
-    let d = DescribeOptions::default();
+    assert_eq!(DescribeOptions::default().kind, topomatch::KIND_HEAT); // the library's default kind
+    // BDLA: the kind with a flow.
+    let d = DescribeOptions { kind: topomatch::KIND_BDLA, ..DescribeOptions::default() };
     let a = creature(&ctx, sys::TM_CREATURE_BIPED, 1).describe(&d).unwrap();
     let b = creature(&ctx, sys::TM_CREATURE_BIPED, 2).describe(&d).unwrap();
     let t = creature(&ctx, sys::TM_CREATURE_TABLE, 1).describe(&d).unwrap();
@@ -210,7 +212,7 @@ fn heat_kind_adds_the_weighted_spectrum_term() {
 fn features_regions_and_serialisation() {
     let ctx = Context::new().unwrap();
     let mesh = creature(&ctx, sys::TM_CREATURE_QUADRUPED, 3);
-    let s = mesh.describe(&DescribeOptions::default()).unwrap();
+    let s = mesh.describe(&DescribeOptions { kind: topomatch::KIND_BDLA, ..DescribeOptions::default() }).unwrap();
     let features = s.features().unwrap();
     assert!(features.len() >= 5);
     let w: f64 = features.iter().map(|f| f.weight).sum();

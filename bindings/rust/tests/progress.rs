@@ -120,7 +120,7 @@ fn describe_batch_reports_each_mesh_cancels_and_contains_panics() {
 fn options_default_comes_from_the_sized_init() {
     let o = DescribeOptions::default();
     assert_eq!(o.struct_size as usize, std::mem::size_of::<DescribeOptions>());
-    assert_eq!(o.kind, sys::TM_SIGNATURE_BDLA);
+    assert_eq!(o.kind, sys::TM_SIGNATURE_HEAT);
     assert_eq!(o.seed_count, 4);
     let b = topomatch::BatchOptions::default();
     assert_eq!(b.struct_size as usize, std::mem::size_of::<topomatch::BatchOptions>());
