@@ -3,7 +3,7 @@
 # the Python and Rust bindings (scripts/test_bindings.sh); the public header compiled as C99; the
 # shared library's exported symbols; an AddressSanitizer + UndefinedBehaviorSanitizer build with
 # the whole suite again, FLANN's prefilter compiled in so that its tests run too; a ThreadSanitizer
-# build with the concurrency tests; a bounded libFuzzer run of every fuzz target plus the kept
+# build with every test that starts threads (their names say concurrent or thread, either case); a bounded libFuzzer run of every fuzz target plus the kept
 # reproducers (scripts/fuzz_smoke.sh). Real meshes from ../shared/data are unpacked for the tests
 # that use them (they skip with a message when the archives are absent).
 set -euo pipefail
@@ -40,11 +40,11 @@ bash scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_S
 (cd build/asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
    ctest --output-on-failure -j2)
 
-echo "== ThreadSanitizer build: the tests named *Concurrent* or *Thread*"
+echo "== ThreadSanitizer build: every test whose name says concurrent or thread(s/ed), either case"
 tsan_start=$SECONDS
 bash scripts/build.sh build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=thread \
    -DTOPOMATCH_BUILD_BENCH=OFF -DTOPOMATCH_BUILD_EXAMPLES=OFF
-(cd build/tsan && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --output-on-failure -j2 -R 'Concurrent|Thread')
+(cd build/tsan && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --output-on-failure -j2 -R '[Cc]oncurrent|[Tt]hread')
 echo "ThreadSanitizer build and tests: $((SECONDS - tsan_start)) s"
 
 bash scripts/fuzz_smoke.sh  # libFuzzer targets (clang-14), 5 s each, plus every kept reproducer
