@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <mutex>
 #include <random>
@@ -201,6 +202,168 @@ TEST(NoHang, adversarial_inputs_fail_with_a_status_and_a_message) {
     EXPECT_EQ(m, nullptr) << k.name;
     tm_mesh_destroy(m);
   }
+  tm_context_destroy(ctx);
+}
+
+// Axis-aligned input: the weld once swept along x only, so vertices sharing an x were compared
+// pairwise (a flat 300 x 300 grid in x = 0 took 5-8 s, 450 x 450 about 30 s). No wall clock is
+// asserted: the inputs are sized so that a quadratic weld takes many minutes (the STL-style grid
+// puts 1.2 million vertices on one plane, 7e11 pairs), which a ctest timeout turns into a failure.
+// The counts are exact.
+struct FlatGrid {
+  std::vector<double> positions;  // x, y, z per vertex
+  std::vector<uint32_t> indices;
+};
+
+// n x n vertices in the plane `axis` = 0, unit spacing, two triangles per square; with
+// `stl_style` every triangle has its own three vertices, as an STL file stores them.
+FlatGrid flat_grid(uint32_t n, int axis, bool stl_style) {
+  FlatGrid g;
+  const auto put = [&](uint32_t i, uint32_t j) {
+    double p[3] = {0, 0, 0};
+    p[(axis + 1) % 3] = i;
+    p[(axis + 2) % 3] = j;
+    g.positions.insert(g.positions.end(), p, p + 3);
+  };
+  if (!stl_style)
+    for (uint32_t i = 0; i < n; ++i)
+      for (uint32_t j = 0; j < n; ++j) put(i, j);
+  for (uint32_t i = 0; i + 1 < n; ++i)
+    for (uint32_t j = 0; j + 1 < n; ++j) {
+      const uint32_t a = i * n + j, b = a + 1, c = a + n, d = c + 1;
+      for (uint32_t v : {a, b, d, a, d, c}) {
+        if (stl_style) {
+          put(v / n, v % n);
+          g.indices.push_back(static_cast<uint32_t>(g.indices.size()));
+        } else {
+          g.indices.push_back(v);
+        }
+      }
+    }
+  return g;
+}
+
+std::string off_text(const FlatGrid& g) {
+  std::string s =
+      "OFF\n" + std::to_string(g.positions.size() / 3) + " " + std::to_string(g.indices.size() / 3) + " 0\n";
+  for (size_t v = 0; v < g.positions.size(); v += 3)
+    s += std::to_string(static_cast<int64_t>(g.positions[v])) + " " +
+         std::to_string(static_cast<int64_t>(g.positions[v + 1])) + " " +
+         std::to_string(static_cast<int64_t>(g.positions[v + 2])) + "\n";
+  for (size_t f = 0; f < g.indices.size(); f += 3)
+    s += "3 " + std::to_string(g.indices[f]) + " " + std::to_string(g.indices[f + 1]) + " " +
+         std::to_string(g.indices[f + 2]) + "\n";
+  return s;
+}
+
+tm_mesh_info info_of(tm_context* ctx, const tm_mesh* m) {
+  tm_mesh_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  EXPECT_EQ(tm_mesh_get_info(ctx, m, &info), TM_OK);
+  return info;
+}
+
+tm_status create_from(tm_context* ctx, const FlatGrid& g, tm_mesh** out) {
+  tm_mesh_view view;
+  tm_mesh_view_init(&view, sizeof view);
+  view.positions_f64 = g.positions.data();
+  view.vertex_count = g.positions.size() / 3;
+  view.indices = g.indices.data();
+  view.index_count = g.indices.size();
+  return tm_mesh_create(ctx, &view, nullptr, out);
+}
+
+class NoHangFlatGrid : public ::testing::TestWithParam<int> {};
+
+TEST_P(NoHangFlatGrid, grid_450_in_an_axis_plane_loads_and_welds_its_stl_copies_exactly) {
+  const int axis = GetParam();
+  constexpr uint32_t n = 450, squares = (n - 1) * (n - 1);
+  tm_context* ctx = nullptr;
+  ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
+  {
+    const std::string text = off_text(flat_grid(n, axis, false));
+    tm_mesh* m = nullptr;
+    ASSERT_EQ(tm_mesh_load_memory(ctx, text.data(), text.size(), TM_FORMAT_OFF, nullptr, &m), TM_OK)
+        << tm_context_last_error(ctx);
+    const tm_mesh_info info = info_of(ctx, m);
+    EXPECT_EQ(info.vertex_count, uint64_t{n} * n);
+    EXPECT_EQ(info.face_count, 2u * squares);
+    EXPECT_EQ(info.vertices_welded, 0u);
+    EXPECT_EQ(info.boundary_loop_count, 1u);
+    EXPECT_EQ(info.bbox_min[axis], 0.0);
+    EXPECT_EQ(info.bbox_max[axis], 0.0);
+    EXPECT_EQ(info.bbox_max[(axis + 1) % 3], n - 1.0);
+    tm_mesh_destroy(m);
+  }
+  {
+    const FlatGrid g = flat_grid(n, axis, true);
+    tm_mesh* m = nullptr;
+    ASSERT_EQ(create_from(ctx, g, &m), TM_OK) << tm_context_last_error(ctx);
+    const tm_mesh_info info = info_of(ctx, m);
+    EXPECT_EQ(info.input_vertex_count, 6u * squares);
+    EXPECT_EQ(info.vertex_count, uint64_t{n} * n);
+    EXPECT_EQ(info.vertices_welded, 6u * squares - n * n);
+    EXPECT_EQ(info.face_count, 2u * squares);
+    EXPECT_EQ(info.component_count, 1u);
+    EXPECT_EQ(info.boundary_loop_count, 1u);
+    EXPECT_EQ(info.genus, 0);
+    tm_mesh_destroy(m);
+  }
+  tm_context_destroy(ctx);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planes, NoHangFlatGrid, ::testing::Values(0, 1, 2),
+                         [](const ::testing::TestParamInfo<int>& p) {
+                           return std::string(1, "xyz"[p.param]) + "_is_0";
+                         });
+
+// A voxel-like box: each of the 6 sides of [0, 2]^3 cut into k x k squares, every triangle with its
+// own vertices, half of the copies moved by a few 1e-9 (far below the tolerance, 1e-7 of the
+// diagonal, and the 0.01 spacing), so the weld must merge both exact and near copies. A quadratic
+// weld compares the ~240,000 copies on each of the planes x = 0 and x = 2 pairwise (~6e10 pairs).
+TEST(NoHang, subdivided_box_with_stl_copies_welds_to_the_exact_lattice) {
+  constexpr uint32_t k = 200;
+  constexpr double spacing = 2.0 / k;
+  FlatGrid g;
+  uint32_t copy = 0;
+  const auto put = [&](const double p[3]) {
+    for (int c = 0; c < 3; ++c) {
+      // A deterministic pattern of offsets in [-4e-9, 4e-9] on every other copy.
+      const double jitter = (copy % 2) ? 1e-9 * static_cast<double>(static_cast<int>((copy * 7 + c * 3) % 9) - 4) : 0;
+      g.positions.push_back(p[c] + jitter);
+    }
+    g.indices.push_back(copy++);
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side)
+      for (uint32_t i = 0; i < k; ++i)
+        for (uint32_t j = 0; j < k; ++j) {
+          double q[4][3];
+          for (int c = 0; c < 4; ++c) {
+            q[c][axis] = 2.0 * side;
+            q[c][(axis + 1) % 3] = spacing * (i + (c & 1));
+            q[c][(axis + 2) % 3] = spacing * (j + (c >> 1));
+          }
+          // Outward on the high side, inward on the low side: repair orients the closed box.
+          for (int c : {0, 1, 3, 0, 3, 2}) put(q[c]);
+        }
+  tm_context* ctx = nullptr;
+  ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
+  tm_mesh* m = nullptr;
+  ASSERT_EQ(create_from(ctx, g, &m), TM_OK) << tm_context_last_error(ctx);
+  const tm_mesh_info info = info_of(ctx, m);
+  const uint64_t lattice = 6u * k * k + 2;  // (k + 1)^3 - (k - 1)^3 surface points
+  EXPECT_EQ(info.input_vertex_count, 36u * k * k);
+  EXPECT_EQ(info.vertex_count, lattice);
+  EXPECT_EQ(info.vertices_welded, 36u * k * k - lattice);
+  EXPECT_EQ(info.face_count, 12u * k * k);
+  EXPECT_EQ(info.component_count, 1u);
+  EXPECT_EQ(info.boundary_loop_count, 0u);
+  EXPECT_EQ(info.genus, 0);
+  EXPECT_EQ(info.non_manifold_edges_split, 0u);
+  EXPECT_NEAR(info.surface_area, 24.0, 1e-6);
+  tm_mesh_destroy(m);
   tm_context_destroy(ctx);
 }
 

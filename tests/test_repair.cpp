@@ -80,6 +80,47 @@ TEST(Repair, exact_weld_with_zero_tolerance) {
   EXPECT_EQ(r.mesh.n_vertices(), 8u);
 }
 
+// Pairs of unreferenced vertices (they are welded too, and leave the bounding box alone) at a
+// distance just under or just over the tolerance. Their midpoints step by 3.01 tol along the
+// diagonal, so against a grid of cells about tol wide the pairs straddle cell boundaries in every
+// phase, on one, two or three axes at once; the pairs stay more than tol apart from each other.
+TriangleSoup pairs_at_distance(double tol, double distance_in_tols) {
+  TriangleSoup s = soup({{0, 0, 0}, {3, 0, 0}, {0, 4, 0}}, {{0, 1, 2}});  // diagonal 5
+  const std::vector<std::array<double, 3>> dirs = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1},  {1, 1, 0},  {0, 1, -1},
+                                                   {1, 0, 1}, {1, 1, 1}, {1, -1, 1}, {-2, 1, 3}, {3, 1, 0.5}};
+  for (int i = 0; i < 600; ++i) {
+    const auto& d = dirs[i % dirs.size()];
+    const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    const double half = 0.5 * distance_in_tols * tol / len;
+    const double c = 1 + 3.01 * tol * i;
+    s.positions.push_back({c - half * d[0], c - half * d[1], c - half * d[2]});
+    s.positions.push_back({c + half * d[0], c + half * d[1], c + half * d[2]});
+  }
+  return s;
+}
+
+TEST(Repair, weld_merges_exactly_the_pairs_within_tolerance_across_cell_boundaries) {
+  RepairOptions o;
+  o.weld_tolerance = 1e-3;
+  const double tol = o.weld_tolerance * 5.0;  // the same product repair forms
+  const RepairedMesh in = repair_mesh(pairs_at_distance(tol, 0.999), o);
+  EXPECT_EQ(in.report.vertices_welded, 600u);
+  const RepairedMesh out = repair_mesh(pairs_at_distance(tol, 1.001), o);
+  EXPECT_EQ(out.report.vertices_welded, 0u);
+  // Far from the origin (cells counted from 0 in units of tol run into the millions).
+  TriangleSoup far = pairs_at_distance(tol, 0.999);
+  for (auto& p : far.positions)
+    for (double& x : p) x += 2e4;
+  EXPECT_EQ(repair_mesh(far, o).report.vertices_welded, 600u);
+  // A chain of 0.999 tol steps is one cluster, represented by its lowest index.
+  TriangleSoup chain = soup({{0, 0, 0}, {3, 0, 0}, {0, 4, 0}}, {{0, 1, 2}, {3, 4, 5}});
+  for (int i = 0; i < 3; ++i) chain.positions.push_back({1 + 0.999 * tol * i, 1, 0});
+  const RepairedMesh c = repair_mesh(chain, o);
+  EXPECT_EQ(c.report.vertices_welded, 2u);
+  EXPECT_EQ(c.mesh.n_faces(), 1u);  // the chain's face collapsed
+  EXPECT_EQ(c.report.degenerate_faces_removed, 1u);
+}
+
 TEST(Repair, drops_degenerate_and_duplicate_faces) {
   TriangleSoup s = cube_soup();
   s.triangles.push_back({0, 0, 1});           // repeated corner

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <queue>
 #include <string>
@@ -32,25 +33,99 @@ uint64_t edge_key(uint32_t a, uint32_t b) {
   return (static_cast<uint64_t>(std::min(a, b)) << 32) | std::max(a, b);
 }
 
+__extension__ typedef unsigned __int128 CellKey;  // cell indices + 2^41, 42 bits each: x, y, z
+
+constexpr int kCellBits = 42;
+
+CellKey cell_key(uint64_t x, uint64_t y, uint64_t z) {
+  return (static_cast<CellKey>(x) << (2 * kCellBits)) | (static_cast<CellKey>(y) << kCellBits) | z;
+}
+
 // Merges vertices closer than tol: clusters of vertices linked by distances <= tol become one,
-// represented by their lowest index. Candidate pairs come from a sweep along x over the vertices
-// sorted by x, so a mesh without near-duplicates costs one sort. tol 0 merges exact copies only.
-// Returns the old -> representative map.
+// represented by their lowest index. The vertices are binned in a uniform grid of cells a little
+// wider than tol; exact copies collapse first, and each distinct position is compared only with
+// those in its own cell and the 26 around it, found by sweeping the cells in sorted order, so the
+// cost is one sort whatever the layout (a sweep along x alone was quadratic on vertices sharing an
+// x). tol 0 merges exact copies only. Returns the old -> representative map.
 std::vector<uint32_t> weld(const std::vector<std::array<double, 3>>& p, double tol, uint32_t& merged) {
   const uint32_t n = static_cast<uint32_t>(p.size());
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return p[a] != p[b] ? p[a] < p[b] : a < b; });
   UnionFind uf(n);
-  const double tol2 = tol * tol;
-  for (uint32_t i = 0; i < n; ++i) {
-    const auto& pi = p[order[i]];
-    for (uint32_t j = i + 1; j < n; ++j) {
-      const auto& pj = p[order[j]];
-      if (pj[0] - pi[0] > tol) break;
-      const double d2 = (pi[0] - pj[0]) * (pi[0] - pj[0]) + (pi[1] - pj[1]) * (pi[1] - pj[1]) +
-                        (pi[2] - pj[2]) * (pi[2] - pj[2]);
-      if (d2 <= tol2) uf.unite(order[i], order[j]);
+  if (std::isinf(tol)) {
+    for (uint32_t i = 1; i < n; ++i) uf.unite(0, i);
+  } else if (tol >= 0 && n > 1) {  // a negative or NaN tolerance merges nothing
+    double extent = 0;
+    for (const auto& q : p)
+      for (double x : q) extent = std::max(extent, std::abs(x));
+    // Cells span at most 2^40 steps from the origin, so indices fit int64 and the quotient's
+    // rounding (below 2^-13 of a cell) stays inside the 2^-8 widening: a pair within tol is always
+    // in the same or adjacent cells. A tol below 2^-40 of the coordinates widens the cells instead.
+    const double cell =
+        std::max({tol, std::ldexp(extent, -40), std::numeric_limits<double>::min()}) * (1 + std::ldexp(1.0, -8));
+    struct Entry {
+      CellKey c;
+      uint32_t i;
+    };
+    std::vector<Entry> e(n);
+    for (uint32_t i = 0; i < n; ++i) {
+      uint64_t q[3] = {0, 0, 0};
+      if (tol > 0)
+        for (int k = 0; k < 3; ++k) q[k] = static_cast<uint64_t>(std::floor(p[i][k] / cell) + std::ldexp(1.0, 41));
+      e[i] = {cell_key(q[0], q[1], q[2]), i};
+    }
+    // By cell, then position (so exact copies are adjacent), then index.
+    std::sort(e.begin(), e.end(), [&](const Entry& a, const Entry& b) {
+      if (a.c != b.c) return a.c < b.c;
+      return p[a.i] != p[b.i] ? p[a.i] < p[b.i] : a.i < b.i;
+    });
+    // Exact copies join the first (lowest) index at their position; -0 equals +0 here as before.
+    std::vector<Entry> distinct;
+    distinct.reserve(n);
+    for (uint32_t k = 0; k < n; ++k) {
+      if (k > 0 && p[e[k].i] == p[e[k - 1].i])
+        uf.unite(distinct.back().i, e[k].i);
+      else
+        distinct.push_back(e[k]);
+    }
+    if (tol > 0) {
+      // Runs of one cell in `distinct`.
+      std::vector<uint32_t> run{0};
+      for (uint32_t k = 1; k < distinct.size(); ++k)
+        if (distinct[k].c != distinct[k - 1].c) run.push_back(k);
+      const uint32_t runs = static_cast<uint32_t>(run.size());
+      run.push_back(static_cast<uint32_t>(distinct.size()));
+      const double tol2 = tol * tol;
+      const auto compare_runs = [&](uint32_t r, uint32_t s) {
+        for (uint32_t a = run[r]; a < run[r + 1]; ++a)
+          for (uint32_t b = r == s ? a + 1 : run[s]; b < run[s + 1]; ++b) {
+            const auto& pi = p[distinct[a].i];
+            const auto& pj = p[distinct[b].i];
+            // The same tests, in the same arithmetic, as the sweep this replaces.
+            if (std::abs(pj[0] - pi[0]) > tol) continue;
+            const double d2 = (pi[0] - pj[0]) * (pi[0] - pj[0]) + (pi[1] - pj[1]) * (pi[1] - pj[1]) +
+                              (pi[2] - pj[2]) * (pi[2] - pj[2]);
+            if (d2 <= tol2) uf.unite(distinct[a].i, distinct[b].i);
+          }
+      };
+      // The 13 neighbours after a cell in sorted order lie in 5 rows (dx, dy) whose z-ranges start
+      // ever later as the cell advances, so one forward-moving cursor per row finds them.
+      constexpr int64_t kRows[5][2] = {{0, 0}, {0, 1}, {1, -1}, {1, 0}, {1, 1}};
+      uint32_t cursor[5] = {0, 0, 0, 0, 0};
+      for (uint32_t r = 0; r < runs; ++r) {
+        const CellKey c = distinct[run[r]].c;
+        const uint64_t mask = (uint64_t{1} << kCellBits) - 1;
+        const uint64_t x = static_cast<uint64_t>(c >> (2 * kCellBits)),
+                       y = static_cast<uint64_t>(c >> kCellBits) & mask;
+        const uint64_t z = static_cast<uint64_t>(c) & mask;
+        compare_runs(r, r);
+        for (int w = 0; w < 5; ++w) {
+          // Indices are at least 2^41 - 2^40, so the -1 offsets never wrap.
+          const CellKey first = cell_key(x + kRows[w][0], y + kRows[w][1], w == 0 ? z + 1 : z - 1);
+          const CellKey last = cell_key(x + kRows[w][0], y + kRows[w][1], z + 1);
+          uint32_t& s = cursor[w];
+          while (s < runs && distinct[run[s]].c < first) ++s;
+          for (uint32_t t = s; t < runs && distinct[run[t]].c <= last; ++t) compare_runs(r, t);
+        }
+      }
     }
   }
   std::vector<uint32_t> rep(n);
@@ -107,11 +182,12 @@ uint32_t remove_zero_area_faces(const std::vector<std::array<double, 3>>& pos, d
       const uint32_t a = t[longest], b = t[(longest + 1) % 3], c = t[(longest + 2) % 3];
       drop[f] = 1;
       ++removed;
-      auto it = std::lower_bound(edge_faces.begin(), edge_faces.end(), std::make_pair(edge_key(a, b), 0u));
-      uint32_t neighbour = kInvalidIndex, count = 0;
-      for (; it != edge_faces.end() && it->first == edge_key(a, b); ++it)
-        if (it->second != f) neighbour = it->second, ++count;
-      if (count != 1 || touched[neighbour]) continue;  // no unique neighbour: the face just goes
+      // f itself is one of the faces on ab; found by range, not scanned, since caps may share ab by thousands.
+      const auto range = std::equal_range(edge_faces.begin(), edge_faces.end(), std::make_pair(edge_key(a, b), 0u),
+                                          [](const auto& x, const auto& y) { return x.first < y.first; });
+      if (range.second - range.first != 2) continue;  // no unique neighbour: the face just goes
+      const uint32_t neighbour = range.first->second != f ? range.first->second : (range.first + 1)->second;
+      if (touched[neighbour]) continue;
       const Tri g = tris[neighbour];
       int k = 0;
       while (!((g[k] == a && g[(k + 1) % 3] == b) || (g[k] == b && g[(k + 1) % 3] == a))) ++k;
@@ -219,6 +295,7 @@ RepairedMesh repair_mesh(const TriangleSoup& soup, const RepairOptions& options)
   std::vector<std::array<uint32_t, 3>> glue(nf, {kInvalidIndex, kInvalidIndex, kInvalidIndex});  // per side i: t[i]->t[i+1]
   {
     const std::vector<EdgeSide> sides = sorted_edge_sides(tris, static_cast<uint32_t>(pos.size()));
+    std::vector<uint32_t> waiting;
     for (size_t i = 0; i < sides.size();) {
       size_t j = i + 1;
       while (j < sides.size() && sides[j].lo == sides[i].lo && sides[j].hi == sides[i].hi) ++j;
@@ -231,20 +308,19 @@ RepairedMesh repair_mesh(const TriangleSoup& soup, const RepairOptions& options)
         }
       } else if (count > 2) {
         ++rep.non_manifold_edges_split;
-        std::vector<char> used(count, 0);
+        // Each side, in order, is glued to the oldest unglued side of opposite direction before it:
+        // the pairs of the greedy "first unused opposite after x", without its scan per side.
+        const auto forward = [&](uint32_t c) { return tris[c / 3][c % 3] == sides[i].lo; };
+        waiting.clear();
+        size_t head = 0;  // waiting[head..] are unglued, all of one direction, oldest first
         for (size_t x = 0; x < count; ++x) {
-          if (used[x]) continue;
           const uint32_t cx = sides[i + x].corner;
-          const uint32_t ax = tris[cx / 3][cx % 3];
-          for (size_t y = x + 1; y < count; ++y) {
-            if (used[y]) continue;
-            const uint32_t cy = sides[i + y].corner;
-            if (tris[cy / 3][cy % 3] != ax) {  // opposite direction
-              used[x] = used[y] = 1;
-              glue[cx / 3][cx % 3] = cy;
-              glue[cy / 3][cy % 3] = cx;
-              break;
-            }
+          if (head < waiting.size() && forward(waiting[head]) != forward(cx)) {
+            const uint32_t cy = waiting[head++];
+            glue[cx / 3][cx % 3] = cy;
+            glue[cy / 3][cy % 3] = cx;
+          } else {
+            waiting.push_back(cx);
           }
         }
       }
