@@ -55,6 +55,7 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
     bool offered;
   };
   std::unordered_map<uint32_t, Seen> seen;  // every entry evaluated, so none is solved twice
+  bool scan = false;  // a brute-force scan visits each entry once: no bookkeeping of what was seen
   IndexQueryStats stats;
 
   // The query is validated and packed once; its vectors and its centroid code both come from that.
@@ -75,12 +76,16 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
     stats.entries = ix.live_count_;
   }
 
+  double evaluate(uint32_t slot) {
+    ++stats.exact_evaluations;
+    return index.vectors_ ? index.vectors_->distance(vquery, slot)
+                          : index.store_.distance(query, slot, index.options_.distance.bdla, scratch);
+  }
   double distance(uint32_t slot) override {
+    if (scan) return evaluate(slot);
     auto it = seen.find(slot);
     if (it != seen.end()) return it->second.distance;
-    ++stats.exact_evaluations;
-    const double d = index.vectors_ ? index.vectors_->distance(vquery, slot)
-                                    : index.store_.distance(query, slot, index.options_.distance.bdla, scratch);
+    const double d = evaluate(slot);
     seen.emplace(slot, Seen{d, false});
     return d;
   }
@@ -94,10 +99,12 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
   }
   void offer(uint32_t slot, double d) override {
     if (!index.live_[slot]) return;
-    Seen& entry = seen[slot];
-    if (entry.offered) return;
-    entry.distance = d;
-    entry.offered = true;
+    if (!scan) {
+      Seen& entry = seen[slot];
+      if (entry.offered) return;
+      entry.distance = d;
+      entry.offered = true;
+    }
     const IndexHit hit{index.ids_[slot], d};
     if (k == 0) {
       if (d <= range_radius) hits.push_back(hit);
@@ -513,6 +520,7 @@ std::vector<IndexHit> SignatureIndex::brute_force(const Signature& query, size_t
   Searcher s(*this, query);
   s.k = k;
   s.range_radius = radius;
+  s.scan = true;
   for (uint32_t slot = 0; slot < ids_.size(); ++slot)
     if (live_[slot]) s.offer(slot, s.distance(slot));
   return s.finish(stats);

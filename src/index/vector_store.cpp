@@ -19,6 +19,11 @@ double shrink(double bound, double scale) {
   return std::max(0.0, bound * (1 - 1e-12) - 1e-11 * scale);
 }
 
+template <class V>
+void grow(V& v, size_t more) {
+  if (v.size() + more > v.capacity()) v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+}
+
 size_t group_count_of(const VectorLayout& l) {
   return l.kind == SignatureKind::kHeat ? l.heat_times.size() + 1 : (l.doubles + 7) / 8;
 }
@@ -143,10 +148,11 @@ uint32_t VectorStore::add_packed(const float* f, const double* d) {
   if (!has_layout_) fail(ErrorCode::kInternal, "index: vector store has no layout");
   if (count_ >= 0xFFFFFFF0u) fail(ErrorCode::kLimitExceeded, "index: too many entries");
   const size_t groups = group_count();
-  // Grow all three first, so a failed allocation leaves the store as it was.
-  f_.reserve(f_.size() + layout_.floats);
-  d_.reserve(d_.size() + layout_.doubles);
-  g_.reserve(g_.size() + groups);
+  // Grow all three first (geometrically: an exact reserve per entry would copy the whole store
+  // each time), so a failed allocation leaves the store as it was.
+  grow(f_, layout_.floats);
+  grow(d_, layout_.doubles);
+  grow(g_, groups);
   f_.insert(f_.end(), f, f + layout_.floats);
   d_.insert(d_.end(), d, d + layout_.doubles);
   g_.resize(g_.size() + groups);
