@@ -12,5 +12,7 @@ if(TOPOMATCH_WITH_ASSIMP)
 endif()
 target_compile_definitions(topomatch_tests PRIVATE
   TOPOMATCH_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# A per-test limit, so that a hang (the quadratic weld of issue 20 took minutes) fails the test
+# instead of waiting for CI's own limit; 20 minutes is far above any test's time under ASan.
 gtest_discover_tests(topomatch_tests DISCOVERY_TIMEOUT 60
-  PROPERTIES ENVIRONMENT "TOPOMATCH_DATA_CACHE=${PROJECT_BINARY_DIR}/data")
+  PROPERTIES ENVIRONMENT "TOPOMATCH_DATA_CACHE=${PROJECT_BINARY_DIR}/data" TIMEOUT 1200)
