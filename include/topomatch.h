@@ -9,6 +9,8 @@
  *   retired value stays reserved.
  * - Handles are opaque and typed. tm_X_destroy accepts NULL.
  * - Input pointers are borrowed for the duration of the call; the library copies what it keeps.
+ *   One exception: an index keeps tm_index_options.progress and progress_user_data until
+ *   tm_index_destroy (see there).
  * - Array outputs go into caller buffers: out, capacity (in elements, bytes for byte outputs) and,
  *   where the function has one, out_count (or out_size). One convention for all of them:
  *   *out_count is set to the length of the whole result on TM_OK and on
@@ -39,8 +41,11 @@
  *   fields are written, and struct_size is set to min(struct_size, the library's sizeof).
  * - Threads: distinct handles are independent and may be used from different threads at once.
  *   A tm_context may be shared by threads: its last-error message is kept per thread and its log
- *   callback may be called from any thread that uses it. A tm_mesh is immutable after creation and
- *   may be read by many threads at once. The library starts no threads unless an option asks.
+ *   callback is called on the thread that made the call (so from every thread that uses the
+ *   context, never from a thread of the library's own). A tm_mesh is immutable after creation and
+ *   may be read by many threads at once. The library starts no threads unless an option asks
+ *   (num_threads > 1 in tm_batch_options or tm_index_options), and host callbacks (log,
+ *   progress) run on the calling thread only, also when it does.
  * - What a build has (its signature kinds, which of them are metrics and indexable, the saved
  *   formats it reads and writes, FLANN, Assimp): tm_capabilities and tm_signature_kind_get_info.
  *
@@ -139,7 +144,9 @@ typedef struct tm_context_s tm_context;
 
 enum { TM_LOG_ERROR = 1, TM_LOG_WARNING = 2, TM_LOG_INFO = 3, TM_LOG_DEBUG = 4 };
 
-/* Receives messages of level <= log_level. Called on the thread that made the call. */
+/* Receives messages of level <= log_level. Called on the thread that made the call, never on a
+ * library thread: tm_signature_compute_batch holds its workers' lines back and passes them on the
+ * calling thread, in mesh order, as the meshes before them are done (all by the time it returns). */
 typedef void (*tm_log_fn)(void* user_data, int32_t level, const char* message);
 
 typedef struct tm_context_options {
@@ -543,7 +550,8 @@ typedef struct tm_batch_options {
 
 TM_API tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size) TM_NOEXCEPT;
 /* Describes count meshes into out_signatures[0..count) (each as tm_signature_compute would; the
- * describe options' own progress callback, if any, is not called). All or nothing: on the first
+ * describe options' own progress callback, if any, is not called). The context's log lines of
+ * every mesh reach the log callback on the calling thread, in mesh order, before the call returns. All or nothing: on the first
  * error, or TM_ERROR_CANCELLED, every signature made is freed, out_signatures are all NULL, and the
  * status and message are those of the first failure (with the mesh's position). */
 TM_API tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* meshes, size_t count,
@@ -601,7 +609,8 @@ TM_API tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature
  * Thread safety: queries (knn, range, query_mesh, size, contains, get_label, save, serialize) may
  * run from many threads at once on one index; add, add_batch, remove and rebuild take a writer
  * lock and may run concurrently with them (they wait). The index starts threads only in
- * tm_index_add_batch with num_threads > 1. */
+ * tm_index_add_batch with num_threads > 1; with 0 or 1 everything, progress included, runs on the
+ * calling thread. */
 
 typedef struct tm_index_s tm_index;
 
@@ -614,7 +623,14 @@ typedef struct tm_index_options {
   uint32_t leaf_size;           /* entries per tree leaf, [1, 4096], default 16 */
   uint32_t num_threads;         /* threads for tm_index_add_batch's tree build; 0 or 1: none, default 0 */
   uint64_t seed;                /* vantage-point sampling, default 1: same input, same index */
-  tm_progress_fn progress;      /* tm_index_add_batch progress; nonzero return cancels */
+  /* Progress of every later tm_index_add_batch on this index: unlike the rest of this struct's
+   * pointers, the index keeps the function pointer and progress_user_data (copied, not the struct)
+   * until tm_index_destroy, so user_data must stay valid that long. Called only on the thread
+   * calling tm_index_add_batch, with stage "index build"; nonzero cancels (the index is as
+   * before). With num_threads 0 or 1 it is called twice, at 0 (where it can cancel) and at 1 once
+   * the entries are in (its return value is then ignored); with more, also in between (about every
+   * 0.1 s) while the build threads work, and at 1, where nonzero still cancels. */
+  tm_progress_fn progress;
   void* progress_user_data;
   /* 0.3.0: the kind every entry and query is; default TM_SIGNATURE_HEAT (tm_index_options_init).
    * A caller of an older layout (struct_size 48) gets TM_SIGNATURE_BDLA, what its index held. */
@@ -641,7 +657,8 @@ TM_API void tm_index_destroy(tm_index* index) TM_NOEXCEPT;
 
 /* Adds a copy of a BDLA signature under a user id (TM_ERROR_INVALID_ARGUMENT if the id is present). */
 TM_API tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature) TM_NOEXCEPT;
-/* Adds count signatures and rebuilds the tree once, with the options' threads and progress.
+/* Adds count signatures and rebuilds the tree once, with the options' threads and progress (the
+ * callback the index kept from tm_index_create; see tm_index_options.progress).
  * All or nothing: on any error, or TM_ERROR_CANCELLED, the index is as before. */
 TM_API tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_t* ids,
                                     const tm_signature* const* signatures, size_t count) TM_NOEXCEPT;

@@ -37,6 +37,7 @@
 #include <string>
 #include <thread>
 #include <unordered_map>
+#include <vector>
 
 namespace tp = topomatch;
 
@@ -108,6 +109,16 @@ ErrorSlot& claim_slot(uint64_t context) noexcept {
   return *slot;
 }
 
+// A log line held back on a batch's worker thread, to be passed to the host on the calling thread.
+struct HeldLog {
+  int32_t level;
+  std::string message;
+};
+
+// Set on a thread while it describes one mesh of a batch: the context's log lines go here instead of
+// to the host, which hears them on the calling thread, in mesh order (the header's thread contract).
+thread_local std::vector<HeldLog>* t_held_log = nullptr;
+
 }  // namespace
 
 struct tm_context_s {
@@ -119,7 +130,15 @@ struct tm_context_s {
   }
   bool logs(int32_t level) const noexcept { return options.log_callback && level <= options.log_level; }
   void log(int32_t level, const char* message) const noexcept {
-    if (logs(level)) options.log_callback(options.log_user_data, level, message);
+    if (!logs(level)) return;
+    if (t_held_log) {
+      try {
+        t_held_log->push_back({level, message});
+      } catch (...) {  // out of memory: the line is lost, the call goes on
+      }
+      return;
+    }
+    options.log_callback(options.log_user_data, level, message);
   }
 };
 
@@ -1498,9 +1517,24 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
   tm_status first_status = TM_OK;
   size_t first_at = 0;
   std::string first_message;
+  // Every thread, this one included, holds each mesh's log lines back; this thread passes them to
+  // the host in mesh order as the meshes before them are finished (no host callback on a worker).
+  const bool holds = context->options.log_callback != nullptr;
+  std::vector<std::vector<HeldLog>> held(holds ? count : 0);
+  std::unique_ptr<std::atomic<bool>[]> finished(holds ? new std::atomic<bool>[count] : nullptr);
+  for (size_t i = 0; holds && i < count; ++i) finished[i].store(false, std::memory_order_relaxed);
+  size_t replayed = 0;
+  auto replay = [&](bool all) {  // on the calling thread only; `all` once every worker is joined
+    for (; holds && replayed < count && (all || finished[replayed].load(std::memory_order_acquire)); ++replayed) {
+      for (const HeldLog& line : held[replayed]) context->log(line.level, line.message.c_str());
+      std::vector<HeldLog>().swap(held[replayed]);
+    }
+  };
   auto work_one = [&](size_t i) {
     tm_signature* sig = nullptr;
+    if (holds) t_held_log = &held[i];
     const tm_status st = tm_signature_compute(context, meshes[i], &d, &sig);
+    t_held_log = nullptr;
     if (st != TM_OK) {
       std::lock_guard<std::mutex> lock(first_mutex);
       if (first_status == TM_OK || i < first_at) {
@@ -1511,6 +1545,7 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
       stop = true;
     }
     out_signatures[i] = sig;
+    if (holds) finished[i].store(true, std::memory_order_release);
     ++done;
   };
   auto worker = [&] {
@@ -1523,17 +1558,20 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
   } catch (...) {
     stop = true;
     for (auto& th : pool) th.join();
+    replay(true);
     throw;
   }
   bool cancelled = false;
   for (size_t i; !stop && (i = next++) < count;) {
     work_one(i);
+    replay(false);
     if (b.progress && b.progress(b.progress_user_data, static_cast<double>(done.load()) / count, "describe") != 0) {
       cancelled = true;
       stop = true;
     }
   }
   for (auto& th : pool) th.join();
+  replay(true);
   if (!cancelled && first_status == TM_OK && b.progress && count &&
       b.progress(b.progress_user_data, 1.0, "describe") != 0)
     cancelled = true;
@@ -1617,11 +1655,23 @@ tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_
     if (!signatures[i]) return report(context, TM_ERROR_INVALID_ARGUMENT, "signature %zu is NULL", i);
     list[i] = &signatures[i]->signature;
   }
+  const tm_progress_fn fn = index->progress;
+  void* const user = index->progress_user_data;
+  if (fn && index->index.options().num_threads <= 1) {
+    // No thread unless asked: the tree's progress reporting polls from a thread of its own, so with
+    // num_threads 0 or 1 the build gets no callback and the host hears 0 and 1 on this thread.
+    if (fn(user, 0.0, "index build") != 0)
+      return report(context, TM_ERROR_CANCELLED, "index build cancelled by the progress callback");
+    if (!index->index.add_batch(id_list, list, nullptr))
+      return report(context, TM_ERROR_CANCELLED, "index build cancelled");
+    fn(user, 1.0, "index build");  // the entries are in: its return value cannot cancel any more
+    return TM_OK;
+  }
   tp::SignatureIndex::Progress progress;
-  if (index->progress) {
-    progress = [index](size_t done, size_t total) {
+  if (fn) {
+    progress = [fn, user](size_t done, size_t total) {
       const double f = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-      return index->progress(index->progress_user_data, f, "index build") == 0;
+      return fn(user, f, "index build") == 0;
     };
   }
   if (!index->index.add_batch(id_list, list, progress))
