@@ -10,6 +10,7 @@
 // eigenvalues alone are a lower bound of the whole norm.
 #pragma once
 
+#include "core/huge_pages.h"
 #include "match/signature_distance.h"
 #include "signature/signature.h"
 
@@ -85,9 +86,10 @@ class VectorStore {
   bool has_layout_ = false;
   DistanceOptions options_;
   size_t count_ = 0;
-  std::vector<float> f_;
-  std::vector<double> d_;
-  std::vector<double> g_;  // group_count() lower-bound sums per entry
+  // Huge pages: a query reads entries at random, and with 4 KB pages most reads also miss the TLB.
+  std::vector<float, HugePageAllocator<float>> f_;
+  std::vector<double, HugePageAllocator<double>> d_;
+  std::vector<double, HugePageAllocator<double>> g_;  // group_count() lower-bound sums per entry
 };
 
 }  // namespace topomatch
