@@ -12,6 +12,7 @@
 #include "synth/articulated.h"
 #include "synth/primitives.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -116,7 +117,7 @@ TEST(Bvh, closest_hits_equal_brute_force_on_a_generated_creature) {
 TEST(Bvh, closest_hits_equal_brute_force_on_real_meshes) {
   const SurfaceMesh cat = real_mesh("tosca5k", "/cat0.off");
   const SurfaceMesh shrec = real_mesh("shrec07-watertight", "/001.off");
-  if (cat.n_faces() == 0 || shrec.n_faces() == 0) GTEST_SKIP() << "real meshes not found under $TOPOMATCH_DATA_DIR";
+  if (cat.n_faces() == 0 || shrec.n_faces() == 0) TM_SKIP_IF_MISSING("real meshes not found under $TOPOMATCH_DATA_DIR");
   for (const SurfaceMesh* m : {&cat, &shrec}) {
     const Bvh bvh(*m);
     const uint32_t hits = compare_with_brute_force(*m, 4000, 11);

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -151,8 +152,8 @@ std::string oracle_script() {
 TEST(Emd, emd_matches_pot_network_simplex_on_random_problems) {
   const char* python = "/usr/bin/python3";
   const std::string script = oracle_script();
-  if (access(python, X_OK) != 0) GTEST_SKIP() << python << " not found: POT oracle skipped";
-  if (access(script.c_str(), R_OK) != 0) GTEST_SKIP() << script << " not found: POT oracle skipped";
+  if (access(python, X_OK) != 0) TM_SKIP_IF_MISSING(python << " not found: POT oracle skipped");
+  if (access(script.c_str(), R_OK) != 0) TM_SKIP_IF_MISSING(script << " not found: POT oracle skipped");
 
   Rng rng(20001);
   std::vector<Problem> problems;
@@ -184,7 +185,7 @@ TEST(Emd, emd_matches_pot_network_simplex_on_random_problems) {
   std::remove(in_path.c_str());
   if (WIFEXITED(status) && WEXITSTATUS(status) == 3) {
     std::remove(out_path.c_str());
-    GTEST_SKIP() << "python3-pot (module ot) is not installed: POT oracle skipped";
+    TM_SKIP_IF_MISSING("python3-pot (module ot) is not installed: POT oracle skipped");
   }
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << command << " failed with status " << status;
   std::vector<double> expected(problems.size());

@@ -19,6 +19,7 @@
 #include "synth/articulated.h"
 #include "topomatch.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -324,7 +325,7 @@ TEST(Fused, progress_rises_to_one_done_and_cancels) {
 
 TEST(Fused, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_classes) {
   const auto cases = testing::invariance_cases(of_kind(SignatureKind::kFused));
-  if (cases.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (cases.empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   ASSERT_EQ(cases.size(), testing::invariance_models().size());
   for (const auto& c : cases) {
     std::printf("  %-8s %zu features, %zu strings; moved+scaled %.5f, subdivided %.5f, nearest other class %.5f\n",

@@ -17,6 +17,7 @@
 #include "synth/primitives.h"
 #include "topomatch.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -250,7 +251,7 @@ TEST(HeatKernel, real_meshes_moved_scaled_and_retessellated_stay_closer_than_oth
   DescribeOptions d;
   d.kind = SignatureKind::kHeat;
   const auto cases = testing::invariance_cases(d);
-  if (cases.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (cases.empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   ASSERT_EQ(cases.size(), testing::invariance_models().size());
   for (const auto& c : cases) {
     std::printf("  %-8s moved+scaled %.5f, subdivided %.4f, nearest other class %.4f\n", c.label.c_str(),

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "match/hungarian.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -127,7 +128,7 @@ std::string oracle_script() {
 }
 
 TEST(Hungarian, agrees_with_scipy_linear_sum_assignment) {
-  if (access("/usr/bin/python3", X_OK) != 0) GTEST_SKIP() << "/usr/bin/python3 not found: scipy oracle skipped";
+  if (access("/usr/bin/python3", X_OK) != 0) TM_SKIP_IF_MISSING("/usr/bin/python3 not found: scipy oracle skipped");
   std::mt19937_64 rng(29);
   const std::string base = ::testing::TempDir() + "topomatch_lsap_" + std::to_string(getpid());
   const std::string in = base + ".in", out = base + ".out";
@@ -150,7 +151,7 @@ TEST(Hungarian, agrees_with_scipy_linear_sum_assignment) {
   }
   const int rc = std::system(("/usr/bin/python3 " + oracle_script() + " " + in + " " + out + " 2>/dev/null").c_str());
   std::remove(in.c_str());
-  if (rc != 0) GTEST_SKIP() << "scipy oracle unavailable (python3-scipy); exit " << rc;
+  if (rc != 0) TM_SKIP_IF_MISSING("scipy oracle unavailable (python3-scipy); exit " << rc);
   std::ifstream r(out, std::ios::binary);
   for (size_t i = 0; i < ours.size(); ++i) {
     double theirs = 0;

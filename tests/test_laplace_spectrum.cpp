@@ -15,6 +15,7 @@
 #include "support/shared_data.h"
 #include "synth/primitives.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -348,7 +349,7 @@ TEST(LaplaceSpectrum, is_deterministic) {
 
 TEST(LaplaceSpectrum, matches_scipy_eigsh_on_tosca_models) {
   const std::string dir = testing::shared_data_dir();
-  if (dir.empty()) GTEST_SKIP() << "TOPOMATCH_DATA_DIR not set (scripts/test.sh unpacks the data)";
+  if (dir.empty()) TM_SKIP_IF_MISSING("TOPOMATCH_DATA_DIR not set (scripts/test.sh unpacks the data)");
   // scipy.sparse.linalg.eigsh(L, k=100, M=diag(lumped mass), sigma=-1e-8), times the area:
   // values[1], values[10], values[59]. Measured agreement: 1e-12 or better.
   struct Reference {

@@ -8,6 +8,7 @@
 #include "mesh/topology.h"
 #include "support/shared_data.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,7 +52,7 @@ SetSummary check_set(const std::string& set, size_t expected_count) {
 
 TEST(RealData, shrec07_watertight_meshes_are_closed_single_components) {
   const SetSummary s = check_set("shrec07-watertight", 400);
-  if (s.meshes == 0) GTEST_SKIP() << "shrec07-watertight not found under $TOPOMATCH_DATA_DIR (scripts/test.sh unpacks it)";
+  if (s.meshes == 0) TM_SKIP_IF_MISSING("shrec07-watertight not found under $TOPOMATCH_DATA_DIR (scripts/test.sh unpacks it)");
   ASSERT_EQ(s.genus_by_class.size(), 20u);
   // Cups have a handle, except four whose source files are genus 0 (025, 030, 035, 040: checked on
   // the raw files' Euler characteristic); chairs have genus 1 to 4.
@@ -71,7 +72,7 @@ TEST(RealData, shrec07_watertight_meshes_are_closed_single_components) {
 
 TEST(RealData, tosca_meshes_are_closed_single_components) {
   const SetSummary s = check_set("tosca5k", 81);
-  if (s.meshes == 0) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR (scripts/test.sh unpacks it)";
+  if (s.meshes == 0) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR (scripts/test.sh unpacks it)");
   EXPECT_EQ(s.genus_by_class.size(), 9u);
 }
 
@@ -86,7 +87,7 @@ TEST(RealData, hierarchical_centre_is_within_one_percent_of_the_exact_minimum) {
     std::sort(sizes.begin(), sizes.end());
     for (size_t i = 0; i < std::min<size_t>(3, sizes.size()); ++i) by_size.push_back(sizes[i]);
   }
-  if (by_size.empty()) GTEST_SKIP() << "real data not found under $TOPOMATCH_DATA_DIR";
+  if (by_size.empty()) TM_SKIP_IF_MISSING("real data not found under $TOPOMATCH_DATA_DIR");
   for (const auto& [n, path] : by_size) {
     SCOPED_TRACE(path);
     const SurfaceMesh mesh = repair_mesh(read_mesh_file(path, MeshFormat::kAuto)).mesh;

@@ -20,6 +20,7 @@
 #include "synth/primitives.h"
 #include "topomatch.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -166,7 +167,7 @@ TEST(ReebDistance, description_is_deterministic_to_the_byte) {
 
 TEST(ReebDistance, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_classes) {
   const auto cases = testing::invariance_cases(mrg_options());
-  if (cases.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (cases.empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   ASSERT_EQ(cases.size(), testing::invariance_models().size());
   for (const auto& c : cases) {
     std::printf("  %-8s %zu finest nodes; moved+scaled %.4f, subdivided %.4f, nearest other class %.4f\n",

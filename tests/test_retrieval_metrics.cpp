@@ -1,6 +1,7 @@
 // Retrieval figures against the reference script (../shared/baselines/retrieval_metrics.py, run through
 // tests/oracle/retrieval_metrics_oracle.py) and against hand-computed cases; PR curve CSV/SVG output
 // and the baselines' JSON reader.
+#include "support/missing.h"
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -181,7 +182,7 @@ TEST(RetrievalMetrics, random_matrices_match_reference_script) {
     const std::vector<double> d = random_distances(labels.size(), rng);
     OracleResult o;
     std::string why;
-    if (!run_oracle(d, labels, "", o, why)) GTEST_SKIP() << why;
+    if (!run_oracle(d, labels, "", o, why)) TM_SKIP_IF_MISSING(why);
     expect_matches_oracle(evaluate_retrieval(d, labels), o);
   }
 }
@@ -198,7 +199,7 @@ TEST(RetrievalMetrics, informative_matrix_matches_reference_script) {
   }
   OracleResult o;
   std::string why;
-  if (!run_oracle(d, labels, "", o, why)) GTEST_SKIP() << why;
+  if (!run_oracle(d, labels, "", o, why)) TM_SKIP_IF_MISSING(why);
   const RetrievalScores s = evaluate_retrieval(d, labels);
   EXPECT_GT(s.nn, 0.5);
   expect_matches_oracle(s, o);
@@ -210,7 +211,7 @@ TEST(RetrievalMetrics, class_restriction_matches_reference_script) {
   const std::vector<double> d = random_distances(labels.size(), rng);
   OracleResult o;
   std::string why;
-  if (!run_oracle(d, labels, "class1,class2,class4", o, why)) GTEST_SKIP() << why;
+  if (!run_oracle(d, labels, "class1,class2,class4", o, why)) TM_SKIP_IF_MISSING(why);
   RetrievalOptions opt;
   opt.classes = {"class4", "class1", "class2"};
   const RetrievalScores s = evaluate_retrieval(d, labels, opt);
@@ -375,7 +376,7 @@ TEST(RetrievalMetrics, recall_levels_and_numpy_rounding) {
 
 TEST(RetrievalMetrics, reads_baseline_json) {
   const std::string path = baselines_dir() + "/base_tosca.json";
-  if (!file_exists(path)) GTEST_SKIP() << "baselines not found at " << path;
+  if (!file_exists(path)) TM_SKIP_IF_MISSING("baselines not found at " << path);
   const std::vector<BaselineScores> b = read_baseline_scores(path);
   ASSERT_EQ(b.size(), 2u);
   EXPECT_EQ(b[0].method, "D2");

@@ -7,6 +7,7 @@
 #include "mesh/repair.h"
 #include "synth/primitives.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -136,7 +137,7 @@ TEST(SampledIntegralGeodesic, normalised_field_is_close_to_the_exact_one_on_real
     std::sort(sizes.begin(), sizes.end());
     for (size_t i = 0; i < std::min<size_t>(2, sizes.size()); ++i) picked.push_back(sizes[i]);
   }
-  if (picked.empty()) GTEST_SKIP() << "real data not found under $TOPOMATCH_DATA_DIR";
+  if (picked.empty()) TM_SKIP_IF_MISSING("real data not found under $TOPOMATCH_DATA_DIR");
   for (const auto& [n, path] : picked) {
     const SurfaceMesh m = repair_mesh(read_mesh_file(path, MeshFormat::kAuto)).mesh;
     const FieldError e = normalised_error(sampled_integral_geodesic(m).value, integral_geodesic_all(m, kGraph));

@@ -12,6 +12,7 @@
 #include "support/real_signatures.h"
 #include "support/signature_jitter.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -54,7 +55,7 @@ std::vector<Signature> synthetic_library(size_t n, uint64_t seed) {
 
 TEST(SignatureIndex, knn_and_range_equal_brute_force_on_real_signatures) {
   const auto& real = real_signatures();
-  if (real.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (real.empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   std::vector<Signature> lib;
   for (size_t i = 0; i < 1000; ++i)
     lib.push_back(i < real.size() ? real[i] : jitter_signature(real[i % real.size()], 0.01, i));

@@ -12,6 +12,7 @@
 #include "support/shared_data.h"
 #include "synth/articulated.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,7 +82,7 @@ void expect_metric(const std::vector<Described>& lib) {
 TEST(SignatureMetric, distance_is_symmetric_with_identity_and_triangle_inequality) { expect_metric(library()); }
 
 TEST(SignatureMetric, real_signatures_satisfy_the_triangle_inequality) {
-  if (real_library().empty()) GTEST_SKIP() << "real data not found under $TOPOMATCH_DATA_DIR";
+  if (real_library().empty()) TM_SKIP_IF_MISSING("real data not found under $TOPOMATCH_DATA_DIR");
   expect_metric(real_library());
 }
 
@@ -138,7 +139,7 @@ void expect_pot_agreement(const std::vector<Described>& lib, const std::string& 
       }
   }
   const int rc = std::system(("/usr/bin/python3 " + pot_script() + " " + in + " " + out + " 2>/dev/null").c_str());
-  if (rc != 0) GTEST_SKIP() << "POT oracle unavailable (python3-pot); exit " << rc;
+  if (rc != 0) TM_SKIP_IF_MISSING("POT oracle unavailable (python3-pot); exit " << rc);
   std::ifstream r(out, std::ios::binary);
   for (size_t i = 0; i < ours.size(); ++i) {
     double pot = 0;
@@ -151,7 +152,7 @@ void expect_pot_agreement(const std::vector<Described>& lib, const std::string& 
 TEST(SignatureMetric, agrees_with_pot_on_creature_signature_pairs) { expect_pot_agreement(library(), "creature_pairs"); }
 
 TEST(SignatureMetric, agrees_with_pot_on_real_signature_pairs) {
-  if (real_library().empty()) GTEST_SKIP() << "real data not found under $TOPOMATCH_DATA_DIR";
+  if (real_library().empty()) TM_SKIP_IF_MISSING("real data not found under $TOPOMATCH_DATA_DIR");
   expect_pot_agreement(real_library(), "real_pairs");
 }
 
@@ -200,7 +201,7 @@ TEST(SignatureMetric, real_meshes_transformed_stay_closer_than_other_classes) {
   // One model of each of four classes; each transformed copy must be nearer its original than
   // any other class's model.
   const auto picks = topomatch::testing::tosca_models({"cat0", "dog0", "horse0", "david0"});
-  if (picks.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (picks.empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   ASSERT_EQ(picks.size(), 4u);
   std::vector<Signature> originals;
   for (const auto& p : picks) originals.push_back(describe_mesh(repair_mesh(p.second).mesh));

@@ -25,6 +25,7 @@
 #include "synth/primitives.h"
 #include "topomatch.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -228,7 +229,7 @@ TEST(TopologicalStrings, distance_is_symmetric_with_identity_on_creatures) {
 
 TEST(TopologicalStrings, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_classes) {
   const auto cases = testing::invariance_cases(strings_options());
-  if (cases.empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (cases.empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   ASSERT_EQ(cases.size(), testing::invariance_models().size());
   for (const auto& c : cases) {
     std::printf(

@@ -10,6 +10,7 @@
 #include "support/real_signatures.h"
 #include "support/signature_jitter.h"
 
+#include "support/missing.h"
 #include <gtest/gtest.h>
 
 #include <functional>
@@ -74,7 +75,7 @@ class VectorIndex : public ::testing::TestWithParam<SignatureKind> {};
 
 TEST_P(VectorIndex, knn_and_range_equal_brute_force_on_real_signatures) {
   const SignatureKind kind = GetParam();
-  if (real(kind).empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (real(kind).empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   const auto lib = library(kind, 3000, kind == SignatureKind::kHeat ? 0.02 : 0.3);
   const SignatureIndex index = build(kind, lib);
   EXPECT_EQ(index.size(), lib.size());
@@ -99,7 +100,7 @@ TEST_P(VectorIndex, knn_and_range_equal_brute_force_on_real_signatures) {
 
 TEST_P(VectorIndex, lower_bound_never_exceeds_the_distance) {
   const SignatureKind kind = GetParam();
-  if (real(kind).empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (real(kind).empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   const auto lib = library(kind, 300, 0.05);
   VectorStore store(kind, DistanceOptions{});
   for (const Signature& s : lib) store.add(s);
@@ -120,7 +121,7 @@ TEST_P(VectorIndex, lower_bound_never_exceeds_the_distance) {
 
 TEST_P(VectorIndex, saved_form_round_trips_and_rejects_every_corruption) {
   const SignatureKind kind = GetParam();
-  if (real(kind).empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (real(kind).empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   const auto lib = library(kind, 200, 0.02);
   SignatureIndex index = build(kind, lib);
   index.remove(9);
@@ -153,7 +154,7 @@ TEST_P(VectorIndex, saved_form_round_trips_and_rejects_every_corruption) {
 
 TEST_P(VectorIndex, a_batch_that_fails_midway_leaves_the_index_as_it_was) {
   const SignatureKind kind = GetParam();
-  if (real(kind).empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (real(kind).empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   const auto lib = library(kind, 400, 0.02);
   IndexOptions o;
   o.kind = kind;
@@ -186,7 +187,7 @@ TEST_P(VectorIndex, a_batch_that_fails_midway_leaves_the_index_as_it_was) {
 
 TEST_P(VectorIndex, threaded_and_single_threaded_builds_agree) {
   const SignatureKind kind = GetParam();
-  if (real(kind).empty()) GTEST_SKIP() << "tosca5k not found under $TOPOMATCH_DATA_DIR";
+  if (real(kind).empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
   const auto lib = library(kind, 600, 0.02);
   const SignatureIndex a = build(kind, lib, 0), b = build(kind, lib, 3);
   for (int q = 0; q < 10; ++q) {
