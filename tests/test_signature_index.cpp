@@ -10,6 +10,7 @@
 #include "mesh/repair.h"
 #include "signature/describe.h"
 #include "support/real_signatures.h"
+#include "support/index_hits.h"
 #include "support/signature_jitter.h"
 
 #include "support/missing.h"
@@ -23,6 +24,7 @@
 namespace topomatch {
 namespace {
 
+using testing::expect_same;
 using testing::jitter_signature;
 using testing::random_signature;
 
@@ -34,14 +36,6 @@ const std::vector<Signature>& real_signatures() {
     return out;
   }();
   return sigs;
-}
-
-void expect_same(const std::vector<IndexHit>& a, const std::vector<IndexHit>& b) {
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].id, b[i].id) << "rank " << i;
-    EXPECT_EQ(a[i].distance, b[i].distance) << "rank " << i;
-  }
 }
 
 std::vector<Signature> synthetic_library(size_t n, uint64_t seed) {

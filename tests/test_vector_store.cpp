@@ -8,6 +8,7 @@
 #include "index/vector_store.h"
 #include "match/signature_distance.h"
 #include "support/real_signatures.h"
+#include "support/index_hits.h"
 #include "support/signature_jitter.h"
 
 #include "support/missing.h"
@@ -20,6 +21,7 @@
 namespace topomatch {
 namespace {
 
+using testing::expect_same;
 using testing::jitter_vector_signature;
 
 const std::vector<Signature>& real(SignatureKind kind) {
@@ -37,14 +39,6 @@ std::vector<Signature> library(SignatureKind kind, size_t n, double sigma) {
   for (size_t i = 0; i < n; ++i)
     lib.push_back(i < r.size() ? r[i] : jitter_vector_signature(r[i % r.size()], sigma, i));
   return lib;
-}
-
-void expect_same(const std::vector<IndexHit>& a, const std::vector<IndexHit>& b) {
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    EXPECT_EQ(a[i].id, b[i].id) << "rank " << i;
-    EXPECT_EQ(a[i].distance, b[i].distance) << "rank " << i;
-  }
 }
 
 void expect_code(ErrorCode code, const std::function<void()>& f, const char* text = nullptr) {
