@@ -32,7 +32,8 @@ struct KindEntry {
   IndexStorage index;       // kNone: the index refuses the kind
 };
 
-// The library's default kind: the one that does best held out (docs/HELD_OUT.md), indexed.
+// The library's default kind: of the kinds the index can hold exactly, the one with the best
+// held-out figures (docs/HELD_OUT.md; the fused kind scores higher there but is not a metric).
 constexpr SignatureKind kDefaultSignatureKind = SignatureKind::kHeat;
 
 // Every kind, in the order of their numbers.
