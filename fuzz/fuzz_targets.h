@@ -133,6 +133,7 @@ inline void signature(const uint8_t* data, size_t size) {
 inline tm_describe_options small_describe_options() {
   tm_describe_options o;
   tm_describe_options_init(&o, sizeof o);
+  o.kind = TM_SIGNATURE_BDLA;  // the pipeline matches (a flow) and reads features
   o.seed_count = 2;
   return o;
 }

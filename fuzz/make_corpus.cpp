@@ -186,7 +186,10 @@ int main(int argc, char** argv) {
   }
   for (size_t entries : {size_t{0}, size_t{1}, sigs.size()}) {
     tm_index* index = nullptr;
-    if (tm_index_create(ctx, nullptr, &index) != TM_OK) return 1;
+    tm_index_options io;
+    tm_index_options_init(&io, sizeof io);
+    io.kind = TM_SIGNATURE_BDLA;  // the signatures above
+    if (tm_index_create(ctx, &io, &index) != TM_OK) return 1;
     for (size_t i = 0; i < entries; ++i) {
       if (tm_index_add(ctx, index, 100 + i, sigs[i]) != TM_OK) return 1;
       tm_index_set_label(ctx, index, 100 + i, described[i].first.c_str());

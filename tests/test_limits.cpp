@@ -217,6 +217,7 @@ TEST(Limits, options_of_the_first_release_size_are_accepted_without_the_new_fiel
   ASSERT_EQ(tm_mesh_load_memory(c.ctx, off.data(), off.size(), TM_FORMAT_OFF, &o, &m), TM_OK) << c.error();
   tm_describe_options d;
   tm_describe_options_init(&d, sizeof d);
+  d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
   d.max_vertices = 1;
   d.struct_size = offsetof(tm_describe_options, d2_sample_pairs);
   tm_signature* s = nullptr;
@@ -267,6 +268,7 @@ TEST(Limits, describe_refuses_a_mesh_beyond_its_limits_before_any_work) {
                         Case{&tm_describe_options::max_memory_bytes, need - 1, "over max_memory_bytes"}}) {
     tm_describe_options d;
     tm_describe_options_init(&d, sizeof d);
+    d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
     d.*k.field = k.value;
     d.progress = count;
     d.progress_user_data = &calls;
@@ -279,6 +281,7 @@ TEST(Limits, describe_refuses_a_mesh_beyond_its_limits_before_any_work) {
   // At the limits themselves it runs.
   tm_describe_options d;
   tm_describe_options_init(&d, sizeof d);
+  d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
   d.max_vertices = nv;
   d.max_memory_bytes = need;
   tm_signature* s = nullptr;
@@ -417,6 +420,7 @@ TEST(Cancellation, progress_reports_every_stage_in_order_and_changes_nothing) {
   tm_mesh* m = creature(c.ctx, 48, TM_CREATURE_QUADRUPED);
   tm_describe_options d;
   tm_describe_options_init(&d, sizeof d);
+  d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
   tm_signature* plain = nullptr;
   ASSERT_EQ(tm_signature_compute(c.ctx, m, &d, &plain), TM_OK) << c.error();
   Recorder r;
@@ -466,6 +470,7 @@ TEST(Cancellation, cancel_at_every_stage_is_clean) {
     {
       tm_describe_options d;
       tm_describe_options_init(&d, sizeof d);
+      d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
       d.kind = kind;
       d.progress = Recorder::callback;
       d.progress_user_data = &all;
@@ -486,6 +491,7 @@ TEST(Cancellation, cancel_at_every_stage_is_clean) {
       r.cancel_at = static_cast<int>(k);
       tm_describe_options d;
       tm_describe_options_init(&d, sizeof d);
+      d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
       d.kind = kind;
       d.progress = Recorder::callback;
       d.progress_user_data = &r;
@@ -498,6 +504,7 @@ TEST(Cancellation, cancel_at_every_stage_is_clean) {
     }
     tm_describe_options d;
     tm_describe_options_init(&d, sizeof d);
+    d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
     d.kind = kind;
     tm_signature* s = nullptr;
     EXPECT_EQ(tm_signature_compute(c.ctx, m, &d, &s), TM_OK) << c.error();
@@ -519,6 +526,7 @@ TEST(Cancellation, stage_times_of_a_describe) {
   } clock;
   tm_describe_options d;
   tm_describe_options_init(&d, sizeof d);
+  d.kind = TM_SIGNATURE_BDLA;  // these limits and stages are BDLA's
   d.progress = [](void* user, double, const char* stage) -> int32_t {
     auto* k = static_cast<Clock*>(user);
     k->reports.push_back({stage, std::chrono::duration<double>(std::chrono::steady_clock::now() - k->start).count()});
