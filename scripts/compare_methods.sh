@@ -71,7 +71,11 @@ lines = ["# Retrieval results: every method on the same sets", "",
          "others; NN, FT, ST, E, DCG as in `../shared/baselines/retrieval_metrics.py`. Times are the",
          "medians measured by `topomatch eval` (describe: per mesh, after load and repair; compare: per",
          "signature pair), on whatever machine ran the script; the baselines' times are whole-Python",
-         "means from their README.", ""]
+         "means from their README.", "",
+         "**Every figure here is in-sample**: the kinds' tuned parameters (heat's spectrum size and weight,",
+         "fused's strings weight and heat exponent, BDLA's weights and region sizes) were chosen on these",
+         "sets. Chosen on one set and reported on another: [HELD_OUT.md](HELD_OUT.md), which decides the",
+         "default kind (heat).", ""]
 for key, title, base in sets:
     b = json.load(open(os.path.join(baselines, base)))
     lines += ["## " + title, "", "| method | NN | FT | ST | E | DCG | describe ms / mesh | compare ms / pair |",
