@@ -91,18 +91,25 @@ struct Signatures {
 
 }  // namespace
 
-// Mesh 0 is within the describe's vertex limit, the others over it: whichever thread takes mesh 1
-// fails and logs, and the host must hear that line (and the batch's own) on the calling thread,
-// mesh 1's line first. Repeated, as which thread takes which mesh is up to the scheduler.
-TEST(CApiThreads, batch_describe_logs_only_on_the_calling_thread) {
-  LogRecord record;
+
+// A context whose every log line (debug and up) goes to `record`.
+static tm_context* logging_context(LogRecord& record) {
   tm_context_options co;
   tm_context_options_init(&co, sizeof co);
   co.log_level = TM_LOG_DEBUG;
   co.log_callback = LogRecord::callback;
   co.log_user_data = &record;
   tm_context* ctx = nullptr;
-  ASSERT_EQ(tm_context_create(&co, &ctx), TM_OK);
+  return tm_context_create(&co, &ctx) == TM_OK ? ctx : nullptr;
+}
+
+// Mesh 0 is within the describe's vertex limit, the others over it: whichever thread takes mesh 1
+// fails and logs, and the host must hear that line (and the batch's own) on the calling thread,
+// mesh 1's line first. Repeated, as which thread takes which mesh is up to the scheduler.
+TEST(CApiThreads, batch_describe_logs_only_on_the_calling_thread) {
+  LogRecord record;
+  tm_context* ctx = logging_context(record);
+  ASSERT_NE(ctx, nullptr);
   std::vector<tm_mesh*> meshes = {creature(ctx, 0, 1, 40)};
   for (int i = 0; i < 7; ++i) meshes.push_back(creature(ctx, 0, 2 + i, 80));
   const uint64_t small = vertex_count(ctx, meshes[0]);
@@ -139,13 +146,8 @@ TEST(CApiThreads, batch_describe_logs_only_on_the_calling_thread) {
 // The same batch without failures on one thread and on two: the same signatures, nothing logged.
 TEST(CApiThreads, batch_describe_on_two_threads_matches_one_thread) {
   LogRecord record;
-  tm_context_options co;
-  tm_context_options_init(&co, sizeof co);
-  co.log_level = TM_LOG_DEBUG;
-  co.log_callback = LogRecord::callback;
-  co.log_user_data = &record;
-  tm_context* ctx = nullptr;
-  ASSERT_EQ(tm_context_create(&co, &ctx), TM_OK);
+  tm_context* ctx = logging_context(record);
+  ASSERT_NE(ctx, nullptr);
   std::vector<tm_mesh*> meshes;
   for (int i = 0; i < 4; ++i) meshes.push_back(creature(ctx, i, 3 + i, 40));
   tm_batch_options b;
