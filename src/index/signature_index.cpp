@@ -9,7 +9,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <unordered_map>
 #include <unordered_set>
 
 namespace topomatch {
@@ -23,6 +22,41 @@ size_t bucket(uint64_t id, size_t cap) {
 
 bool hit_less(const IndexHit& a, const IndexHit& b) {
   return a.distance != b.distance ? a.distance < b.distance : a.id < b.id;
+}
+
+// The slots of a tree's entries depth first (a vantage point, then its inner subtree, then its
+// outer), so that the entries of a leaf, which a search reads one after the other, lie together.
+std::vector<uint32_t> depth_first_slots(const VpTree& tree) {
+  std::vector<uint32_t> order;
+  order.reserve(tree.entry_count());
+  const std::vector<VpNode>& nodes = tree.nodes();
+  if (nodes.empty()) return order;
+  std::vector<uint32_t> stack{0};
+  while (!stack.empty()) {
+    const VpNode& node = nodes[stack.back()];
+    stack.pop_back();
+    if (node.vantage == kVpNone) {
+      for (const VpLeafEntry& e : tree.leaves()[node.child[0]]) order.push_back(e.slot);
+      continue;
+    }
+    order.push_back(node.vantage);
+    if (node.child[1] != kVpNone) stack.push_back(node.child[1]);
+    if (node.child[0] != kVpNone) stack.push_back(node.child[0]);
+  }
+  return order;
+}
+
+// The same tree over entries renumbered by new_slot (old slot -> new), of which there are `count`.
+VpTree renumbered(const VpTree& tree, const std::vector<uint32_t>& new_slot, uint32_t count) {
+  std::vector<VpNode> nodes = tree.nodes();
+  for (VpNode& n : nodes)
+    if (n.vantage != kVpNone) n.vantage = new_slot[n.vantage];
+  std::vector<std::vector<VpLeafEntry>> leaves = tree.leaves();
+  for (std::vector<VpLeafEntry>& leaf : leaves)
+    for (VpLeafEntry& e : leaf) e.slot = new_slot[e.slot];
+  VpTree out;
+  out.adopt(std::move(nodes), std::move(leaves), tree.options(), count);
+  return out;
 }
 
 }  // namespace
@@ -50,12 +84,11 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
   size_t k = 0;             // 0: range query
   double range_radius = 0;  // range query radius
   std::vector<IndexHit> hits;
-  struct Seen {
-    double distance;
-    bool offered;
-  };
-  std::unordered_map<uint32_t, Seen> seen;  // every entry evaluated, so none is solved twice
-  bool scan = false;  // a brute-force scan visits each entry once: no bookkeeping of what was seen
+  // The tree holds every entry once, so only the entries evaluated before the walk (BDLA's
+  // prefilter seeds) can come up again: their distances, sorted by slot, and whether the walk has
+  // started (from then on they are not offered a second time).
+  std::vector<std::pair<uint32_t, double>> seeded;
+  bool walking = false;
   IndexQueryStats stats;
 
   // The query is validated and packed once; its vectors and its centroid code both come from that.
@@ -81,30 +114,31 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
     return index.vectors_ ? index.vectors_->distance(vquery, slot)
                           : index.store_.distance(query, slot, index.options_.distance.bdla, scratch);
   }
+  const std::pair<uint32_t, double>* find_seeded(uint32_t slot) const {
+    if (seeded.empty()) return nullptr;
+    auto it = std::lower_bound(seeded.begin(), seeded.end(), std::make_pair(slot, -1.0));
+    return it != seeded.end() && it->first == slot ? &*it : nullptr;
+  }
+  // Evaluates and offers the walk's starting entries, before the walk.
+  void seed(const std::vector<uint32_t>& slots) {
+    std::vector<uint32_t> unique(slots);
+    std::sort(unique.begin(), unique.end());
+    unique.erase(std::unique(unique.begin(), unique.end()), unique.end());
+    for (uint32_t slot : unique) seeded.emplace_back(slot, evaluate(slot));
+    for (const auto& [slot, d] : seeded) offer(slot, d);
+  }
   double distance(uint32_t slot) override {
-    if (scan) return evaluate(slot);
-    auto it = seen.find(slot);
-    if (it != seen.end()) return it->second.distance;
-    const double d = evaluate(slot);
-    seen.emplace(slot, Seen{d, false});
-    return d;
+    if (const auto* s = find_seeded(slot)) return s->second;
+    return evaluate(slot);
   }
   double lower_bound(uint32_t slot) override {
-    if (!index.live_[slot]) return std::numeric_limits<double>::infinity();
-    auto it = seen.find(slot);
-    if (it != seen.end()) return it->second.offered ? std::numeric_limits<double>::infinity() : 0.0;
+    if (!index.live_[slot] || find_seeded(slot)) return std::numeric_limits<double>::infinity();
     ++stats.lower_bounds;
     if (index.vectors_) return index.vectors_->lower_bound(vquery, slot);
     return index.bound_->lower_bound(code.data(), index.codes_.data() + static_cast<size_t>(slot) * code.size());
   }
   void offer(uint32_t slot, double d) override {
-    if (!index.live_[slot]) return;
-    if (!scan) {
-      Seen& entry = seen[slot];
-      if (entry.offered) return;
-      entry.distance = d;
-      entry.offered = true;
-    }
+    if (!index.live_[slot] || (walking && find_seeded(slot))) return;
     const IndexHit hit{index.ids_[slot], d};
     if (k == 0) {
       if (d <= range_radius) hits.push_back(hit);
@@ -122,6 +156,7 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
   // Walks the tree, then returns the hits sorted by (distance, id), filling stats when given.
   std::vector<IndexHit> search_tree(IndexQueryStats* out) {
     VpSearchCounters c;
+    walking = true;
     index.tree_.search(*this, &c);
     stats.nodes_visited = c.nodes_visited;
     stats.pruned_by_tree = c.pruned_by_tree;
@@ -405,35 +440,40 @@ void SignatureIndex::rebuild_locked(const Progress& progress) {
   keep.reserve(live_count_);
   for (uint32_t s = 0; s < ids_.size(); ++s)
     if (live_[s]) keep.push_back(s);
+  const uint32_t threads = std::max<uint32_t>(1, options_.num_threads);
+  VpTreeOptions topt;
+  topt.leaf_size = options_.leaf_size;
+  topt.seed = options_.seed;
+  topt.num_threads = options_.num_threads;
+  // The tree is built over the live slots as they are, then the entries are stored in its depth-first
+  // order and the tree renumbered to match.
+  VpTree built;
+  VpTree::Progress tree_progress;
+  if (progress) tree_progress = [&](size_t done, size_t total) { return progress(done, total); };
+  bool ok;
+  if (vectors_) {
+    const VectorStore& v = *vectors_;
+    ok = built.build(
+        keep, [&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); }, topt, tree_progress);
+  } else {
+    std::vector<DistanceScratch> scratch(threads);
+    const GroundDistanceOptions& gd = options_.distance.bdla;
+    ok = built.build(
+        keep, [&](uint32_t a, uint32_t b, uint32_t t) { return store_.distance(a, b, gd, scratch[t]); }, topt,
+        tree_progress);
+  }
+  if (!ok) fail(ErrorCode::kCancelled, "index build cancelled");
+  keep = depth_first_slots(built);
+  std::vector<uint32_t> new_slot(ids_.size(), kVpNone);
+  for (uint32_t i = 0; i < keep.size(); ++i) new_slot[keep[i]] = i;
+  VpTree tree = renumbered(built, new_slot, static_cast<uint32_t>(keep.size()));
+  built.clear();
   SignatureStore store;
   std::unique_ptr<VectorStore> vectors;
   if (vectors_)
     vectors = std::make_unique<VectorStore>(vectors_->compacted(keep));
   else
     store = store_.compacted(keep);
-  std::vector<uint32_t> slots(keep.size());
-  for (uint32_t i = 0; i < slots.size(); ++i) slots[i] = i;
-  const uint32_t threads = std::max<uint32_t>(1, options_.num_threads);
-  VpTreeOptions topt;
-  topt.leaf_size = options_.leaf_size;
-  topt.seed = options_.seed;
-  topt.num_threads = options_.num_threads;
-  VpTree tree;
-  VpTree::Progress tree_progress;
-  if (progress) tree_progress = [&](size_t done, size_t total) { return progress(done, total); };
-  bool ok;
-  if (vectors) {
-    const VectorStore& v = *vectors;
-    ok = tree.build(
-        slots, [&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); }, topt, tree_progress);
-  } else {
-    std::vector<DistanceScratch> scratch(threads);
-    const GroundDistanceOptions& gd = options_.distance.bdla;
-    ok = tree.build(
-        slots, [&](uint32_t a, uint32_t b, uint32_t t) { return store.distance(a, b, gd, scratch[t]); }, topt,
-        tree_progress);
-  }
-  if (!ok) fail(ErrorCode::kCancelled, "index build cancelled");
   const size_t dims = bound_ ? bound_->dims() : 0;
   std::vector<uint64_t> ids(keep.size());
   std::vector<uint16_t> codes(keep.size() * dims);
@@ -497,9 +537,7 @@ std::vector<IndexHit> SignatureIndex::knn(const Signature& query, size_t k, Inde
   s.k = k;
   if (k == 0 || live_count_ == 0) return s.finish(stats);
   // BDLA: seed the radius with the k entries whose centroids are nearest.
-  if (prefilter_)
-    for (uint32_t slot : prefilter_->nearest(s.code.data(), k, codes_.data(), live_.data(), ids_.size()))
-      s.offer(slot, s.distance(slot));
+  if (prefilter_) s.seed(prefilter_->nearest(s.code.data(), k, codes_.data(), live_.data(), ids_.size()));
   return s.search_tree(stats);
 }
 
@@ -520,7 +558,6 @@ std::vector<IndexHit> SignatureIndex::brute_force(const Signature& query, size_t
   Searcher s(*this, query);
   s.k = k;
   s.range_radius = radius;
-  s.scan = true;
   for (uint32_t slot = 0; slot < ids_.size(); ++slot)
     if (live_[slot]) s.offer(slot, s.distance(slot));
   return s.finish(stats);
