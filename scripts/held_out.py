@@ -33,6 +33,9 @@ HEAT_GRID = [(0, 0.0)] + [(n, w) for n in (10, 15, 18, 20, 22, 25, 30, 40, 59)
 # strings weight s (signature_distance.h measured 0 .. 1) x heat exponent b (tune_fused_heat.sh's list and 0).
 FUSED_GRID = [(s, b) for s in (0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0)
               for b in (0, 0.25, 0.5, 0.75, 1, 1.5, 2, 2.5, 3, 4, 5)]
+# The metric composite EMD + c x heat (a weighted sum of two metrics is a metric, so it could be
+# indexed exactly; fused's product is not): c from 0 (BDLA alone) up, the heat part as for fused.
+SUM_GRID = [0.0, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2, 3, 5, 8, 13, 20, 50, 100]
 HEAT_DEFAULT, FUSED_DEFAULT, BDLA_DEFAULT = (20, 0.008), (0.4, 0.5), (0.0, 0.4, 0.1, 0.5, 0.0)
 # Where the library's defaults were chosen (the comments at HeatDistanceOptions, FusedDistanceOptions
 # and GroundDistanceOptions), and the report sets that share models with those sets.
@@ -130,6 +133,8 @@ def choose(grid, score):
 def describe_params(kind, p):
     if kind == "heat":
         return "quantiles only" if p[0] == 0 else f"n={p[0]}, w={p[1]:g}"
+    if kind == "sum":
+        return f"c={p[2]:g}; heat n={p[0]}, w={p[1]:g}" if p[0] else f"c={p[2]:g}; heat quantiles only"
     if kind == "fused":
         return f"s={p[2]:g}, b={p[3]:g}; heat n={p[0]}, w={p[1]:g}" if p[0] else f"s={p[2]:g}, b={p[3]:g}; heat quantiles only"
     return "W=(" + " ".join(f"{x:g}" for x in p[:4]) + f"), kind {p[4]:g}"
@@ -156,19 +161,24 @@ def main():
         s = sets[name]
         return s.score(("fused",) + p, lambda: (s.bdla + p[2] * s.strings) * s.heat(p[0], p[1]) ** p[3], bl)
 
+    def sum_score(name, p):  # p = (n, w, c)
+        s = sets[name]
+        return s.score(("sum",) + p, lambda: s.bdla + p[2] * s.heat(p[0], p[1]), bl)
+
     def bdla_score(name, p):
         if p == BDLA_DEFAULT:  # the CLI's own eval matrix
             s = sets[name]
             return s.score(("bdla",), lambda: s.bdla, bl)
         return bdla.at(p, name)
 
-    score = {"heat": heat_score, "fused": fused_score, "bdla": bdla_score}
+    score = {"heat": heat_score, "fused": fused_score, "sum": sum_score, "bdla": bdla_score}
     default = {"heat": HEAT_DEFAULT, "fused": HEAT_DEFAULT + FUSED_DEFAULT, "bdla": BDLA_DEFAULT}
     chosen = {}  # (kind, set chosen on) -> (parameters, ties)
     for a in REPORT:
         chosen["heat", a] = choose(HEAT_GRID, lambda p: heat_score(a, p))
         h = chosen["heat", a][0]
         chosen["fused", a] = choose([h + g for g in FUSED_GRID], lambda p: fused_score(a, p))
+        chosen["sum", a] = choose([h + (c,) for c in SUM_GRID], lambda p: sum_score(a, p))
         if a in BDLA_TUNE:
             grid = bdla.grid(a)
             chosen["bdla", a] = choose([w for w, _ in grid], lambda p: dict(grid)[p])
@@ -192,6 +202,10 @@ def main():
              "- fused: (BDLA EMD + s x strings) x heat^b, s = 0 .. 1 by 0.1, b in 0, 0.25 .. 5 (tune_fused_heat.sh's",
              "  list), from the `eval --method bdla` and `--method strings` matrices of each set; the heat part",
              "  uses the (n, w) the heat kind chose on the same set, so nothing of B enters a held-out row.",
+             "- sum: BDLA EMD + c x heat, c in " + ", ".join(f"{c:g}" for c in SUM_GRID) + ", the heat part as for",
+             "  fused. A weighted sum of two metrics is a metric, so this composite could be indexed exactly (the",
+             "  product form of fused cannot); it is not a library kind: it is measured here to decide whether to",
+             "  build it, so it has no defaults row.",
              "- bdla: the ground-distance weights W1..W4 (steps of 0.1) and the point/ring penalty (0, 0.25), by",
              "  `bench/tune_weights` on one set at a time. tune_weights prints its best 15 settings by NN + FT + ST",
              "  + DCG; the choice is the best of those 15 by the five-figure sum, at its 3 printed decimals. The",
@@ -210,7 +224,7 @@ def main():
         lines += [f"## Reported on {b}", "",
                   "| kind | parameters | chosen on | NN | FT | ST | E | DCG | sum | FT - ShapeDNA |",
                   "|---|---|---|---|---|---|---|---|---|---|"]
-        for kind in ("heat", "fused", "bdla"):
+        for kind in ("heat", "fused", "sum", "bdla"):
             rows = []
             for a in TUNE:
                 if a == b or (b == ART and a == SHREC) or (kind, a) not in chosen:
@@ -223,9 +237,10 @@ def main():
                 rows.append((p, f"**in-sample** ({SHORT[b]}" + (f", {ties} tie)" if ties > 1 else ")"), score[kind](b, p)))
             else:
                 lines.append(f"| {kind} | | **in-sample** ({SHORT[b]}): not swept (time) | | | | | | | |")
-            origin, overlap = DEFAULT_ORIGIN[kind]
-            rows.append((default[kind], "defaults: " + origin + overlap.get(b, ""),
-                         score[kind](b, default[kind])))
+            if kind in DEFAULT_ORIGIN:
+                origin, overlap = DEFAULT_ORIGIN[kind]
+                rows.append((default[kind], "defaults: " + origin + overlap.get(b, ""),
+                             score[kind](b, default[kind])))
             for p, where, r in rows:
                 lines.append(f"| {kind} | {describe_params(kind, p)} | {where} | " + " | ".join(f"{x:.3f}" for x in r) +
                              f" | {sum(r):.3f} | {r[1] - shapedna[b][1]:+.3f} |")
@@ -237,8 +252,8 @@ def main():
     partial = len(common) < len(held["heat"])
     lines += ["## Summary of the held-out rows", "",
               f"Means over the held-out rows above (chosen on A, reported on B != A): the {len(common)} (A, B) pairs "
-              + (f"with A in {', '.join(SHORT[a] for a in BDLA_TUNE)}, which all three kinds have, and for heat and "
-                 f"fused also all {len(held['heat'])} pairs" if partial else "of every kind")
+              + (f"with A in {', '.join(SHORT[a] for a in BDLA_TUNE)}, which every kind has, and for heat, fused and "
+                 f"sum also all {len(held['heat'])} pairs" if partial else "of every kind")
               + ". FT > ShapeDNA and 'none below' compare at three decimals.", "",
               "| kind | pairs | mean sum | mean FT - ShapeDNA | rows with FT > ShapeDNA | rows with no figure below ShapeDNA |",
               "|---|---|---|---|---|---|"]
@@ -257,15 +272,15 @@ def main():
             lines.append(f"| {kind} | {label} ({len(pick)}) | {m:.3f} | {dft:+.3f} | {above} of {len(pick)} | "
                          f"{none_below} of {len(pick)} |")
     best = max(mean_sum, key=mean_sum.get)
-    lines += ["", "Best held-out sum per report set (over the three kinds' held-out rows there):", ""]
+    lines += ["", "Best held-out sum per report set (over every kind's held-out rows there):", ""]
     for b in REPORT:
         cands = [(sum(r), kind, a) for kind, rows in held.items() for a, bb, r in rows if bb == b]
         s, kind, a = max(cands)
         lines.append(f"- {b}: {kind} chosen on {SHORT[a]} ({s:.3f}; ShapeDNA {sum(shapedna[b]):.3f})")
-    lines += ["", "Mean held-out sum per report set (each kind's held-out rows there):", "", "| reported on | heat | fused | bdla | ShapeDNA |", "|---|---|---|---|---|"]
+    lines += ["", "Mean held-out sum per report set (each kind's held-out rows there):", "", "| reported on | heat | fused | sum | bdla | ShapeDNA |", "|---|---|---|---|---|---|"]
     wins = []
     for b in REPORT:
-        m = {k: np.mean([sum(r) for _, bb, r in held[k] if bb == b]) for k in ("heat", "fused", "bdla")}
+        m = {k: np.mean([sum(r) for _, bb, r in held[k] if bb == b]) for k in ("heat", "fused", "sum", "bdla")}
         wins.append((b, max(m, key=m.get)))
         lines.append(f"| {b} | " + " | ".join(f"{x:.3f}" for x in m.values()) + f" | {sum(shapedna[b]):.3f} |")
     rows = held[best]
