@@ -109,7 +109,7 @@ TEST(SignatureIo, header_fields_map_to_their_statuses) {
   // Version 2 is the fused kind's alone (found by fuzz/fuzz_signature: a BDLA file saying 2 loaded
   // and was written back as 1).
   EXPECT_EQ(code_of(with(4, {2, 0})), ErrorCode::kMalformed);
-  EXPECT_EQ(code_of(with(4, {3, 0})), ErrorCode::kMalformed);  // version 3: heat and fused only
+  EXPECT_EQ(code_of(with(4, {3, 0})), ErrorCode::kMalformed);              // version 3: heat and fused only
   EXPECT_EQ(code_of(with(6, {0x01, 0x02})), ErrorCode::kVersionMismatch);  // big-endian writer
   EXPECT_EQ(code_of(with(8, {9, 0, 0, 0})), ErrorCode::kVersionMismatch);  // unknown kind
   EXPECT_EQ(code_of(with(16, {0xff, 0xff, 0xff, 0x7f})), ErrorCode::kLimitExceeded);
@@ -126,6 +126,173 @@ TEST(SignatureIo, random_garbage_never_crashes) {
     for (char& c : s) c = static_cast<char>(rng());
     if (t % 2 == 0 && s.size() >= 4) s.replace(0, 4, "TMSG");
     EXPECT_NE(code_of(s), ErrorCode::kInternal);
+  }
+}
+
+// ---- serialized_signature_size: the encoded length by arithmetic, for every kind and every format
+// version the encoder writes (heat 1 and 3, fused 1, 2 and 3, the rest 1).
+
+Signature d2_signature(size_t bins) {
+  Signature s;
+  s.kind = SignatureKind::kD2;
+  s.histogram.assign(bins, 1.0 / static_cast<double>(bins));
+  return s;
+}
+
+Signature mlsd_signature(size_t n) {
+  Signature s;
+  s.kind = SignatureKind::kMlsd;
+  for (size_t i = 0; i < n; ++i) {
+    MlsdPoint p;
+    p.type = i % 2 ? MlsdPointType::kSaddle : MlsdPointType::kMaximum;
+    p.vertex = static_cast<uint32_t>(i);
+    p.geodesic_sum = 0.5;
+    p.curvature[i % kHistogramBands] = 1;
+    s.points.push_back(p);
+  }
+  return s;
+}
+
+std::vector<TopologicalString> some_strings(size_t m) {
+  std::vector<TopologicalString> out;
+  for (size_t i = 0; i < m; ++i) {
+    TopologicalString t;
+    t.tip = static_cast<uint32_t>(i);
+    t.geodesic_sum = 0.25;
+    t.sdf.assign(1 + 3 * i, 0.5);  // strings of different lengths
+    out.push_back(t);
+  }
+  return out;
+}
+
+Signature strings_signature(size_t m) {
+  Signature s;
+  s.kind = SignatureKind::kStrings;
+  s.strings = some_strings(m);
+  return s;
+}
+
+// A chain of 2^resolution finest nodes, one per interval, each joined to the next.
+Signature reeb_signature(uint32_t resolution) {
+  const uint32_t n = 1u << resolution;
+  std::vector<ReebFinestNode> nodes(n);
+  std::vector<std::pair<uint32_t, uint32_t>> edges;
+  for (uint32_t i = 0; i < n; ++i) {
+    nodes[i].interval = i;
+    nodes[i].area = 1.0 / n;
+    nodes[i].mu_min = static_cast<double>(i) / n;
+    nodes[i].mu_max = static_cast<double>(i + 1) / n;
+    if (i + 1 < n) edges.emplace_back(i, i + 1);
+  }
+  Signature s;
+  s.kind = SignatureKind::kReeb;
+  s.reeb = reeb_graph_from_finest(resolution, std::move(nodes), edges);
+  return s;
+}
+
+void set_heat(Signature& s, size_t times, size_t quantiles, size_t eigenvalues) {
+  s.heat_times.clear();
+  for (size_t t = 0; t < times; ++t) s.heat_times.push_back(0.01 * static_cast<double>(t + 1));
+  s.heat.assign(times * quantiles, -1.5);
+  s.heat_spectrum.clear();
+  for (size_t i = 0; i < eigenvalues; ++i) s.heat_spectrum.push_back(static_cast<double>(i + 1));
+}
+
+Signature heat_signature(size_t times, size_t quantiles, size_t eigenvalues) {
+  Signature s;
+  s.kind = SignatureKind::kHeat;
+  set_heat(s, times, quantiles, eigenvalues);
+  return s;
+}
+
+Signature fused_signature(size_t features, size_t strings, size_t times, size_t eigenvalues) {
+  Signature s = random_signature(static_cast<uint32_t>(features), features + 5);
+  s.kind = SignatureKind::kFused;
+  s.strings = some_strings(strings);
+  if (times) set_heat(s, times, 9, eigenvalues);
+  return s;
+}
+
+uint16_t version_of(const std::string& bytes) {
+  return static_cast<uint16_t>(static_cast<uint8_t>(bytes[4]) | static_cast<uint8_t>(bytes[5]) << 8);
+}
+
+// The size equals the encoding's length, and a signature the encoder refuses is refused alike.
+void expect_size_is_exact(const Signature& s, uint16_t version) {
+  const std::string bytes = serialize_signature(s);
+  EXPECT_EQ(serialized_signature_size(s), bytes.size());
+  EXPECT_EQ(version_of(bytes), version);
+}
+
+ErrorCode size_error(const Signature& s) {
+  try {
+    serialized_signature_size(s);
+  } catch (const Error& e) {
+    return e.code();
+  }
+  return ErrorCode::kInternal;
+}
+ErrorCode serialize_error(const Signature& s) {
+  try {
+    serialize_signature(s);
+  } catch (const Error& e) {
+    return e.code();
+  }
+  return ErrorCode::kInternal;
+}
+
+TEST(SignatureIo, size_is_the_encoded_length_for_every_kind_and_version) {
+  for (uint32_t n : {0u, 1u, 20u, 300u}) {
+    SCOPED_TRACE(n);
+    expect_size_is_exact(random_signature(n, n + 1), 1);  // BDLA (0 features: header and CRC)
+  }
+  for (size_t bins : {1u, 64u, 4096u}) expect_size_is_exact(d2_signature(bins), 1);
+  for (size_t n : {1u, 9u}) expect_size_is_exact(mlsd_signature(n), 1);
+  for (size_t m : {1u, 6u}) expect_size_is_exact(strings_signature(m), 1);
+  for (uint32_t r : {1u, 4u, 6u}) expect_size_is_exact(reeb_signature(r), 1);
+  expect_size_is_exact(heat_signature(1, 1, 0), 1);  // no spectrum: version 1
+  expect_size_is_exact(heat_signature(7, 19, 0), 1);
+  expect_size_is_exact(heat_signature(7, 19, 20), 3);  // with a spectrum: version 3
+  expect_size_is_exact(heat_signature(64, 64, 999), 3);
+  expect_size_is_exact(fused_signature(5, 3, 0, 0), 1);   // no heat part: version 1
+  expect_size_is_exact(fused_signature(5, 3, 7, 0), 2);   // heat part of version 1: version 2
+  expect_size_is_exact(fused_signature(5, 3, 7, 20), 3);  // heat part of version 3: version 3
+  expect_size_is_exact(fused_signature(0, 1, 1, 0), 2);
+}
+
+TEST(SignatureIo, size_of_a_loaded_signature_is_its_file_length) {
+  for (const Signature& s : {reeb_signature(5), fused_signature(4, 2, 7, 20), heat_signature(7, 19, 20)}) {
+    const std::string bytes = serialize_signature(s);
+    const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+    EXPECT_EQ(serialized_signature_size(back), bytes.size());
+  }
+}
+
+TEST(SignatureIo, size_refuses_what_the_encoder_refuses) {
+  std::vector<Signature> bad = {d2_signature(0),      d2_signature(4097),      mlsd_signature(0),
+                                strings_signature(0), heat_signature(0, 0, 0), heat_signature(65, 1, 0)};
+  Signature empty_string = strings_signature(2);
+  empty_string.strings[1].sdf.clear();
+  bad.push_back(empty_string);
+  Signature reeb;
+  reeb.kind = SignatureKind::kReeb;
+  bad.push_back(reeb);
+  Signature descending = heat_signature(3, 3, 4);
+  descending.heat_spectrum[2] = 0;
+  bad.push_back(descending);
+  Signature spectrum_only = fused_signature(3, 2, 0, 0);
+  spectrum_only.heat_spectrum = {1.0};
+  bad.push_back(spectrum_only);
+  bad.push_back(fused_signature(3, 0, 7, 0));  // a fused signature without strings
+  bad.push_back(random_signature(kMaxSignatureFeatures + 1, 3));
+  Signature unknown;
+  unknown.kind = static_cast<SignatureKind>(99);
+  bad.push_back(unknown);
+  for (size_t i = 0; i < bad.size(); ++i) {
+    SCOPED_TRACE(i);
+    const ErrorCode c = serialize_error(bad[i]);
+    EXPECT_NE(c, ErrorCode::kInternal);
+    EXPECT_EQ(size_error(bad[i]), c);
   }
 }
 

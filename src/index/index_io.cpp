@@ -136,6 +136,13 @@ struct IndexCodec {
            ix.tree_.leaves().size() * kLeafBytes + leaf_entries * kLeafEntryBytes + label_bytes + 4;
   }
 
+  static size_t size(const SignatureIndex& ix) {
+    std::shared_lock<std::shared_mutex> lock(ix.mutex_);
+    bool labels;
+    size_t label_bytes, leaf_entries;
+    return saved_size(ix, labels, label_bytes, leaf_entries);
+  }
+
   static std::string save(const SignatureIndex& ix) {
     std::shared_lock<std::shared_mutex> lock(ix.mutex_);
     bool labels;
@@ -315,8 +322,11 @@ struct IndexCodec {
     if (vector_kind) {
       layout.heat_times.resize(time_count);
       for (double& t : layout.heat_times) t = r.f64();
+      // An index that never held an entry has no layout yet (all zero): it saves and loads as such.
+      const bool no_layout = layout.floats == 0 && layout.doubles == 0 && time_count == 0;
+      if (no_layout && n != 0) corrupt("entries without a vector layout");
       try {
-        ix.vectors_->set_layout(layout);
+        if (!no_layout) ix.vectors_->set_layout(layout);
       } catch (const Error& e) {
         corrupt(e.what());
       }
@@ -419,6 +429,9 @@ struct IndexCodec {
 
 std::string serialize_index(const SignatureIndex& index) {
   return IndexCodec::save(index);
+}
+size_t serialized_index_size(const SignatureIndex& index) {
+  return IndexCodec::size(index);
 }
 void save_index_file(const SignatureIndex& index, const std::string& path) {
   IndexCodec::save_file(index, path);

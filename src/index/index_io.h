@@ -56,6 +56,9 @@ namespace topomatch {
 constexpr uint16_t kIndexFormatVersion = 2;  // the newest this library reads and writes
 
 std::string serialize_index(const SignatureIndex& index);
+// serialize_index(index).size() from the index's counts, without encoding (both format versions:
+// a pass over the slots' labels and the tree's leaves, no signature is read).
+size_t serialized_index_size(const SignatureIndex& index);
 // Throws Error: kTruncated, kMalformed, kVersionMismatch (newer version, other byte order, other
 // kind), kCorruptData (checksum or structure).
 SignatureIndex deserialize_index(const uint8_t* data, size_t size);

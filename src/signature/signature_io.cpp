@@ -111,9 +111,70 @@ std::string finish(ByteWriter& w) {
   return std::move(w.buffer());
 }
 
-std::string serialize_d2(const Signature& s) {
+// The checks each serialize_* makes before writing, shared with serialized_signature_size so that a
+// size query fails exactly when serialising would.
+void check_bdla(const std::vector<BdlaFeature>& features) {
+  if (features.size() > kMaxSignatureFeatures)
+    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " features");
+}
+
+void check_d2(const Signature& s) {
   if (s.histogram.empty() || s.histogram.size() > kMaxD2Bins)
     fail(ErrorCode::kInvalidArgument, "D2 signature has " + std::to_string(s.histogram.size()) + " bins");
+}
+
+void check_mlsd(const Signature& s) {
+  if (s.points.empty()) fail(ErrorCode::kInvalidArgument, "MLSD signature has no points");
+  if (s.points.size() > kMaxSignatureFeatures)
+    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " points");
+}
+
+// Returns the total node count.
+uint32_t check_strings(const std::vector<TopologicalString>& strings) {
+  if (strings.empty()) fail(ErrorCode::kInvalidArgument, "strings signature has no strings");
+  if (strings.size() > kMaxSignatureFeatures)
+    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " strings");
+  uint64_t nodes = 0;
+  for (const TopologicalString& t : strings) {
+    if (t.sdf.empty()) fail(ErrorCode::kInvalidArgument, "strings signature has an empty string");
+    nodes += t.sdf.size();
+  }
+  if (nodes > kMaxStringNodes)
+    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxStringNodes) + " string nodes");
+  return static_cast<uint32_t>(nodes);
+}
+
+void check_reeb(const ReebGraph& g) {
+  if (g.levels.empty() || g.levels.size() != g.resolution + 1 || g.levels.back().nodes.empty())
+    fail(ErrorCode::kInvalidArgument, "MRG signature has no graph");
+  const ReebLevel& finest = g.levels.back();
+  if (finest.nodes.size() > kMaxSignatureFeatures || finest.edges.size() > kMaxReebEdges)
+    fail(ErrorCode::kLimitExceeded, "MRG signature has more than " + std::to_string(kMaxSignatureFeatures) + " nodes");
+}
+
+void check_heat(const std::vector<double>& heat_times, const std::vector<double>& heat,
+                const std::vector<double>& spectrum) {
+  const size_t times = heat_times.size();
+  if (times == 0 || times > kMaxHeatTimes || heat.empty() || heat.size() % times != 0 ||
+      heat.size() / times > kMaxHeatQuantiles)
+    fail(ErrorCode::kInvalidArgument,
+         "heat signature has " + std::to_string(times) + " times and " + std::to_string(heat.size()) + " values");
+  if (spectrum.size() > kMaxHeatSpectrum)
+    fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(spectrum.size()) + " eigenvalues");
+  for (size_t i = 0; i < spectrum.size(); ++i)
+    if (!std::isfinite(spectrum[i]) || !(spectrum[i] >= 0) || (i > 0 && spectrum[i] < spectrum[i - 1]))
+      fail(ErrorCode::kInvalidArgument, "heat signature's eigenvalues must be finite, non-negative, ascending");
+}
+
+// A fused signature has a heat part when it has heat values or times.
+bool fused_has_heat(const Signature& s) {
+  if (s.heat.empty() && s.heat_times.empty() && !s.heat_spectrum.empty())
+    fail(ErrorCode::kInvalidArgument, "fused signature has a heat spectrum but no heat descriptor");
+  return !s.heat.empty() || !s.heat_times.empty();
+}
+
+std::string serialize_d2(const Signature& s) {
+  check_d2(s);
   ByteWriter w;
   write_header(w, s.kind, static_cast<uint32_t>(s.histogram.size()), 1);
   for (double x : s.histogram) w.f64(x);
@@ -121,9 +182,7 @@ std::string serialize_d2(const Signature& s) {
 }
 
 std::string serialize_mlsd(const Signature& s) {
-  if (s.points.empty()) fail(ErrorCode::kInvalidArgument, "MLSD signature has no points");
-  if (s.points.size() > kMaxSignatureFeatures)
-    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " points");
+  check_mlsd(s);
   ByteWriter w;
   write_header(w, s.kind, kHistogramBands, static_cast<uint32_t>(s.points.size()));
   for (const MlsdPoint& p : s.points) {
@@ -140,18 +199,9 @@ std::string serialize_mlsd(const Signature& s) {
 }
 
 std::string serialize_strings(const Signature& s) {
-  if (s.strings.empty()) fail(ErrorCode::kInvalidArgument, "strings signature has no strings");
-  if (s.strings.size() > kMaxSignatureFeatures)
-    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " strings");
-  uint64_t nodes = 0;
-  for (const TopologicalString& t : s.strings) {
-    if (t.sdf.empty()) fail(ErrorCode::kInvalidArgument, "strings signature has an empty string");
-    nodes += t.sdf.size();
-  }
-  if (nodes > kMaxStringNodes)
-    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxStringNodes) + " string nodes");
+  const uint32_t nodes = check_strings(s.strings);
   ByteWriter w;
-  write_header(w, s.kind, static_cast<uint32_t>(nodes), static_cast<uint32_t>(s.strings.size()));
+  write_header(w, s.kind, nodes, static_cast<uint32_t>(s.strings.size()));
   for (const TopologicalString& t : s.strings) {
     w.u32(t.tip);
     w.u32(static_cast<uint32_t>(t.sdf.size()));
@@ -164,11 +214,8 @@ std::string serialize_strings(const Signature& s) {
 
 std::string serialize_reeb(const Signature& s) {
   const ReebGraph& g = s.reeb;
-  if (g.levels.empty() || g.levels.size() != g.resolution + 1 || g.levels.back().nodes.empty())
-    fail(ErrorCode::kInvalidArgument, "MRG signature has no graph");
+  check_reeb(g);
   const ReebLevel& finest = g.levels.back();
-  if (finest.nodes.size() > kMaxSignatureFeatures || finest.edges.size() > kMaxReebEdges)
-    fail(ErrorCode::kLimitExceeded, "MRG signature has more than " + std::to_string(kMaxSignatureFeatures) + " nodes");
   ByteWriter w;
   write_header(w, s.kind, g.resolution, static_cast<uint32_t>(finest.nodes.size()));
   w.u32(static_cast<uint32_t>(finest.edges.size()));
@@ -220,16 +267,8 @@ Signature deserialize_d2(ByteReader& r, const uint8_t* data, uint32_t bins, uint
 }
 
 std::string serialize_heat(const Signature& s) {
+  check_heat(s.heat_times, s.heat, s.heat_spectrum);
   const size_t times = s.heat_times.size();
-  if (times == 0 || times > kMaxHeatTimes || s.heat.empty() || s.heat.size() % times != 0 ||
-      s.heat.size() / times > kMaxHeatQuantiles)
-    fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(times) + " times and " +
-                                          std::to_string(s.heat.size()) + " values");
-  if (s.heat_spectrum.size() > kMaxHeatSpectrum)
-    fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(s.heat_spectrum.size()) + " eigenvalues");
-  for (size_t i = 0; i < s.heat_spectrum.size(); ++i)
-    if (!std::isfinite(s.heat_spectrum[i]) || !(s.heat_spectrum[i] >= 0) || (i > 0 && s.heat_spectrum[i] < s.heat_spectrum[i - 1]))
-      fail(ErrorCode::kInvalidArgument, "heat signature's eigenvalues must be finite, non-negative, ascending");
   // Version 3 adds the spectrum; without one, version 1 is written, which older readers read.
   const bool spectrum = !s.heat_spectrum.empty();
   ByteWriter w;
@@ -243,7 +282,8 @@ std::string serialize_heat(const Signature& s) {
 
 Signature deserialize_heat(ByteReader& r, const uint8_t* data, uint16_t version, uint32_t quantiles, uint32_t times) {
   if (quantiles == 0 || quantiles > kMaxHeatQuantiles)
-    fail(ErrorCode::kMalformed, "signature byte 12: heat quantile count " + std::to_string(quantiles) + " outside [1, 64]");
+    fail(ErrorCode::kMalformed,
+         "signature byte 12: heat quantile count " + std::to_string(quantiles) + " outside [1, 64]");
   if (times == 0 || times > kMaxHeatTimes)
     fail(ErrorCode::kMalformed, "signature byte 16: heat time count " + std::to_string(times) + " outside [1, 64]");
   uint32_t eigenvalues = 0;  // version 3: the u32 at byte 24, read here so the body's size is known
@@ -254,8 +294,9 @@ Signature deserialize_heat(ByteReader& r, const uint8_t* data, uint16_t version,
       fail(ErrorCode::kMalformed, "signature byte 24: heat eigenvalue count " + std::to_string(eigenvalues) +
                                       " outside [1, " + std::to_string(kMaxHeatSpectrum) + "]");
   }
-  check_body(r, data, (version >= 3 ? 4 + static_cast<uint64_t>(eigenvalues) * 8 : 0) + static_cast<uint64_t>(times) * 8 +
-                          static_cast<uint64_t>(times) * quantiles * 4);
+  check_body(r, data,
+             (version >= 3 ? 4 + static_cast<uint64_t>(eigenvalues) * 8 : 0) + static_cast<uint64_t>(times) * 8 +
+                 static_cast<uint64_t>(times) * quantiles * 4);
   if (version >= 3) r.u32();
   Signature s;
   s.kind = SignatureKind::kHeat;
@@ -264,21 +305,24 @@ Signature deserialize_heat(ByteReader& r, const uint8_t* data, uint16_t version,
     const size_t at = r.offset();
     const double t = r.f64();
     if (!std::isfinite(t) || !(t > 0) || (i > 0 && !(t > s.heat_times[i - 1])))
-      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": heat times must be finite, positive, ascending");
+      fail(ErrorCode::kMalformed,
+           "signature byte " + std::to_string(at) + ": heat times must be finite, positive, ascending");
     s.heat_times[i] = t;
   }
   s.heat.resize(static_cast<size_t>(times) * quantiles);
   for (double& x : s.heat) {
     const size_t at = r.offset();
     x = r.f32();
-    if (!std::isfinite(x)) fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite heat value");
+    if (!std::isfinite(x))
+      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite heat value");
   }
   s.heat_spectrum.resize(eigenvalues);
   for (size_t i = 0; i < eigenvalues; ++i) {
     const size_t at = r.offset();
     const double x = r.f64();
     if (!std::isfinite(x) || !(x >= 0) || (i > 0 && x < s.heat_spectrum[i - 1]))
-      fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": heat eigenvalues must be finite, non-negative, ascending");
+      fail(ErrorCode::kMalformed,
+           "signature byte " + std::to_string(at) + ": heat eigenvalues must be finite, non-negative, ascending");
     s.heat_spectrum[i] = x;
   }
   return s;
@@ -411,15 +455,13 @@ std::string serialize_fused(const Signature& s) {
   strings.kind = SignatureKind::kStrings;
   strings.strings = s.strings;
   std::vector<std::string> parts = {serialize_signature(bdla), serialize_signature(strings)};
-  if (!s.heat.empty() || !s.heat_times.empty()) {
+  if (fused_has_heat(s)) {
     Signature heat;
     heat.kind = SignatureKind::kHeat;
     heat.heat_times = s.heat_times;
     heat.heat = s.heat;
     heat.heat_spectrum = s.heat_spectrum;
     parts.push_back(serialize_signature(heat));
-  } else if (!s.heat_spectrum.empty()) {
-    fail(ErrorCode::kInvalidArgument, "fused signature has a heat spectrum but no heat descriptor");
   }
   const uint16_t version = parts.size() < 3 ? 1 : s.heat_spectrum.empty() ? 2 : 3;
   ByteWriter w;
@@ -468,8 +510,9 @@ Signature deserialize_fused(ByteReader& r, const uint8_t* data, uint16_t version
       // The outer version names the heat part's: 2 without a spectrum, 3 with one, so that the
       // signature saves back to the same bytes.
       if (part.heat_spectrum.empty() != (version == 2))
-        fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at + 4) + ": a version " + std::to_string(version) +
-                                        " fused signature's heat part must be of version " + (version == 2 ? "1" : "3"));
+        fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at + 4) + ": a version " +
+                                        std::to_string(version) + " fused signature's heat part must be of version " +
+                                        (version == 2 ? "1" : "3"));
       s.heat_times = std::move(part.heat_times);
       s.heat = std::move(part.heat);
       s.heat_spectrum = std::move(part.heat_spectrum);
@@ -491,8 +534,7 @@ std::string serialize_signature(const Signature& s) {
   if (s.kind == SignatureKind::kFused) return serialize_fused(s);
   if (s.kind != SignatureKind::kBdla)
     fail(ErrorCode::kInvalidArgument, "unknown signature kind " + std::to_string(static_cast<uint32_t>(s.kind)));
-  if (s.features.size() > kMaxSignatureFeatures)
-    fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " features");
+  check_bdla(s.features);
   ByteWriter w;
   w.bytes(kMagic, 4);
   w.u16(1);
@@ -519,6 +561,62 @@ std::string serialize_signature(const Signature& s) {
   return std::move(w.buffer());
 }
 
+namespace {
+
+// Header + payload + CRC, each payload as the format table of signature_io.h gives it.
+constexpr size_t framed(size_t payload) {
+  return kSignatureHeaderBytes + payload + 4;
+}
+
+size_t heat_bytes(const std::vector<double>& heat_times, const std::vector<double>& heat,
+                  const std::vector<double>& spectrum) {
+  check_heat(heat_times, heat, spectrum);
+  const size_t version3 = spectrum.empty() ? 0 : 4 + 8 * spectrum.size();
+  return framed(version3 + 8 * heat_times.size() + 4 * heat.size());
+}
+
+size_t bdla_bytes(const std::vector<BdlaFeature>& features) {
+  check_bdla(features);
+  return framed(features.size() * kSignatureFeatureBytes);
+}
+
+size_t strings_bytes(const std::vector<TopologicalString>& strings) {
+  const uint32_t nodes = check_strings(strings);
+  return framed(strings.size() * kSignatureStringBytes + 4 * size_t(nodes));
+}
+
+}  // namespace
+
+size_t serialized_signature_size(const Signature& s) {
+  switch (s.kind) {
+    case SignatureKind::kBdla:
+      return bdla_bytes(s.features);
+    case SignatureKind::kD2:
+      check_d2(s);
+      return framed(8 * s.histogram.size());
+    case SignatureKind::kMlsd:
+      check_mlsd(s);
+      return framed(s.points.size() * kSignatureMlsdPointBytes);
+    case SignatureKind::kStrings:
+      return strings_bytes(s.strings);
+    case SignatureKind::kReeb: {
+      check_reeb(s.reeb);
+      const ReebLevel& finest = s.reeb.levels.back();
+      return framed(4 + finest.nodes.size() * kSignatureReebNodeBytes + 8 * finest.edges.size());
+    }
+    case SignatureKind::kHeat:
+      return heat_bytes(s.heat_times, s.heat, s.heat_spectrum);
+    case SignatureKind::kFused: {
+      // Each part behind its u32 length, checked in the order serialize_fused makes them.
+      size_t payload = 4 + bdla_bytes(s.features);
+      payload += 4 + strings_bytes(s.strings);
+      if (fused_has_heat(s)) payload += 4 + heat_bytes(s.heat_times, s.heat, s.heat_spectrum);
+      return framed(payload);
+    }
+  }
+  fail(ErrorCode::kInvalidArgument, "unknown signature kind " + std::to_string(static_cast<uint32_t>(s.kind)));
+}
+
 Signature deserialize_signature(const uint8_t* data, size_t size) {
   if (!data && size) fail(ErrorCode::kInvalidArgument, "signature data is NULL");
   ByteReader r(data, size, "signature");
@@ -542,11 +640,12 @@ Signature deserialize_signature(const uint8_t* data, size_t size) {
   // kind's heat part (the spectrum); every other kind is written as version 1, so one claiming
   // more was not written by this library (and would not re-serialise to itself).
   if (version == 2 && kind != static_cast<uint32_t>(SignatureKind::kFused))
-    fail(ErrorCode::kMalformed, "signature byte 4: format version 2 is for fused signatures only, not kind " +
-                                    std::to_string(kind));
-  if (version == 3 && kind != static_cast<uint32_t>(SignatureKind::kFused) && kind != static_cast<uint32_t>(SignatureKind::kHeat))
-    fail(ErrorCode::kMalformed, "signature byte 4: format version 3 is for heat and fused signatures only, not kind " +
-                                    std::to_string(kind));
+    fail(ErrorCode::kMalformed,
+         "signature byte 4: format version 2 is for fused signatures only, not kind " + std::to_string(kind));
+  if (version == 3 && kind != static_cast<uint32_t>(SignatureKind::kFused) &&
+      kind != static_cast<uint32_t>(SignatureKind::kHeat))
+    fail(ErrorCode::kMalformed,
+         "signature byte 4: format version 3 is for heat and fused signatures only, not kind " + std::to_string(kind));
   const uint32_t bands = r.u32();
   if (kind != static_cast<uint32_t>(SignatureKind::kBdla)) {
     const uint32_t count = r.u32();

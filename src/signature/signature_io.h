@@ -72,6 +72,11 @@ void quantize_signature(Signature& signature);
 
 std::string serialize_signature(const Signature& signature);
 
+// serialize_signature(signature).size() from the counts alone, without encoding (every kind, and
+// the format version serialize_signature picks for it); throws what serialize_signature throws for
+// a signature it refuses.
+size_t serialized_signature_size(const Signature& signature);
+
 // Throws Error: kTruncated (fewer bytes than the header or the counts need), kMalformed (bad magic,
 // unknown flags, out-of-range values), kVersionMismatch (newer format version, other byte order,
 // unknown kind or band count), kCorruptData (checksum mismatch). Trailing bytes are kMalformed.
