@@ -285,6 +285,39 @@ TEST(MeshIo, ply_reads_every_scalar_type_in_every_encoding) {
   }
 }
 
+// The header's duplicate-name checks are hashed: 20000 properties (each compared with every
+// earlier one took seconds) and 20000 elements load, or are refused for a repeated name, at once.
+TEST(MeshIo, ply_header_of_twenty_thousand_properties_or_elements_is_read_in_linear_time) {
+  constexpr int kMany = 20000;
+  std::string props;
+  for (int i = 0; i < kMany; ++i) props += "property uchar extra_" + std::to_string(i) + "\n";
+  std::string row;
+  for (int i = 0; i < kMany; ++i) row += " 7";
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\n";
+  const std::string faces = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string body = "0 0 0" + row + "\n1 0 0" + row + "\n0 1 0" + row + "\n3 0 1 2\n";
+  const TriangleSoup s = load(head + props + faces + body, MeshFormat::kPly);
+  EXPECT_EQ(s.positions.size(), 3u);
+  EXPECT_EQ(s.triangles.size(), 1u);
+  // The same header with one name repeated at the end.
+  const auto [code, message] =
+      error_of([&] { load(head + props + "property uchar extra_17\n" + faces + body, MeshFormat::kPly); });
+  EXPECT_EQ(code, ErrorCode::kMalformed);
+  EXPECT_NE(message.find("second property 'extra_17'"), std::string::npos) << message;
+  // A property name may repeat in another element; an element name may not.
+  std::string elements;
+  for (int i = 0; i < kMany; ++i) elements += "element other_" + std::to_string(i) + " 0\nproperty uchar x\n";
+  const std::string tail = head + faces.substr(0, faces.size() - 11);  // without end_header
+  const std::string plain_body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(load(tail + elements + "end_header\n" + plain_body, MeshFormat::kPly).triangles.size(), 1u);
+  const auto [code2, message2] =
+      error_of([&] { load(tail + elements + "element other_5 0\nend_header\n" + plain_body, MeshFormat::kPly); });
+  EXPECT_EQ(code2, ErrorCode::kMalformed);
+  EXPECT_NE(message2.find("second element 'other_5'"), std::string::npos) << message2;
+}
+
 TEST(MeshIo, polygons_are_fan_triangulated_and_counted) {
   const Triangles fan = {{0, 1, 2}, {0, 2, 3}, {0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {4, 3, 2}};
   const std::string off = "OFF\n5 3 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n-1 0.5 0\n4 0 1 2 3\n5 0 1 2 3 4\n3 4 3 2\n";

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace topomatch {
@@ -164,6 +166,9 @@ Header read_header(const char* text, size_t size) {
   };
   if (!next_line() || line != "ply") fail(ErrorCode::kMalformed, at_line(1) + ": missing 'ply' magic line");
   bool have_format = false;
+  // Names seen so far: the elements', and the last element's properties' (hashed, so a header of
+  // many properties is read in linear time).
+  std::unordered_set<std::string> element_names, property_names;
   for (;;) {
     if (!next_line()) fail(ErrorCode::kTruncated, at_line(h.lines) + ": input ends before end_header");
     const std::string where = at_line(h.lines);
@@ -196,8 +201,9 @@ Header read_header(const char* text, size_t size) {
         fail(ErrorCode::kMalformed, where + ": expected 'element <name> <count>'");
       e.name = std::string(name);
       e.line = h.lines;
-      for (const Element& other : h.elements)
-        if (other.name == e.name) fail(ErrorCode::kMalformed, where + ": second element " + io_detail::quoted(name));
+      if (!element_names.insert(e.name).second)
+        fail(ErrorCode::kMalformed, where + ": second element " + io_detail::quoted(name));
+      property_names.clear();
       h.elements.push_back(std::move(e));
     } else if (token == "property") {
       if (h.elements.empty()) fail(ErrorCode::kMalformed, where + ": property before any element");
@@ -219,8 +225,8 @@ Header read_header(const char* text, size_t size) {
         fail(ErrorCode::kMalformed, where + ": unknown property type " + io_detail::quoted(type));
       if (!io_detail::next_token(line, name)) fail(ErrorCode::kMalformed, where + ": property without a name");
       p.name = std::string(name);
-      for (const Property& other : h.elements.back().properties)
-        if (other.name == p.name) fail(ErrorCode::kMalformed, where + ": second property " + io_detail::quoted(name));
+      if (!property_names.insert(p.name).second)
+        fail(ErrorCode::kMalformed, where + ": second property " + io_detail::quoted(name));
       h.elements.back().properties.push_back(std::move(p));
     } else {
       fail(ErrorCode::kMalformed, where + ": unknown header keyword " + io_detail::quoted(token));
