@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <thread>
 #include <vector>
 
 namespace topomatch {
@@ -136,6 +137,66 @@ TEST(VpTree, progress_can_cancel_a_build) {
   EXPECT_GE(calls, 1u);
   EXPECT_EQ(tree.entry_count(), 0u);
   EXPECT_TRUE(tree.nodes().empty());
+}
+
+// A single-threaded build starts no thread: progress comes from inside the build, on the calling
+// thread, with the entries placed so far, and a false return stops it there.
+TEST(VpTree, single_threaded_build_reports_and_cancels_on_the_calling_thread) {
+  const Points pts(3000, 2);
+  std::vector<uint32_t> slots(pts.xs.size());
+  for (uint32_t i = 0; i < slots.size(); ++i) slots[i] = i;
+  const std::thread::id caller = std::this_thread::get_id();
+  for (uint32_t threads : {0u, 1u}) {
+    SCOPED_TRACE(threads);
+    VpTreeOptions o;
+    o.num_threads = threads;
+    o.progress_interval = 0;  // every node, so the counts below do not depend on timing
+    std::vector<size_t> done;
+    std::vector<std::thread::id> ids;
+    VpTree tree;
+    ASSERT_TRUE(tree.build(slots, metric(pts), o, [&](size_t d, size_t total) {
+      EXPECT_EQ(total, slots.size());
+      done.push_back(d);
+      ids.push_back(std::this_thread::get_id());
+      return true;
+    }));
+    EXPECT_EQ(tree.entry_count(), slots.size());
+    ASSERT_GT(done.size(), 10u);  // in between, not only at 0 and at the end
+    EXPECT_EQ(done.front(), 0u);
+    EXPECT_EQ(done.back(), slots.size());
+    EXPECT_TRUE(std::is_sorted(done.begin(), done.end()));
+    for (const std::thread::id& id : ids) EXPECT_EQ(id, caller);
+    // The same tree as without progress.
+    VpTree plain;
+    ASSERT_TRUE(plain.build(slots, metric(pts), o));
+    EXPECT_EQ(plain.nodes().size(), tree.nodes().size());
+
+    // Cancelled at the tenth report, in the middle of the build: nothing is kept, and no report
+    // comes after the one that cancelled.
+    size_t calls = 0, placed_at_cancel = 0;
+    EXPECT_FALSE(tree.build(slots, metric(pts), o, [&](size_t d, size_t) {
+      EXPECT_EQ(std::this_thread::get_id(), caller);
+      if (++calls < 10) return true;
+      placed_at_cancel = d;
+      return false;
+    }));
+    EXPECT_EQ(calls, 10u);
+    EXPECT_GT(placed_at_cancel, 0u);
+    EXPECT_LT(placed_at_cancel, slots.size());
+    EXPECT_EQ(tree.entry_count(), 0u);
+    EXPECT_TRUE(tree.nodes().empty());
+    // Cancelled at the first report, before any distance.
+    size_t distances = 0;
+    calls = 0;
+    EXPECT_FALSE(tree.build(
+        slots, [&](uint32_t, uint32_t, uint32_t) { return static_cast<double>(++distances); }, o,
+        [&](size_t, size_t) {
+          ++calls;
+          return false;
+        }));
+    EXPECT_EQ(calls, 1u);
+    EXPECT_EQ(distances, 0u);
+  }
 }
 
 TEST(VpTree, verify_accepts_built_trees_and_finds_altered_distances) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -49,6 +50,10 @@ struct VpTree::Builder {
   std::mt19937_64 rng;
   std::vector<VpNode> nodes;
   std::vector<std::vector<VpLeafEntry>> leaves;
+  // A build on the calling thread reports from here (no polling thread); null otherwise.
+  const Progress* progress = nullptr;
+  size_t total = 0;
+  std::chrono::steady_clock::time_point last_report;
 
   Builder(const Distance& d, const VpTreeOptions& o, uint32_t t, std::atomic<size_t>& p, std::atomic<bool>& c,
           uint64_t seed)
@@ -117,7 +122,16 @@ struct VpTree::Builder {
     return node;
   }
 
+  void report() {
+    if (!progress || cancelled) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_report).count() < options.progress_interval) return;
+    last_report = now;
+    if (!(*progress)(placed.load(), total)) cancelled = true;
+  }
+
   uint32_t build(std::vector<Item> items, bool has_parent) {
+    report();
     if (cancelled) return kVpNone;
     if (items.size() <= options.leaf_size) return make_leaf(items, has_parent);
     std::vector<Item> inner, outer;
@@ -203,6 +217,17 @@ bool VpTree::build(const std::vector<uint32_t>& slots, const Distance& distance,
   uint32_t root = kVpNone;
   if (!progress) {
     root = builder.build_parallel(std::move(items), false, threads);
+  } else if (threads <= 1) {
+    // No thread unless asked: the single-threaded build reports, and stops, on this thread.
+    if (progress(0, slots.size())) {
+      builder.progress = &progress;
+      builder.total = slots.size();
+      builder.last_report = std::chrono::steady_clock::now();
+      root = builder.build(std::move(items), false);
+      if (!cancelled && !progress(slots.size(), slots.size())) cancelled = true;
+    } else {
+      cancelled = true;
+    }
   } else {
     // Report from this thread while the build runs on a worker; cancelling stops every builder.
     std::exception_ptr error;

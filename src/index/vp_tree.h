@@ -27,6 +27,9 @@ struct VpTreeOptions {
   uint32_t num_threads = 0;  // build threads; 0 or 1: the calling thread only
   uint32_t candidates = 5;   // vantage candidates tried per node (spread heuristic)
   uint32_t sample = 24;      // entries each candidate is measured against
+  // Seconds between progress reports of a build on the calling thread (num_threads 0 or 1); 0:
+  // after every node.
+  double progress_interval = 0.1;
 };
 
 constexpr uint32_t kVpNone = 0xFFFFFFFFu;
@@ -64,7 +67,10 @@ class VpTree {
   // Distance between two entries. For a threaded build it is called from several threads at once
   // with thread-local state chosen by `thread` (0 .. num_threads - 1).
   using Distance = std::function<double(uint32_t a, uint32_t b, uint32_t thread)>;
-  // Called from the building thread only, with entries placed so far; returning false cancels.
+  // Called on the thread calling build() only, with entries placed so far; returning false cancels.
+  // With num_threads 0 or 1 the build starts no thread: it reports from inside the build, at 0,
+  // about every progress_interval seconds and at the end; with more, the calling thread polls about
+  // every 0.1 s while the build threads work.
   using Progress = std::function<bool(size_t done, size_t total)>;
 
   VpTree() = default;
