@@ -12,9 +12,10 @@
 #include "synth/articulated.h"
 #include "synth/primitives.h"
 
-#include "support/missing.h"
 #include <gtest/gtest.h>
+#include "support/missing.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -102,6 +103,42 @@ SurfaceMesh real_mesh(const std::string& set, const std::string& file) {
     if (r.path.size() >= file.size() && r.path.compare(r.path.size() - file.size(), file.size(), file) == 0)
       return repair_mesh(read_mesh_file(r.path, MeshFormat::kAuto)).mesh;
   return SurfaceMesh();
+}
+
+// Axis-aligned input, where every centroid of a face shares its coordinate along one axis (the
+// pattern that made the weld quadratic): the binned SAH skips the zero-extent axis and the median
+// fallback breaks ties by index, so the build stays n log n. A 300 x 300 grid in each axis plane
+// and a 100 x 100-subdivided cube (60000 faces on six planes) build and answer exactly.
+TEST(Bvh, axis_aligned_grids_and_boxes_build_and_answer_like_brute_force) {
+  TriangleSoup plane = grid_plane(1.0, 1.0, 300, 300);  // z = 0
+  for (int axis = 0; axis < 3; ++axis) {
+    SCOPED_TRACE(axis);
+    TriangleSoup s = plane;
+    for (auto& p : s.positions) std::rotate(p.begin(), p.begin() + (2 - axis), p.end());  // the plane normal to axis
+    const SurfaceMesh mesh = testing::make_mesh(s);
+    const Bvh bvh(mesh);
+    EXPECT_LT(bvh.depth(), 64u);
+    // Rays from one side of the plane towards it (compare_with_brute_force's start in its plane).
+    std::mt19937_64 rng(7 + axis);
+    std::uniform_real_distribution<double> across(-0.7, 0.7);
+    uint32_t hits = 0;
+    for (int i = 0; i < 40; ++i) {
+      Ray ray;
+      for (int k = 0; k < 3; ++k) ray.origin[k] = k == axis ? 0.5 : across(rng);
+      ray.direction = random_unit(rng);
+      ray.direction[axis] = -std::abs(ray.direction[axis]) - 0.2;
+      const RayHit fast = bvh.closest_hit(ray);
+      const RayHit slow = brute_force(mesh, ray);
+      EXPECT_EQ(fast.face.idx, slow.face.idx) << "ray " << i;
+      EXPECT_EQ(fast.t, slow.t) << "ray " << i;
+      hits += fast.hit() ? 1 : 0;
+    }
+    EXPECT_GT(hits, 0u);
+  }
+  const SurfaceMesh box = testing::make_mesh(cube(2.0, 100));
+  const Bvh bvh(box);
+  EXPECT_LT(bvh.depth(), 64u);
+  EXPECT_GT(compare_with_brute_force(box, 60, 3), 0u);
 }
 
 TEST(Bvh, closest_hits_equal_brute_force_on_a_generated_creature) {

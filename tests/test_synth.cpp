@@ -1,5 +1,6 @@
 // Marching-tetrahedra iso surface and the synthetic articulated creatures built on it.
 #include "core/error.h"
+#include "mesh/repair.h"
 #include "mesh/surface_mesh.h"
 #include "mesh/topology.h"
 #include "synth/articulated.h"
@@ -61,8 +62,9 @@ SoupCheck check_soup(const TriangleSoup& soup) {
     const auto& a = soup.positions[t[0]];
     const auto& b = soup.positions[t[1]];
     const auto& d = soup.positions[t[2]];
-    c.signed_volume += (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) +
-                        a[2] * (b[0] * d[1] - b[1] * d[0])) / 6.0;
+    c.signed_volume +=
+        (a[0] * (b[1] * d[2] - b[2] * d[1]) - a[1] * (b[0] * d[2] - b[2] * d[0]) + a[2] * (b[0] * d[1] - b[1] * d[0])) /
+        6.0;
     const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     const double w[3] = {d[0] - a[0], d[1] - a[1], d[2] - a[2]};
     const double n[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
@@ -114,16 +116,21 @@ ScalarGrid sampled(uint32_t n, double spacing, double (*field)(double, double, d
   return g;
 }
 
-double sphere_field(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z) - 1.0; }
+double sphere_field(double x, double y, double z) {
+  return std::sqrt(x * x + y * y + z * z) - 1.0;
+}
 double torus_field(double x, double y, double z) {
   const double q = std::sqrt(x * x + y * y) - 1.0;
   return std::sqrt(q * q + z * z) - 0.4;
 }
 double two_balls_field(double x, double y, double z) {
-  return std::min(std::sqrt((x - 0.8) * (x - 0.8) + y * y + z * z), std::sqrt((x + 0.8) * (x + 0.8) + y * y + z * z)) - 0.5;
+  return std::min(std::sqrt((x - 0.8) * (x - 0.8) + y * y + z * z), std::sqrt((x + 0.8) * (x + 0.8) + y * y + z * z)) -
+         0.5;
 }
 // Chebyshev distance on an integer lattice: lots of samples exactly on the level set.
-double cube_field(double x, double y, double z) { return std::max({std::fabs(x), std::fabs(y), std::fabs(z)}) - 2.0; }
+double cube_field(double x, double y, double z) {
+  return std::max({std::fabs(x), std::fabs(y), std::fabs(z)}) - 2.0;
+}
 
 TEST(IsoSurface, sphere_field_gives_closed_outward_sphere_with_right_volume) {
   const TriangleSoup soup = extract_iso_surface(sampled(41, 0.06, sphere_field));
@@ -169,6 +176,25 @@ TEST(IsoSurface, exact_zero_samples_make_no_degenerate_triangles) {
   EXPECT_EQ(c.euler, 2);
   EXPECT_GT(c.min_area, 0.0);
   EXPECT_GT(c.signed_volume, 0.0);
+}
+
+// An axis-aligned box at 121^3 samples: over 60000 vertices on six planes, many sharing a
+// coordinate. Edge vertices are found by hashed edge keys (no sweep), and repair (its weld of the
+// soup) keeps it one closed genus-0 component, with no step that compares equal coordinates
+// pairwise.
+double big_cube_field(double x, double y, double z) {
+  return std::max({std::fabs(x), std::fabs(y), std::fabs(z)}) - 50.5;
+}
+
+TEST(IsoSurface, large_axis_aligned_box_extracts_and_repairs_without_a_quadratic_step) {
+  const TriangleSoup soup = extract_iso_surface(sampled(121, 1.0, big_cube_field));
+  EXPECT_GT(soup.positions.size(), 60000u);
+  const RepairedMesh r = repair_mesh(soup);
+  const MeshTopology topo = mesh_topology(r.mesh);
+  EXPECT_TRUE(topo.closed);
+  EXPECT_EQ(topo.components, 1u);
+  EXPECT_EQ(topo.genus, 0);
+  EXPECT_GT(r.mesh.n_vertices(), 60000u);
 }
 
 TEST(IsoSurface, inside_on_the_border_leaves_an_open_but_manifold_surface) {
@@ -241,8 +267,8 @@ TEST(Creature, extreme_options_keep_the_topology) {
       o.resolution = kMinCreatureResolution;
       o.blend = variant == 0 ? 0.0 : 0.08;
       o.limb_length_scale = variant == 2 ? 1.6 : 0.5;
-      expect_closed_sphere(make_creature(o), std::string(creature_class_name(o.creature)) + " variant " +
-                                                 std::to_string(variant));
+      expect_closed_sphere(make_creature(o),
+                           std::string(creature_class_name(o.creature)) + " variant " + std::to_string(variant));
     }
 }
 
@@ -341,14 +367,16 @@ TEST(Creature, noise_moves_vertices_but_keeps_connectivity) {
     for (int i = 0; i < 3; ++i) {
       const auto& p = clean.positions[t[i]];
       const auto& q = clean.positions[t[(i + 1) % 3]];
-      mean_edge += std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+      mean_edge +=
+          std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
     }
   mean_edge /= 3.0 * static_cast<double>(clean.triangles.size());
   double max_move = 0.0, sum_move = 0.0;
   for (size_t v = 0; v < clean.positions.size(); ++v) {
     const auto& p = clean.positions[v];
     const auto& q = noisy.positions[v];
-    const double d = std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+    const double d =
+        std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
     max_move = std::max(max_move, d);
     sum_move += d;
   }
@@ -415,8 +443,8 @@ TEST(Creature, rejects_out_of_range_options) {
 
 TEST(CreatureDataset, has_every_class_per_class_times_with_unique_names) {
   const std::vector<SyntheticItem> items = make_creature_dataset(2, 5, 40);
-  const std::vector<std::string> expected = {"biped", "quadruped_short_legs", "quadruped_long_legs", "hand",
-                                             "octopus", "snake", "table"};
+  const std::vector<std::string> expected = {
+      "biped", "quadruped_short_legs", "quadruped_long_legs", "hand", "octopus", "snake", "table"};
   ASSERT_EQ(items.size(), 2 * expected.size());
   std::map<std::string, int> per_label;
   std::set<std::string> names;
