@@ -16,13 +16,18 @@
  *   *out_count is set to the length of the whole result on TM_OK and on
  *   TM_ERROR_BUFFER_TOO_SMALL; out = NULL with capacity = 0 is a size query (TM_OK, nothing
  *   written); a capacity below the length is TM_ERROR_BUFFER_TOO_SMALL with nothing written; out =
- *   NULL with capacity > 0 is TM_ERROR_INVALID_ARGUMENT. A size query does no more work than the
- *   length needs: tm_index_knn answers min(k, size) without searching, while tm_index_range and
- *   tm_signature_match must run to know their length, and the serialize functions serialise.
- *   The functions without out_count (tm_mesh_get_positions, tm_mesh_get_indices,
- *   tm_mesh_geodesic_distance, tm_signature_get_features, tm_signature_get_vertex_regions) take
- *   their length from tm_mesh_get_info or tm_signature_feature_count; out = NULL with capacity = 0
- *   is TM_OK when that length is 0 and TM_ERROR_BUFFER_TOO_SMALL (the message names it) otherwise.
+ *   NULL with capacity > 0 is TM_ERROR_INVALID_ARGUMENT. A size query, and a short buffer, do no
+ *   more work than the length needs: tm_index_knn and tm_index_query_mesh answer min(k, size)
+ *   without describing or searching, the serialize functions compute their size from the counts
+ *   without encoding, while tm_index_range and tm_signature_match must run to know their length.
+ *   The functions without out_count take their length from a count function:
+ *     tm_mesh_get_positions      3 x tm_mesh_info.vertex_count (tm_mesh_get_info)
+ *     tm_mesh_get_indices        3 x tm_mesh_info.face_count
+ *     tm_mesh_geodesic_distance  tm_mesh_info.vertex_count
+ *     tm_signature_get_features  tm_signature_feature_count
+ *     tm_signature_get_vertex_regions  tm_signature_vertex_region_count (0.4.0)
+ *   For them out = NULL with capacity = 0 is TM_OK when that length is 0 and
+ *   TM_ERROR_BUFFER_TOO_SMALL (the message names the length) otherwise, as is any capacity below it.
  * - Options structs begin with struct_size. Fill them with the exported init, then change fields:
  *       tm_mesh_options o; tm_mesh_options_init(&o, sizeof o);
  *   Structs only ever grow at the end, and the library knows the layout of every released
@@ -51,6 +56,12 @@
  *
  * Changes (pre-1.0: the minor version marks an ABI change; compare tm_version() with
  * TOPOMATCH_VERSION)
+ * - 0.4.0: tm_signature_vertex_region_count, the length tm_signature_get_vertex_regions writes
+ *   (the one array output that had no way to learn its length). Cheaper calls, same results:
+ *   tm_signature_serialize and tm_index_serialize answer a size query (out = NULL) and a short
+ *   buffer from the counts, without encoding; tm_index_knn answers a short buffer, and
+ *   tm_index_query_mesh a size query or a short buffer, with min(k, size) before describing or
+ *   searching (tm_index_query_mesh now refuses out = NULL with capacity > 0, as the others do).
  * - 0.3.0: the index holds any metric kind (tm_index_options.kind, tm_index_info.kind; the saved
  *   index format version 2 for HEAT and D2, BDLA indexes are still written as version 1); the
  *   default kind is TM_SIGNATURE_HEAT (tm_describe_options_init, a NULL tm_describe_options,
@@ -80,7 +91,7 @@
 #include <stdint.h>
 
 #define TOPOMATCH_VERSION_MAJOR 0
-#define TOPOMATCH_VERSION_MINOR 3
+#define TOPOMATCH_VERSION_MINOR 4
 #define TOPOMATCH_VERSION_PATCH 0
 #define TOPOMATCH_VERSION \
   (TOPOMATCH_VERSION_MAJOR * 10000 + TOPOMATCH_VERSION_MINOR * 100 + TOPOMATCH_VERSION_PATCH)
@@ -527,9 +538,13 @@ TM_API tm_status tm_signature_get_features(tm_context* context, const tm_signatu
  * (TM_ERROR_INVALID_ARGUMENT). */
 TM_API tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,
                                                  size_t capacity) TM_NOEXCEPT;
+/* 0.4.0: the values tm_signature_get_vertex_regions writes (the described mesh's vertex count);
+ * 0 for a signature without regions. */
+TM_API tm_status tm_signature_vertex_region_count(tm_context* context, const tm_signature* signature,
+                                                  size_t* out_count) TM_NOEXCEPT;
 
-/* Serialised form: self-describing, versioned, checksummed, little-endian. With out == NULL only
- * *out_size is set (the bytes needed). */
+/* Serialised form: self-describing, versioned, checksummed, little-endian. *out_size is the bytes
+ * needed; out = NULL with capacity 0 (a size query) and a short buffer compute it without encoding. */
 TM_API tm_status tm_signature_serialize(tm_context* context, const tm_signature* signature, void* out, size_t capacity,
                                         size_t* out_size) TM_NOEXCEPT;
 TM_API tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t size,
@@ -703,21 +718,24 @@ TM_API tm_status tm_index_get_label(tm_context* context, const tm_index* index, 
 
 /* The k nearest entries, nearest first, into out (capacity >= min(k, size)); *out_count =
  * min(k, size). out = NULL with capacity 0: only *out_count, without searching (stats, if given,
- * are zeros). stats may be NULL (else set its struct_size). */
+ * are zeros); a capacity below min(k, size) likewise, with TM_ERROR_BUFFER_TOO_SMALL. stats may be
+ * NULL (else set its struct_size). */
 TM_API tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_signature* query, size_t k,
                               tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) TM_NOEXCEPT;
 /* Every entry within radius, nearest first (the array convention of Conventions; a size query runs
  * the search). */
 TM_API tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_signature* query, double radius,
                                 tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) TM_NOEXCEPT;
-/* Describes the mesh (options may be NULL: BDLA defaults), then tm_index_knn. */
+/* Describes the mesh (options may be NULL: the index's kind with its defaults), then tm_index_knn.
+ * A size query or a capacity below min(k, size) is answered as tm_index_knn's, before describing. */
 TM_API tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const tm_mesh* mesh,
                                      const tm_describe_options* describe, size_t k, tm_index_hit* out,
                                      size_t capacity, size_t* out_count, tm_index_query_stats* stats) TM_NOEXCEPT;
 
 /* Saved form: magic, version, byte order, kind, distance parameters, counts, CRC-32C. save writes
  * a temporary file, syncs it and renames it over path. load rejects corrupt, truncated or
- * incompatible data with a status. */
+ * incompatible data with a status. serialize: *out_size is the bytes needed; a size query (out =
+ * NULL, capacity 0) and a short buffer compute it from the counts, without encoding. */
 TM_API tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* out, size_t capacity,
                                     size_t* out_size) TM_NOEXCEPT;
 TM_API tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index) TM_NOEXCEPT;

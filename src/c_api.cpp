@@ -1379,6 +1379,15 @@ tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signatur
   return TM_OK;
 }
 
+tm_status tm_signature_vertex_region_count(tm_context* context, const tm_signature* signature,
+                                           size_t* out_count) noexcept {
+  if (!context) return TM_ERROR_INVALID_ARGUMENT;
+  context->clear_error();
+  TM_REQUIRE(context, signature && out_count, "NULL argument");
+  *out_count = signature->region_of_vertex.size();
+  return TM_OK;
+}
+
 tm_status tm_signature_serialize(tm_context* context, const tm_signature* signature, void* out, size_t capacity,
                                  size_t* out_size) noexcept {
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
@@ -1386,11 +1395,14 @@ tm_status tm_signature_serialize(tm_context* context, const tm_signature* signat
   TM_REQUIRE(context, signature && out_size, "NULL argument");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   TM_TRY
-  const std::string bytes = tp::serialize_signature(signature->signature);
-  *out_size = bytes.size();
+  // The size from the counts: a size query or a short buffer encodes nothing.
+  const size_t need = tp::serialized_signature_size(signature->signature);
+  *out_size = need;
   if (!out) return TM_OK;
-  if (capacity < bytes.size())
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature needs %zu bytes", bytes.size());
+  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature needs %zu bytes", need);
+  const std::string bytes = tp::serialize_signature(signature->signature);
+  if (bytes.size() != need)
+    return report(context, TM_ERROR_INTERNAL, "the signature took %zu bytes, not the %zu computed", bytes.size(), need);
   std::memcpy(out, bytes.data(), bytes.size());
   return TM_OK;
   TM_CATCH(context)
@@ -1474,6 +1486,18 @@ tm_status copy_hits(tm_context* ctx, const std::vector<tp::IndexHit>& hits, tm_i
     return report(ctx, TM_ERROR_BUFFER_TOO_SMALL, "%zu hits do not fit a buffer of %zu", hits.size(), capacity);
   for (size_t i = 0; i < hits.size(); ++i) out[i] = {hits[i].id, hits[i].distance};
   return TM_OK;
+}
+
+// tm_index_knn's and tm_index_query_mesh's answer to a size query or a short buffer: min(k, size),
+// known without describing or searching. Returns false when the call has to run.
+bool knn_count_only(tm_context* ctx, const tm_index_s& index, size_t k, const tm_index_hit* out, size_t capacity,
+                    size_t* out_count, tm_index_query_stats* stats, tm_status& st) {
+  const size_t count = std::min(k, index.index.size());
+  if (out && capacity >= count) return false;
+  *out_count = count;
+  if (stats) fill_stats(tp::IndexQueryStats{}, stats);
+  st = out ? report(ctx, TM_ERROR_BUFFER_TOO_SMALL, "%zu hits do not fit a buffer of %zu", count, capacity) : TM_OK;
+  return true;
 }
 
 bool check_stats(tm_context* ctx, tm_index_query_stats* stats, tm_status& st) {
@@ -1831,12 +1855,7 @@ tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_sign
   tm_status st;
   if (!check_stats(context, stats, st)) return st;
   TM_TRY
-  if (!out) {
-    // A size query: the count is min(k, live entries), known without searching.
-    *out_count = std::min(k, index->index.size());
-    if (stats) fill_stats(tp::IndexQueryStats{}, stats);
-    return TM_OK;
-  }
+  if (knn_count_only(context, *index, k, out, capacity, out_count, stats, st)) return st;
   tp::IndexQueryStats s;
   const auto hits = index->index.knn(query->signature, k, &s);
   fill_stats(s, stats);
@@ -1867,6 +1886,13 @@ tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const 
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, index && mesh && out_count, "index, mesh or out_count is NULL");
+  TM_REQUIRE(context, out || capacity == 0, "out is NULL");
+  tm_status st0;
+  if (!check_stats(context, stats, st0)) return st0;
+  TM_TRY
+  // Answered as tm_index_knn's, before describing the mesh.
+  if (knn_count_only(context, *index, k, out, capacity, out_count, stats, st0)) return st0;
+  TM_CATCH(context)
   tm_signature* sig = nullptr;
   // Without describe options, the index's kind with its defaults.
   tm_describe_options d = describe_defaults();
@@ -1885,9 +1911,14 @@ tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* o
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   TM_TRY
-  const std::string bytes = tp::serialize_index(index->index);
-  *out_size = bytes.size();
+  // The size from the counts: a size query or a short buffer encodes nothing.
+  const size_t need = tp::serialized_index_size(index->index);
+  *out_size = need;
   if (!out) return TM_OK;
+  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs %zu bytes", need);
+  const std::string bytes = tp::serialize_index(index->index);
+  // A writer on another thread may have changed the index since the size was taken.
+  *out_size = bytes.size();
   if (capacity < bytes.size())
     return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs %zu bytes", bytes.size());
   std::memcpy(out, bytes.data(), bytes.size());

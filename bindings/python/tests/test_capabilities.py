@@ -49,3 +49,9 @@ def test_capabilities_struct_size_is_checked_and_respected():
     assert lib.tm_capabilities(big) == C.TM_OK
     assert big.contents.struct_size == ctypes.sizeof(C.tm_capabilities_info)
     assert list(buf[ctypes.sizeof(C.tm_capabilities_info):]) == [0xab] * 16
+
+
+def test_capabilities_are_exported_by_the_package():
+    assert "capabilities" in tm.__all__ and "signature_kind_info" in tm.__all__
+    assert tm.capabilities().version == tm.version()
+    assert tm.signature_kind_info("heat").name == "heat"

@@ -13,8 +13,10 @@ status raises topomatch.Error carrying .status, .status_name and the library's .
 
 from ._capi import HEADER_VERSION, LibraryNotFound
 from ._core import (CREATURES, CentreResult, Context, Error, Feature, Flow, Hit, Index, Match, Mesh, MeshInfo,
-                    QueryStats, Signature, status_string, version, version_string)
+                    QueryStats, Signature, capabilities, signature_kind_info, status_string, version,
+                    version_string)
 
 __version__ = "%d.%d.%d" % HEADER_VERSION
 __all__ = ["CREATURES", "CentreResult", "Context", "Error", "Feature", "Flow", "Hit", "Index", "LibraryNotFound",
-           "Match", "Mesh", "MeshInfo", "QueryStats", "Signature", "status_string", "version", "version_string"]
+           "Match", "Mesh", "MeshInfo", "QueryStats", "Signature", "capabilities", "signature_kind_info",
+           "status_string", "version", "version_string"]

@@ -12,7 +12,7 @@ from ctypes import (POINTER, Structure, c_char_p, c_double, c_float, c_int32, c_
                     c_uint64, c_void_p, CFUNCTYPE)
 
 # The header this binding was written against (TOPOMATCH_VERSION_MAJOR/MINOR/PATCH).
-HEADER_VERSION = (0, 3, 0)
+HEADER_VERSION = (0, 4, 0)
 
 # ------------------------------------------------------------------------------------------------
 # Constants
@@ -388,6 +388,7 @@ FUNCTIONS = {
     "tm_signature_feature_count": (tm_status, [_ctx, _sig, POINTER(c_size_t)]),
     "tm_signature_get_features": (tm_status, [_ctx, _sig, POINTER(tm_feature), c_size_t]),
     "tm_signature_get_vertex_regions": (tm_status, [_ctx, _sig, POINTER(c_uint32), c_size_t]),
+    "tm_signature_vertex_region_count": (tm_status, [_ctx, _sig, POINTER(c_size_t)]),
     "tm_signature_serialize": (tm_status, [_ctx, _sig, c_void_p, c_size_t, POINTER(c_size_t)]),
     "tm_signature_deserialize": (tm_status, [_ctx, c_void_p, c_size_t, POINTER(_sig)]),
     "tm_signature_save": (tm_status, [_ctx, _sig, c_char_p]),

@@ -308,7 +308,7 @@ class Context:
         h = self._h()
         out = POINTER(C.tm_signature_s)()
         h.check(lib().tm_signature_load(h.ptr, _path(path), byref(out)))
-        return Signature(h, out, None)
+        return Signature(h, out)
 
     def index(self, kind="heat", weights=None, leaf_size=None, num_threads=None, seed=None, progress=None):
         """An empty metric index (exact k-nearest and range search) of signatures of one kind whose
@@ -348,7 +348,7 @@ class Context:
         data = bytes(data)
         out = POINTER(C.tm_signature_s)()
         h.check(lib().tm_signature_deserialize(h.ptr, data, len(data), byref(out)))
-        return Signature(h, out, None)
+        return Signature(h, out)
 
 
 def _positions_into(view, positions):
@@ -483,7 +483,7 @@ class Mesh(_Owned):
         o.progress = progress.c_function
         out = POINTER(C.tm_signature_s)()
         progress.call(self._call, "tm_signature_compute", byref(o), byref(out))
-        return Signature(self._ctx, out, self.vertex_count)
+        return Signature(self._ctx, out)
 
 
 def _describe_fields(o, kind, options):
@@ -547,10 +547,6 @@ class Signature(_Owned):
 
     _destroy_name = "tm_signature_destroy"
 
-    def __init__(self, context_handle, ptr, vertex_count):
-        super().__init__(context_handle, ptr)
-        self._vertex_count = vertex_count
-
     def _call(self, name, *args):
         ptr = self._live()
         self._ctx.check(getattr(lib(), name)(self._ctx.ptr, ptr, *args))
@@ -607,9 +603,11 @@ class Signature(_Owned):
 
     def vertex_regions(self):
         """The region of every vertex of the described mesh (only for a signature computed here)."""
-        if self._vertex_count is None:
+        count = c_size_t()
+        self._call("tm_signature_vertex_region_count", byref(count))
+        n = count.value
+        if n == 0:
             self._call("tm_signature_get_vertex_regions", None, 0)  # raises with the library's message
-        n = self._vertex_count
         buf = (c_uint32 * max(n, 1))()
         self._call("tm_signature_get_vertex_regions", buf, n)
         return _arrays.uint32s(buf, n)

@@ -479,7 +479,6 @@ impl Context {
         Ok(Signature {
             ctx: self.clone(),
             ptr: out,
-            vertex_count: None,
         })
     }
 
@@ -493,10 +492,6 @@ impl Context {
         threads: u32,
         progress: Option<ProgressFn<'_>>,
     ) -> Result<Vec<Signature>> {
-        let counts = meshes
-            .iter()
-            .map(|m| m.vertex_count())
-            .collect::<Result<Vec<usize>>>()?;
         let raw: Vec<*const sys::tm_mesh> = meshes.iter().map(|m| m.ptr as *const sys::tm_mesh).collect();
         let mut out: Vec<*mut sys::tm_signature> = vec![ptr::null_mut(); meshes.len()];
         let mut describe = *options;
@@ -515,12 +510,7 @@ impl Context {
         self.check(status)?;
         Ok(out
             .into_iter()
-            .zip(counts)
-            .map(|(ptr, n)| Signature {
-                ctx: self.clone(),
-                ptr,
-                vertex_count: Some(n),
-            })
+            .map(|ptr| Signature { ctx: self.clone(), ptr })
             .collect())
     }
 
@@ -565,7 +555,6 @@ impl Context {
         Ok(Signature {
             ctx: self.clone(),
             ptr: out,
-            vertex_count: None,
         })
     }
 }
@@ -716,7 +705,6 @@ impl Mesh {
         Ok(Signature {
             ctx: self.ctx.clone(),
             ptr: out,
-            vertex_count: Some(self.vertex_count()?),
         })
     }
 }
@@ -728,7 +716,6 @@ impl Mesh {
 pub struct Signature {
     ctx: Context,
     ptr: *mut sys::tm_signature,
-    vertex_count: Option<usize>, // of the described mesh, when computed in this process
 }
 
 // The header: "A signature is immutable and may be read by many threads at once."
@@ -820,7 +807,9 @@ impl Signature {
 
     /// The region of every vertex of the described mesh (only for a signature computed here).
     pub fn vertex_regions(&self) -> Result<Vec<u32>> {
-        let n = self.vertex_count.unwrap_or(0);
+        let mut n = 0usize;
+        self.ctx
+            .check(unsafe { sys::tm_signature_vertex_region_count(self.ctx.raw(), self.ptr, &mut n) })?;
         let mut out = vec![0u32; n];
         let p = if n == 0 { ptr::null_mut() } else { out.as_mut_ptr() };
         self.ctx

@@ -7,7 +7,7 @@
 use std::os::raw::{c_char, c_void};
 
 pub const TOPOMATCH_VERSION_MAJOR: u32 = 0;
-pub const TOPOMATCH_VERSION_MINOR: u32 = 3;
+pub const TOPOMATCH_VERSION_MINOR: u32 = 4;
 pub const TOPOMATCH_VERSION_PATCH: u32 = 0;
 
 pub const TM_OK: i32 = 0;
@@ -448,6 +448,11 @@ extern "C" {
         signature: *const tm_signature,
         out: *mut u32,
         capacity: usize,
+    ) -> tm_status;
+    pub fn tm_signature_vertex_region_count(
+        context: *mut tm_context,
+        signature: *const tm_signature,
+        out_count: *mut usize,
     ) -> tm_status;
     pub fn tm_signature_serialize(
         context: *mut tm_context,
