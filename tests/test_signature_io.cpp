@@ -224,17 +224,11 @@ void expect_size_is_exact(const Signature& s, uint16_t version) {
   EXPECT_EQ(version_of(bytes), version);
 }
 
-ErrorCode size_error(const Signature& s) {
+// The code of the Error f throws; kInternal if it throws none.
+template <class F>
+ErrorCode error_of(F f) {
   try {
-    serialized_signature_size(s);
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return ErrorCode::kInternal;
-}
-ErrorCode serialize_error(const Signature& s) {
-  try {
-    serialize_signature(s);
+    f();
   } catch (const Error& e) {
     return e.code();
   }
@@ -290,9 +284,9 @@ TEST(SignatureIo, size_refuses_what_the_encoder_refuses) {
   bad.push_back(unknown);
   for (size_t i = 0; i < bad.size(); ++i) {
     SCOPED_TRACE(i);
-    const ErrorCode c = serialize_error(bad[i]);
+    const ErrorCode c = error_of([&] { serialize_signature(bad[i]); });
     EXPECT_NE(c, ErrorCode::kInternal);
-    EXPECT_EQ(size_error(bad[i]), c);
+    EXPECT_EQ(error_of([&] { serialized_signature_size(bad[i]); }), c);
   }
 }
 
