@@ -62,6 +62,8 @@
  *   buffer from the counts, without encoding; tm_index_knn answers a short buffer, and
  *   tm_index_query_mesh a size query or a short buffer, with min(k, size) before describing or
  *   searching (tm_index_query_mesh now refuses out = NULL with capacity > 0, as the others do).
+ *   A saved empty HEAT or D2 index (one that never held an entry) loads; 0.3.0 wrote it but refused
+ *   it as corrupt.
  * - 0.3.0: the index holds any metric kind (tm_index_options.kind, tm_index_info.kind; the saved
  *   index format version 2 for HEAT and D2, BDLA indexes are still written as version 1); the
  *   default kind is TM_SIGNATURE_HEAT (tm_describe_options_init, a NULL tm_describe_options,
