@@ -8,13 +8,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <string>
+#include <vector>
 
 namespace cli {
 
@@ -213,6 +216,94 @@ inline bool make_directories(const std::string& path) {
   if (!S_ISDIR(st.st_mode)) {
     errno = ENOTDIR;
     return false;
+  }
+  return true;
+}
+
+// One CSV record split into its fields (RFC 4180: fields may be double-quoted, with "" for a quote
+// and commas inside); false for an unterminated quote.
+inline bool split_csv(const std::string& line, std::vector<std::string>& fields) {
+  fields.assign(1, std::string());
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        fields.back() += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        fields.back() += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return !quoted;
+}
+
+struct LabelledModel {
+  std::string path;   // as written in labels.csv, relative to its folder
+  std::string label;  // the class
+};
+
+// DIR/labels.csv: a header naming its columns, then one model per line. The path is the column
+// named "file" or "path", the class the one named "class"; without those names the first and second
+// columns. Further columns (a pose, a subject) are ignored. Blank lines are skipped; a line with
+// too few fields, an empty path or class, or an unterminated quote is an error naming the line.
+// False with `error` set when the file cannot be read or a line is bad.
+inline bool read_labels(const std::string& dir, std::vector<LabelledModel>& out, std::string& error) {
+  const std::string name = dir + "/labels.csv";
+  std::ifstream in(name);
+  if (!in) {
+    error = "cannot read " + name;
+    return false;
+  }
+  std::string line;
+  std::vector<std::string> fields;
+  if (!std::getline(in, line)) {
+    error = name + " is empty (a header line file,class is expected)";
+    return false;
+  }
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (!split_csv(line, fields)) {
+    error = name + ":1: unterminated quote";
+    return false;
+  }
+  size_t path_col = 0, class_col = 1;
+  bool named_path = false, named_class = false;
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (!named_path && (fields[i] == "file" || fields[i] == "path")) path_col = i, named_path = true;
+    if (!named_class && fields[i] == "class") class_col = i, named_class = true;
+  }
+  if (path_col == class_col) {
+    error = name + ":1: the header names no separate path and class columns";
+    return false;
+  }
+  out.clear();
+  for (size_t number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    const std::string where = name + ":" + std::to_string(number) + ": ";
+    if (!split_csv(line, fields)) {
+      error = where + "unterminated quote";
+      return false;
+    }
+    if (fields.size() <= std::max(path_col, class_col)) {
+      error = where + "expected at least " + std::to_string(std::max(path_col, class_col) + 1) + " fields, found " +
+              std::to_string(fields.size());
+      return false;
+    }
+    if (fields[path_col].empty() || fields[class_col].empty()) {
+      error = where + "empty path or class";
+      return false;
+    }
+    out.push_back({fields[path_col], fields[class_col]});
   }
   return true;
 }

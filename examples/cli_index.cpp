@@ -24,8 +24,8 @@ const char* kIndexUsage =
     "       topomatch index add LIBRARY.tmi INPUT... [--first-id N] [--json]\n"
     "       topomatch index info LIBRARY.tmi [--verify] [--json]\n"
     "  INPUT is a mesh (.obj .off .ply .stl), a signature (.tms), or a folder: a dataset folder\n"
-    "  with labels.csv (path,class) gives its rows in order, any other folder its mesh and .tms\n"
-    "  files in name order. Entries get ids 0, 1, 2, ... in input order (add: after the largest\n"
+    "  with labels.csv (columns file or path, and class) gives its rows in order, any other\n"
+    "  folder its mesh and .tms files in name order. Entries get ids 0, 1, 2, ... in input order (add: after the largest\n"
     "  id, or from --first-id) and their path as label. build describes every mesh with the\n"
     "  kind of --method (default heat, the library's default kind; any kind whose distance is a\n"
     "  metric: heat, bdla, d2) and its default options, then builds the tree once (--threads for\n"
@@ -73,25 +73,25 @@ bool is_directory(const std::string& p) {
   return ::stat(p.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
-// Inputs expanded: dataset rows, folder contents, or the file itself.
-bool expand(const std::string& input, std::vector<std::string>& out) {
+// Inputs expanded: dataset rows, folder contents, or the file itself. False with `error` set for an
+// unreadable folder or a bad labels.csv.
+bool expand(const std::string& input, std::vector<std::string>& out, std::string& error) {
   if (!is_directory(input)) {
     out.push_back(input);
     return true;
   }
   std::ifstream labels(input + "/labels.csv");
   if (labels) {
-    std::string line;
-    std::getline(labels, line);  // header
-    while (std::getline(labels, line)) {
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      const size_t comma = line.find(',');
-      if (comma != std::string::npos && comma > 0) out.push_back(input + "/" + line.substr(0, comma));
-    }
+    std::vector<cli::LabelledModel> rows;
+    if (!cli::read_labels(input, rows, error)) return false;
+    for (const cli::LabelledModel& row : rows) out.push_back(input + "/" + row.path);
     return true;
   }
   DIR* d = opendir(input.c_str());
-  if (!d) return false;
+  if (!d) {
+    error = "cannot read folder " + input + ": " + std::strerror(errno);
+    return false;
+  }
   std::vector<std::string> files;
   while (dirent* e = readdir(d)) {
     const std::string name = e->d_name;
@@ -172,6 +172,7 @@ std::string label_of(tm_context* ctx, const tm_index* index, uint64_t id) {
 
 int index_build(tm_context* ctx, int argc, char** argv) {
   std::vector<std::string> inputs;
+  std::string expand_error;
   std::string out;
   tm_index_options o;
   tm_index_options_init(&o, sizeof o);
@@ -189,8 +190,8 @@ int index_build(tm_context* ctx, int argc, char** argv) {
     } else if (a == "--json") {
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + a, kIndexUsage);
-    } else if (!expand(a, inputs)) {
-      return fail("cannot read folder " + a + ": " + std::strerror(errno));
+    } else if (!expand(a, inputs, expand_error)) {
+      return fail(expand_error);
     }
   }
   if (inputs.empty() || out.empty()) return usage_error(inputs.empty() ? "" : "-o LIBRARY.tmi is missing", kIndexUsage);
@@ -220,6 +221,7 @@ int index_build(tm_context* ctx, int argc, char** argv) {
 int index_add(tm_context* ctx, int argc, char** argv) {
   std::string library;
   std::vector<std::string> inputs;
+  std::string expand_error;
   bool have_first = false;
   uint64_t first = 0;
   for (int i = 0; i < argc; ++i) {
@@ -232,8 +234,8 @@ int index_add(tm_context* ctx, int argc, char** argv) {
       return usage_error("unknown option " + a, kIndexUsage);
     } else if (library.empty()) {
       library = a;
-    } else if (!expand(a, inputs)) {
-      return fail("cannot read folder " + a + ": " + std::strerror(errno));
+    } else if (!expand(a, inputs, expand_error)) {
+      return fail(expand_error);
     }
   }
   if (library.empty()) return usage_error("", kIndexUsage);

@@ -392,7 +392,8 @@ const char* kEvalUsage =
     "                      [--method heat|bdla|d2|mlsd|strings|mrg|fused]\n"
     "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
     "                      [--mrg-resolution R] [--spectrum N] [--spectrum-weight W]\n"
-    "  Reads DATASET_DIR/labels.csv (path,class), describes every model, ranks every model\n"
+    "  Reads DATASET_DIR/labels.csv (a header, then a line per model: its columns named file or\n"
+    "  path, and class; other columns ignored), describes every model, ranks every model\n"
     "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
     "  Benchmark definitions, and the median time per stage.\n"
     "  --out DIR      write pr.csv and pr.svg (precision-recall) there (default: DATASET_DIR's name\n"
@@ -863,19 +864,14 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   if (dir.empty()) return usage_error("", kEvalUsage);
   if (!cli::parse_method(method, &describe.kind))
     return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg, fused or heat)", kEvalUsage);
-  std::ifstream labels_file(dir + "/labels.csv");
-  if (!labels_file) return fail("cannot read " + dir + "/labels.csv");
+  std::vector<cli::LabelledModel> rows;
+  std::string labels_error;
+  if (!cli::read_labels(dir, rows, labels_error)) return fail(labels_error, TM_ERROR_INVALID_ARGUMENT);
   std::vector<std::string> paths, labels;
-  std::string line;
-  std::getline(labels_file, line);  // header
-  while (std::getline(labels_file, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const size_t comma = line.find(',');
-    if (comma == std::string::npos) continue;
-    const std::string label = line.substr(comma + 1);
-    if (!classes.empty() && std::find(classes.begin(), classes.end(), label) == classes.end()) continue;
-    paths.push_back(dir + "/" + line.substr(0, comma));
-    labels.push_back(label);
+  for (const cli::LabelledModel& row : rows) {
+    if (!classes.empty() && std::find(classes.begin(), classes.end(), row.label) == classes.end()) continue;
+    paths.push_back(dir + "/" + row.path);
+    labels.push_back(row.label);
   }
   if (paths.size() < 2) return fail("fewer than two models to evaluate in " + dir, TM_ERROR_INVALID_ARGUMENT);
   Progress progress;

@@ -177,6 +177,20 @@ else
   echo "cli_json: ok: -o --json names the output file"
 fi
 
+# labels.csv read by its header: a third column (a pose) stays out of the class, columns may come in
+# any order and fields may be quoted; a short line is an error that names it, not a skipped model.
+posed="$dir/posed"
+mkdir -p "$posed"
+cp "$dir/hand_1.off" "$dir/hand_2.off" "$dir/table_1.off" "$dir/table_2.off" "$posed/"
+printf 'pose,class,file\n1,hand,hand_1.off\n2,hand,"hand_2.off"\n1,"table",table_1.off\n2,table,table_2.off\n' >"$posed/labels.csv"
+check "eval: labels.csv with a third column" 0 "$no_err and d['models'] == 4 and d['nn'] == 1 and d['ft'] == 1" -- \
+  eval "$posed" --json --out "$posed/eval-out"
+check "index build: labels.csv with a third column" 0 "$no_err and d['entries'] == 4" -- \
+  index build "$posed" -o "$posed/lib.tmi" --json
+printf 'file,class\nhand_1.off,hand\nhand_2.off\n' >"$posed/labels.csv"
+check "eval: a line without its class is an error naming the line" 2 "not out and 'labels.csv:3' in err['error']" -- \
+  eval "$posed" --json --out "$posed/eval-out"
+
 if [ "$failures" -ne 0 ]; then
   echo "cli_json: $failures check(s) failed" >&2
   exit 1
