@@ -63,7 +63,10 @@
  *   tm_index_query_mesh a size query or a short buffer, with min(k, size) before describing or
  *   searching (tm_index_query_mesh now refuses out = NULL with capacity > 0, as the others do).
  *   A saved empty HEAT or D2 index (one that never held an entry) loads; 0.3.0 wrote it but refused
- *   it as corrupt.
+ *   it as corrupt. Per-kind options chained from tm_describe_options.next (appended; a caller
+ *   whose struct_size ends before it chains nothing): tm_heat_describe_options, the heat kind's
+ *   every describe parameter (eigenpairs, the diffusion times, quantiles, spectrum). A kind's new
+ *   parameters arrive as such links from now on; the shared structs no longer grow for them.
  * - 0.3.0: the index holds any metric kind (tm_index_options.kind, tm_index_info.kind; the saved
  *   index format version 2 for HEAT and D2, BDLA indexes are still written as version 1); the
  *   default kind is TM_SIGNATURE_HEAT (tm_describe_options_init, a NULL tm_describe_options,
@@ -442,7 +445,40 @@ typedef struct tm_describe_options {
   uint32_t heat_spectrum;      /* eigenvalues lambda_1 .. lambda_n kept beside the quantiles, below
                                 * heat_eigenpairs, default 20 (chosen by retrieval measurements,
                                 * README); 0 keeps none (the descriptor of format version 1) */
+  /* 0.4.0: a chain of per-kind options structs (tm_heat_describe_options, ...), NULL for none.
+   * Each link starts with struct_size, type (a tm_options_type) and next; a link's fields replace
+   * the shared fields of the same meaning above (heat_eigenpairs and heat_spectrum for a heat
+   * link). An unknown type, a type given twice, a struct_size below the link's first release or a
+   * chain of more than 16 links is TM_ERROR_INVALID_ARGUMENT. Borrowed for the call. */
+  const void* next;
 } tm_describe_options;
+
+/* The types of the per-kind options structs chained from tm_describe_options.next. */
+typedef enum tm_options_type {
+  TM_OPTIONS_HEAT_DESCRIBE = 1 /* tm_heat_describe_options */
+} tm_options_type;
+
+/* What every chained options struct starts with. */
+typedef struct tm_options_link {
+  uint32_t struct_size;
+  uint32_t type; /* tm_options_type */
+  const void* next;
+} tm_options_link;
+
+/* 0.4.0: the heat kind's describe parameters (TM_SIGNATURE_HEAT and the heat part of
+ * TM_SIGNATURE_FUSED); ignored for the other kinds. Fill with tm_heat_describe_options_init. */
+typedef struct tm_heat_describe_options {
+  uint32_t struct_size;
+  uint32_t type;       /* TM_OPTIONS_HEAT_DESCRIBE (set by the init) */
+  const void* next;    /* the next link, or NULL */
+  uint32_t eigenpairs; /* smallest Laplacian eigenpairs in the heat kernel's sum, [1, 1000], default 60 */
+  uint32_t times;      /* diffusion times, log-spaced in [min_time, max_time], [1, 64], default 7 */
+  double min_time;     /* for the unit-area mesh, > 0, default 10^-2.2 */
+  double max_time;     /* >= min_time, finite (equal to it when times = 1), default 10^0.2 */
+  uint32_t quantiles;  /* area-weighted quantiles of the signature per time, [1, 64], default 10 */
+  uint32_t spectrum;   /* eigenvalues kept beside the quantiles, below eigenpairs, default 20; 0 keeps
+                        * none (the descriptor of format version 1) */
+} tm_heat_describe_options;
 
 /* How two signatures are compared: the weights W1..W4 of Eq. 5.18, which must sum to 1. */
 typedef struct tm_distance_options {
@@ -475,6 +511,8 @@ typedef struct tm_distance_options {
 } tm_distance_options;
 
 TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) TM_NOEXCEPT;
+/* 0.4.0: the library's heat describe parameters and type = TM_OPTIONS_HEAT_DESCRIBE, next = NULL. */
+TM_API tm_status tm_heat_describe_options_init(tm_heat_describe_options* options, size_t struct_size) TM_NOEXCEPT;
 TM_API tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) TM_NOEXCEPT;
 
 /* Describe a mesh. Deterministic: the same mesh and options give a byte-identical signature. */

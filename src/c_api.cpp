@@ -299,6 +299,7 @@ struct Layouts<tm_describe_options> {
       100,  // 0.1.0 (6f998b7), 0.2.0: strings_base_vertices (sizeof 104)
       108,  // 0.2.0 (061ace3): mrg_base_vertices (sizeof 112)
       116,  // 0.2.0 (c93ea58) .. 0.3.0: heat_spectrum (sizeof 120)
+      128,  // 0.4.0: next
   };
 };
 static_assert(Layouts<tm_describe_options>::ends[0] == TM_FIELD_END(tm_describe_options, normal_angle_threshold_deg),
@@ -308,6 +309,16 @@ static_assert(Layouts<tm_describe_options>::ends[2] == TM_FIELD_END(tm_describe_
               "layout");
 static_assert(Layouts<tm_describe_options>::ends[3] == TM_FIELD_END(tm_describe_options, mrg_base_vertices), "layout");
 static_assert(Layouts<tm_describe_options>::ends[4] == TM_FIELD_END(tm_describe_options, heat_spectrum), "layout");
+static_assert(Layouts<tm_describe_options>::ends[5] == TM_FIELD_END(tm_describe_options, next), "layout");
+
+// tm_heat_describe_options (a link chained from tm_describe_options.next)
+template <>
+struct Layouts<tm_heat_describe_options> {
+  static constexpr size_t ends[] = {
+      48,  // 0.4.0: spectrum
+  };
+};
+static_assert(Layouts<tm_heat_describe_options>::ends[0] == TM_FIELD_END(tm_heat_describe_options, spectrum), "layout");
 
 // tm_distance_options (read, and written by tm_index_get_distance_options)
 template <>
@@ -401,6 +412,7 @@ TM_CHECK_LAYOUTS(tm_mesh_info);
 TM_CHECK_LAYOUTS(tm_centre_result);
 TM_CHECK_LAYOUTS(tm_creature_options);
 TM_CHECK_LAYOUTS(tm_describe_options);
+TM_CHECK_LAYOUTS(tm_heat_describe_options);
 TM_CHECK_LAYOUTS(tm_distance_options);
 TM_CHECK_LAYOUTS(tm_batch_options);
 TM_CHECK_LAYOUTS(tm_index_options);
@@ -534,6 +546,65 @@ tm_describe_options describe_defaults() {
   o.heat_eigenpairs = d.heat.eigenpairs;
   o.heat_spectrum = d.heat.spectrum;
   return o;
+}
+
+tm_heat_describe_options heat_describe_defaults() {
+  tm_heat_describe_options o;
+  std::memset(&o, 0, sizeof o);
+  const tp::HeatKernelOptions d;
+  o.struct_size = sizeof o;
+  o.type = TM_OPTIONS_HEAT_DESCRIBE;
+  o.next = nullptr;
+  o.eigenpairs = d.eigenpairs;
+  o.times = d.times;
+  o.min_time = d.min_time;
+  o.max_time = d.max_time;
+  o.quantiles = d.quantiles;
+  o.spectrum = d.spectrum;
+  return o;
+}
+
+// The per-kind links chained from tm_describe_options.next, each read over its defaults.
+struct DescribeLinks {
+  bool has_heat = false;
+  tm_heat_describe_options heat = heat_describe_defaults();
+};
+
+constexpr int kMaxOptionLinks = 16;
+
+// False with the status reported for an unknown, repeated or too small link or too long a chain.
+bool read_describe_links(const tm_context* ctx, const void* next, DescribeLinks& links, tm_status& status) {
+  for (int n = 0; next; ++n) {
+    if (n == kMaxOptionLinks) {
+      status = report(ctx, TM_ERROR_INVALID_ARGUMENT,
+                      "tm_describe_options.next: a chain of more than %d links (a loop?)", kMaxOptionLinks);
+      return false;
+    }
+    tm_options_link head;
+    std::memcpy(&head, next, sizeof head);
+    if (head.type == TM_OPTIONS_HEAT_DESCRIBE) {
+      if (links.has_heat) {
+        status =
+            report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_describe_options.next: TM_OPTIONS_HEAT_DESCRIBE given twice");
+        return false;
+      }
+      if (!read_options(static_cast<const tm_heat_describe_options*>(next), links.heat)) {
+        status = report(ctx, TM_ERROR_INVALID_ARGUMENT,
+                        "tm_heat_describe_options.struct_size is below the first release's (use "
+                        "tm_heat_describe_options_init)");
+        return false;
+      }
+      links.has_heat = true;
+    } else {
+      status = report(ctx, TM_ERROR_INVALID_ARGUMENT,
+                      "tm_describe_options.next: unknown options type %u (this library knows "
+                      "TM_OPTIONS_HEAT_DESCRIBE = 1)",
+                      head.type);
+      return false;
+    }
+    next = head.next;
+  }
+  return true;
 }
 
 tm_distance_options distance_defaults() {
@@ -1125,6 +1196,12 @@ tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_s
   TM_CATCH(nullptr)
 }
 
+tm_status tm_heat_describe_options_init(tm_heat_describe_options* options, size_t struct_size) noexcept {
+  TM_TRY
+  return write_defaults(options, struct_size, heat_describe_defaults(), "tm_heat_describe_options");
+  TM_CATCH(nullptr)
+}
+
 tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) noexcept {
   TM_TRY
   return write_defaults(options, struct_size, distance_defaults(), "tm_distance_options");
@@ -1188,9 +1265,17 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
              "mrg_resolution must be in [1, 10]");
   TM_REQUIRE(context, o.mrg_base_vertices >= 1 && o.mrg_base_vertices <= 65536,
              "mrg_base_vertices must be in [1, 65536]");
-  TM_REQUIRE(context, o.heat_eigenpairs >= 1 && o.heat_eigenpairs <= tp::kMaxHeatEigenpairs,
-             "heat_eigenpairs must be in [1, 1000]");
-  TM_REQUIRE(context, o.heat_spectrum < o.heat_eigenpairs, "heat_spectrum must be below heat_eigenpairs");
+  DescribeLinks links;
+  {
+    tm_status link_status = TM_OK;
+    if (!read_describe_links(context, o.next, links, link_status)) return link_status;
+  }
+  // A heat link's parameters are checked by the heat kernel itself (its messages name them).
+  if (!links.has_heat) {
+    TM_REQUIRE(context, o.heat_eigenpairs >= 1 && o.heat_eigenpairs <= tp::kMaxHeatEigenpairs,
+               "heat_eigenpairs must be in [1, 1000]");
+    TM_REQUIRE(context, o.heat_spectrum < o.heat_eigenpairs, "heat_spectrum must be below heat_eigenpairs");
+  }
   TM_REQUIRE(context, o.d2_sample_pairs >= 1 && o.d2_sample_pairs <= tp::kMaxD2Pairs,
              "d2_sample_pairs must be in [1, 1e7]");
   TM_REQUIRE(context, o.d2_bins >= 1 && o.d2_bins <= tp::kMaxD2Bins, "d2_bins must be in [1, 4096]");
@@ -1215,6 +1300,15 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   d.mrg.integral.base_vertices = o.mrg_base_vertices;
   d.heat.eigenpairs = o.heat_eigenpairs;
   d.heat.spectrum = o.heat_spectrum;
+  if (links.has_heat) {
+    d.heat.eigenpairs = links.heat.eigenpairs;
+    d.heat.times = links.heat.times;
+    d.heat.min_time = links.heat.min_time;
+    d.heat.max_time = links.heat.max_time;
+    d.heat.quantiles = links.heat.quantiles;
+    d.heat.spectrum = links.heat.spectrum;
+  }
+  if (d.kind == tp::SignatureKind::kHeat || d.kind == tp::SignatureKind::kFused) tp::check_heat_kernel_options(d.heat);
   d.max_vertices = o.max_vertices;
   d.max_faces = o.max_faces;
   d.max_memory_bytes = o.max_memory_bytes;
