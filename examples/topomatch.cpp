@@ -346,9 +346,19 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
 
 // ---- signatures ---------------------------------------------------------------------------
 
+// The heat kind's describe parameters beyond the shared --spectrum, for describe and eval.
+#define TM_CLI_HEAT_USAGE                                                                             \
+  "  --eigenpairs N  heat and fused: Laplacian eigenpairs in the heat kernel's sum (1..1000,\n"       \
+  "              default 60)\n"                                                                       \
+  "  --heat-times K, --heat-min-time T, --heat-max-time T  heat and fused: K diffusion times\n"       \
+  "              log-spaced in [T_min, T_max] for the unit-area mesh (defaults 7, 10^-2.2, 10^0.2)\n" \
+  "  --heat-quantiles Q  heat and fused: area-weighted quantiles per time (1..64, default 10)\n"
+
 const char* kDescribeUsage =
     "usage: topomatch describe MESH... -o OUT [--method heat|bdla|d2|mlsd|strings|mrg|fused] [--seeds N]\n"
-    "                          [--exact-integral] [--mrg-resolution R] [--spectrum N] [--json]\n"
+    "                          [--exact-integral] [--mrg-resolution R] [--spectrum N] [--eigenpairs N]\n"
+    "                          [--heat-times K] [--heat-min-time T] [--heat-max-time T]\n"
+    "                          [--heat-quantiles Q] [--json]\n"
     "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
     "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
     "  --method M  heat (the default: the kind that does best held out, docs/HELD_OUT.md);\n"
@@ -367,7 +377,7 @@ const char* kDescribeUsage =
     "                    instead of Hilaga's approximation from 128 base vertices\n"
     "  --mrg-resolution R  2^R mu intervals at the finest level (mrg; 1..10, default 6)\n"
     "  --spectrum N  heat and fused: eigenvalues kept beside the quantiles (0..59, default 20;\n"
-    "              0 writes the format version 1 descriptor)\n"
+    "              0 writes the format version 1 descriptor)\n" TM_CLI_HEAT_USAGE
     "  --json      one object per input, one per line: {\"input\", \"output\", \"method\",\n"
     "              \"features\", \"ms\"}; a failed input is an error object on stderr\n";
 const char* kDistanceUsage =
@@ -391,7 +401,8 @@ const char* kEvalUsage =
     "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...]\n"
     "                      [--method heat|bdla|d2|mlsd|strings|mrg|fused]\n"
     "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
-    "                      [--mrg-resolution R] [--spectrum N] [--spectrum-weight W]\n"
+    "                      [--mrg-resolution R] [--spectrum N] [--spectrum-weight W] [--eigenpairs N]\n"
+    "                      [--heat-times K] [--heat-min-time T] [--heat-max-time T] [--heat-quantiles Q]\n"
     "  Reads DATASET_DIR/labels.csv (a header, then a line per model: its columns named file or\n"
     "  path, and class; other columns ignored), describes every model, ranks every model\n"
     "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
@@ -413,8 +424,48 @@ const char* kEvalUsage =
     "                 (ShapeDNA's L2 of lambda_i / i) beside the HKS quantiles (default 0.008; 0\n"
     "                 leaves it out)\n"
     "  --mrg-resolution R  2^R mu intervals at the finest level (mrg; default 6)\n"
-    "  --spectrum N   heat and fused: eigenvalues kept (default 20; see describe --help)\n"
+    "  --spectrum N   heat and fused: eigenvalues kept (default 20; see describe --help)\n" TM_CLI_HEAT_USAGE
     "  --json         one object: the figures, the median times and the precision-recall curve\n";
+
+// TM_CLI_HEAT_USAGE's options: chained from tm_describe_options.next (tm_heat_describe_options)
+// when any is given.
+struct HeatFlags {
+  tm_heat_describe_options link;
+  bool given = false;
+  HeatFlags() { tm_heat_describe_options_init(&link, sizeof link); }
+  // argv[i] is one of the options above with its value: 1 read (i moved past the value), 0 not one
+  // of them, -1 a bad value (reported; *rc is the exit code).
+  int parse(int argc, char** argv, int& i, const char* usage, int* rc) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) return 0;
+    bool ok;
+    if (a == "--eigenpairs")
+      ok = parse_u32(argv[i + 1], link.eigenpairs);
+    else if (a == "--heat-times")
+      ok = parse_u32(argv[i + 1], link.times);
+    else if (a == "--heat-min-time")
+      ok = parse_real(argv[i + 1], link.min_time);
+    else if (a == "--heat-max-time")
+      ok = parse_real(argv[i + 1], link.max_time);
+    else if (a == "--heat-quantiles")
+      ok = parse_u32(argv[i + 1], link.quantiles);
+    else
+      return 0;
+    ++i;
+    if (!ok) {
+      *rc = bad_number(a, argv[i], usage);
+      return -1;
+    }
+    given = true;
+    return 1;
+  }
+  // After every option is read: the link (with --spectrum's value) chained when any was given.
+  void chain(tm_describe_options& o) {
+    if (!given) return;
+    link.spectrum = o.heat_spectrum;
+    o.next = &link;
+  }
+};
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -454,7 +505,13 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
   tm_describe_options o;
   tm_describe_options_init(&o, sizeof o);
   std::string out, method = cli::kind_name(o.kind);  // the library's default kind
+  HeatFlags heat;
   for (int i = 0; i < argc; ++i) {
+    int rc = 0;
+    if (const int r = heat.parse(argc, argv, i, kDescribeUsage, &rc)) {
+      if (r < 0) return rc;
+      continue;
+    }
     const std::string a = argv[i];
     if (a == "-o" && i + 1 < argc) {
       out = argv[++i];
@@ -479,6 +536,7 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
     }
   }
   if (inputs.empty() || out.empty()) return usage_error(inputs.empty() ? "" : "-o OUT is missing", kDescribeUsage);
+  heat.chain(o);
   const bool folder = inputs.size() > 1;
   if (folder && !cli::make_directories(out)) return fail("cannot create folder " + out + ": " + std::strerror(errno));
   Progress progress;
@@ -825,7 +883,13 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   std::string method = cli::kind_name(describe.kind);  // the library's default kind
   tm_distance_options distance;
   tm_distance_options_init(&distance, sizeof distance);
+  HeatFlags heat;
   for (int i = 0; i < argc; ++i) {
+    int rc = 0;
+    if (const int r = heat.parse(argc, argv, i, kEvalUsage, &rc)) {
+      if (r < 0) return rc;
+      continue;
+    }
     const std::string a = argv[i];
     const bool value = i + 1 < argc;
     if (a == "--json") {
@@ -862,6 +926,7 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     }
   }
   if (dir.empty()) return usage_error("", kEvalUsage);
+  heat.chain(describe);
   if (!cli::parse_method(method, &describe.kind))
     return usage_error("unknown --method " + method + " (bdla, d2, mlsd, strings, mrg, fused or heat)", kEvalUsage);
   std::vector<cli::LabelledModel> rows;

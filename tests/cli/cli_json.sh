@@ -129,6 +129,10 @@ check "query -k 5k: exit 1" 1 "not out and '-k' in err['error']" -- \
   query "$dir/lib.tmi" "$dir/h1.tms" -k 5k --json
 check "describe --spectrum 0: the format version 1 descriptor" 0 "$no_err and d['method'] == 'heat' and open(D + '/h1.v1.tms', 'rb').read()[4] == 1" -- \
   describe "$dir/hand_1.off" -o "$dir/h1.v1.tms" --method heat --spectrum 0 --json
+check "describe --heat-times 4 --heat-quantiles 5 --spectrum 12: the heat link reaches the file" 0 "$no_err and d['method'] == 'heat' and __import__('struct').unpack_from('<IIII', open(D + '/h1.link.tms', 'rb').read(), 8)[:3] == (7, 5, 4) and __import__('struct').unpack_from('<I', open(D + '/h1.link.tms', 'rb').read(), 24)[0] == 12" -- \
+  describe "$dir/hand_1.off" -o "$dir/h1.link.tms" --heat-times 4 --heat-quantiles 5 --spectrum 12 --json
+check "describe --heat-times 0: the library's message, exit 2" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'times must be in [1, 64]' in err['error']" -- \
+  describe "$dir/hand_1.off" -o "$dir/x.tms" --heat-times 0 --json
 check "describe --spectrum 60 (not below the 60 eigenpairs): exit 2" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'heat_spectrum' in err['error']" -- \
   describe "$dir/hand_1.off" -o "$dir/x.tms" --method heat --spectrum 60 --json
 check "missing argument: exit 1" 1 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT'" -- \
