@@ -10,5 +10,3 @@ target_include_directories(bench_index PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_executable(bench_methods bench_methods.cpp)
 target_link_libraries(bench_methods PRIVATE topomatch_static)
 target_include_directories(bench_methods PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # cli_common.h: JSON strings
-add_executable(describe_heat describe_heat.cpp)
-target_link_libraries(describe_heat PRIVATE topomatch_static)
