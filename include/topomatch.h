@@ -67,6 +67,9 @@
  *   whose struct_size ends before it chains nothing): tm_heat_describe_options, the heat kind's
  *   every describe parameter (eigenpairs, the diffusion times, quantiles, spectrum). A kind's new
  *   parameters arrive as such links from now on; the shared structs no longer grow for them.
+ *   tm_index_add_batch with num_threads 0 or 1 reports progress during the tree build too (from
+ *   inside it, on the calling thread), not only at 0 and 1, and a nonzero return at 1 cancels as
+ *   it does with build threads.
  * - 0.3.0: the index holds any metric kind (tm_index_options.kind, tm_index_info.kind; the saved
  *   index format version 2 for HEAT and D2, BDLA indexes are still written as version 1); the
  *   default kind is TM_SIGNATURE_HEAT (tm_describe_options_init, a NULL tm_describe_options,
@@ -681,10 +684,10 @@ typedef struct tm_index_options {
   /* Progress of every later tm_index_add_batch on this index: unlike the rest of this struct's
    * pointers, the index keeps the function pointer and progress_user_data (copied, not the struct)
    * until tm_index_destroy, so user_data must stay valid that long. Called only on the thread
-   * calling tm_index_add_batch, with stage "index build"; nonzero cancels (the index is as
-   * before). With num_threads 0 or 1 it is called twice, at 0 (where it can cancel) and at 1 once
-   * the entries are in (its return value is then ignored); with more, also in between (about every
-   * 0.1 s) while the build threads work, and at 1, where nonzero still cancels. */
+   * calling tm_index_add_batch, with stage "index build": at 0, about every 0.1 s while the tree
+   * is built (from inside the build with num_threads 0 or 1, which starts no thread; polled while
+   * the build threads work with more) and at 1; nonzero cancels at any of them, the last included
+   * (the index is then as before the call). */
   tm_progress_fn progress;
   void* progress_user_data;
   /* 0.3.0: the kind every entry and query is; default TM_SIGNATURE_HEAT (tm_index_options_init).

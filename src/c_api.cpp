@@ -1775,16 +1775,6 @@ tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_
   }
   const tm_progress_fn fn = index->progress;
   void* const user = index->progress_user_data;
-  if (fn && index->index.options().num_threads <= 1) {
-    // No thread unless asked: the tree's progress reporting polls from a thread of its own, so with
-    // num_threads 0 or 1 the build gets no callback and the host hears 0 and 1 on this thread.
-    if (fn(user, 0.0, "index build") != 0)
-      return report(context, TM_ERROR_CANCELLED, "index build cancelled by the progress callback");
-    if (!index->index.add_batch(id_list, list, nullptr))
-      return report(context, TM_ERROR_CANCELLED, "index build cancelled");
-    fn(user, 1.0, "index build");  // the entries are in: its return value cannot cancel any more
-    return TM_OK;
-  }
   tp::SignatureIndex::Progress progress;
   if (fn) {
     progress = [fn, user](size_t done, size_t total) {
