@@ -21,6 +21,7 @@ class Header:
     def __init__(self):
         self.defines = {}
         self.constants = OrderedDict()  # enum constants
+        self.enums = {}  # typedef enum tm_options_type { ... } tm_options_type: name -> its constants
         self.scalars = {}  # typedef int32_t tm_status; ...
         self.handles = {}  # tm_mesh -> tm_mesh_s
         self.callbacks = {}  # tm_log_fn -> Function
@@ -82,10 +83,16 @@ def parse(text):
             continue
         m = re.match(r"^enum \{(.*)\}$", s)
         if m:
-            for item in m.group(1).split(","):
-                if item.strip():
-                    k, v = (x.strip() for x in item.split("="))
-                    h.constants[k] = int(v, 0)
+            _enum_items(h, m.group(1))
+            continue
+        # A named enum type (0.4.0's tm_options_type). Its constants are checked like the others; the
+        # type itself is not a scalar typedef (its size is the compiler's), so a struct field or
+        # parameter declared with it fails the checks as unknown instead of being guessed.
+        m = re.match(r"^typedef enum (\w+) \{(.*)\} ?(\w+)$", s)
+        if m:
+            if m.group(1) != m.group(3):
+                raise ValueError("typedef enum %s { ... } %s" % (m.group(1), m.group(3)))
+            h.enums[m.group(1)] = _enum_items(h, m.group(2))
             continue
         m = re.match(r"^typedef struct (\w+) \{(.*)$", s)
         if m:
@@ -111,6 +118,16 @@ def parse(text):
     if open_struct:
         raise ValueError("unterminated struct %s" % open_struct[0])
     return h
+
+
+def _enum_items(h, text):
+    names = []
+    for item in text.split(","):
+        if item.strip():
+            k, v = (x.strip() for x in item.split("="))
+            h.constants[k] = int(v, 0)
+            names.append(k)
+    return names
 
 
 def load(path=HEADER):

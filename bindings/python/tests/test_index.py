@@ -140,6 +140,14 @@ def test_query_mesh_describes_then_searches(index, library):
     assert index.query_mesh(mesh, 4) == index.knn(query, 4)
 
 
+def test_query_mesh_takes_the_heat_options(index, library):
+    _, mesh, query = library
+    assert index.query_mesh(mesh, 4, heat_times=7, heat_quantiles=10) == index.knn(query, 4)
+    with pytest.raises(tm.Error) as e:
+        index.query_mesh(mesh, 4, heat_times=0)
+    assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT and "times must be in [1, 64]" in e.value.message
+
+
 def test_queries_from_many_threads_agree(index, library):
     _, _, query = library
     want = index.knn(query, 6)

@@ -1,14 +1,16 @@
 """Behaviour of the Python binding against the real library (TOPOMATCH_LIBRARY)."""
 
+import ctypes
 import gc
 import math
+import struct
 import threading
 import weakref
 
 import pytest
 
 import topomatch as tm
-from topomatch import _arrays, _capi
+from topomatch import _arrays, _capi, _core
 
 TETRA_OFF = b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
 # A unit cube as 12 outward triangles.
@@ -416,3 +418,53 @@ def test_heat_kind_adds_the_weighted_spectrum_term(ctx):
     with pytest.raises(tm.Error) as e:
         ha.distance(hb, {"heat_spectrum_weight": -1.0})
     assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT
+
+
+def _u32(raw, offset):
+    return int.from_bytes(raw[offset:offset + 4], "little")
+
+
+def test_heat_options_reach_the_descriptor_through_the_chained_link(ctx):
+    with ctx.creature("hand", resolution=40) as m:
+        raw = m.describe("heat", heat_times=4, heat_quantiles=5, heat_spectrum=12).serialize()
+        # The saved heat form: kind, quantiles, times at offsets 8, 12, 16, the spectrum count at 24.
+        assert (_u32(raw, 8), _u32(raw, 12), _u32(raw, 16), _u32(raw, 24)) == (_capi.TM_SIGNATURE_HEAT, 5, 4, 12)
+        # The times follow as doubles: the first and last are the range asked for.
+        times = struct.unpack_from("<4d", raw, 28)
+        assert times[0] == pytest.approx(10 ** -2.2, rel=1e-12) and times[-1] == pytest.approx(10 ** 0.2, rel=1e-12)
+        narrow = m.describe("heat", heat_times=4, heat_min_time=0.01, heat_max_time=1.0).serialize()
+        times = struct.unpack_from("<4d", narrow, 28)
+        assert times[0] == pytest.approx(0.01, abs=1e-15) and times[-1] == pytest.approx(1.0, abs=1e-15)
+        # heat_eigenpairs travels in the link too (the link replaces the shared field).
+        assert m.describe("heat", heat_eigenpairs=30).serialize() != m.describe("heat").serialize()
+
+
+def test_heat_options_at_their_defaults_change_nothing(ctx):
+    d = _core._defaults(_capi.tm_heat_describe_options, "tm_heat_describe_options_init")
+    assert (d.struct_size, d.type, d.next) == (ctypes.sizeof(d), _capi.TM_OPTIONS_HEAT_DESCRIBE, None)
+    defaults = {"heat_eigenpairs": d.eigenpairs, "heat_times": d.times, "heat_min_time": d.min_time,
+                "heat_max_time": d.max_time, "heat_quantiles": d.quantiles, "heat_spectrum": d.spectrum}
+    assert defaults == {"heat_eigenpairs": 60, "heat_times": 7, "heat_min_time": pytest.approx(10 ** -2.2),
+                        "heat_max_time": pytest.approx(10 ** 0.2), "heat_quantiles": 10, "heat_spectrum": 20}
+    with ctx.creature("hand", resolution=40) as m:
+        plain = m.describe("heat").serialize()
+        assert m.describe("heat", **defaults).serialize() == plain
+        assert m.describe("heat", heat_times=7).serialize() == plain
+        # The fused kind's heat part takes them as well.
+        assert m.describe("fused", **defaults).serialize() == m.describe("fused").serialize()
+        assert m.describe("fused", heat_quantiles=5).serialize() != m.describe("fused").serialize()
+
+
+def test_bad_heat_options_raise_the_librarys_message(ctx):
+    with ctx.creature("hand", resolution=40) as m:
+        for options, needle in (({"heat_times": 0}, "times must be in [1, 64]"),
+                                ({"heat_spectrum": 60}, "spectrum must be below eigenpairs"),
+                                ({"heat_min_time": 0.0}, "min_time")):
+            with pytest.raises(tm.Error) as e:
+                m.describe("heat", **options)
+            assert e.value.status == _capi.TM_ERROR_INVALID_ARGUMENT
+            assert needle in e.value.message, e.value.message
+        # Unknown keywords and the raw chain pointer are still refused before any call.
+        for bad in ({"heat_time": 4}, {"next": 0}, {"heat_bogus": 1}):
+            with pytest.raises(TypeError, match="unknown describe option"):
+                m.describe("heat", **bad)

@@ -69,6 +69,9 @@ TM_SIGNATURE_HEAT = 7
 TM_FEATURE_POINT = 0
 TM_FEATURE_RING = 1
 
+# tm_options_type: the type of a per-kind options struct chained from tm_describe_options.next
+TM_OPTIONS_HEAT_DESCRIBE = 1
+
 # ------------------------------------------------------------------------------------------------
 # Scalar typedefs (all int32_t in the header)
 
@@ -214,6 +217,29 @@ class tm_describe_options(Structure):
         ("mrg_base_vertices", c_uint32),
         ("heat_eigenpairs", c_uint32),
         ("heat_spectrum", c_uint32),
+        ("next", c_void_p),  # 0.4.0: the chain of per-kind options (tm_heat_describe_options, ...)
+    ]
+
+
+class tm_options_link(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+    ]
+
+
+class tm_heat_describe_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("eigenpairs", c_uint32),
+        ("times", c_uint32),
+        ("min_time", c_double),
+        ("max_time", c_double),
+        ("quantiles", c_uint32),
+        ("spectrum", c_uint32),
     ]
 
 
@@ -378,6 +404,7 @@ FUNCTIONS = {
     "tm_creature_class_name": (c_char_p, [tm_creature_class]),
     # signatures
     "tm_describe_options_init": (tm_status, [POINTER(tm_describe_options), c_size_t]),
+    "tm_heat_describe_options_init": (tm_status, [POINTER(tm_heat_describe_options), c_size_t]),
     "tm_distance_options_init": (tm_status, [POINTER(tm_distance_options), c_size_t]),
     "tm_signature_compute": (tm_status, [_ctx, _mesh, POINTER(tm_describe_options), POINTER(_sig)]),
     "tm_signature_destroy": (None, [_sig]),

@@ -476,23 +476,56 @@ class Mesh(_Owned):
         tm_describe_options fields (seed_count, normal_angle_threshold_deg, d2_sample_pairs,
         d2_bins, d2_seed, max_vertices, max_faces, max_memory_bytes, strings_sdf_rays,
         strings_exact_integral, strings_cone_angle_deg, strings_base_vertices, mrg_resolution,
-        mrg_base_vertices, heat_eigenpairs, heat_spectrum) and progress, a callable(fraction, stage) returning True to cancel."""
+        mrg_base_vertices), progress, a callable(fraction, stage) returning True to cancel, and
+        the heat kind's parameters (also the heat part of "fused"; ignored by the other kinds):
+
+        heat_eigenpairs  smallest Laplacian eigenpairs in the heat kernel's sum, [1, 1000], default 60
+        heat_times       diffusion times, log-spaced in [heat_min_time, heat_max_time], [1, 64], default 7
+        heat_min_time    the first time, for the unit-area mesh, > 0, default 10^-2.2
+        heat_max_time    the last time, >= heat_min_time and finite (equal to it when heat_times=1),
+                         default 10^0.2
+        heat_quantiles   area-weighted quantiles of the signature per time, [1, 64], default 10
+        heat_spectrum    eigenvalues lambda_1.. kept beside the quantiles, below heat_eigenpairs,
+                         default 20; 0 keeps none
+
+        Any heat_* option sends them all as a tm_heat_describe_options chained from
+        tm_describe_options.next (those not given keep the library's defaults). A value out of
+        range raises Error (TM_ERROR_INVALID_ARGUMENT) with the library's message."""
         o = _defaults(C.tm_describe_options, "tm_describe_options_init")
         progress = _Progress(options.pop("progress", None))
-        _describe_fields(o, kind, options)
+        chain = _describe_fields(o, kind, options)
         o.progress = progress.c_function
         out = POINTER(C.tm_signature_s)()
         progress.call(self._call, "tm_signature_compute", byref(o), byref(out))
+        del chain  # the links were borrowed by the call only
         return Signature(self._ctx, out)
 
 
+# Keyword -> field of tm_heat_describe_options (heat_eigenpairs and heat_spectrum are also shared
+# fields of tm_describe_options; the link replaces those).
+_HEAT_OPTIONS = {"heat_eigenpairs": "eigenpairs", "heat_times": "times", "heat_min_time": "min_time",
+                 "heat_max_time": "max_time", "heat_quantiles": "quantiles", "heat_spectrum": "spectrum"}
+_NOT_DESCRIBE_OPTIONS = ("struct_size", "kind", "progress", "progress_user_data", "next")
+
+
 def _describe_fields(o, kind, options):
+    """Sets kind and the keyword options on o; a heat_* keyword chains a tm_heat_describe_options
+    from o.next. Returns what o points to, which the caller keeps alive until its call returns."""
     o.kind = _enum(kind, _KINDS, "signature kind")
+    heat = None
     for k, v in options.items():
-        if k not in dict(C.tm_describe_options._fields_) or k in ("struct_size", "kind", "progress",
-                                                                   "progress_user_data"):
+        if k in _HEAT_OPTIONS:
+            if heat is None:
+                heat = _defaults(C.tm_heat_describe_options, "tm_heat_describe_options_init")
+            setattr(heat, _HEAT_OPTIONS[k], v)
+            if k in ("heat_eigenpairs", "heat_spectrum"):
+                setattr(o, k, v)  # what the library would read from a caller without the link
+            continue
+        if k not in dict(C.tm_describe_options._fields_) or k in _NOT_DESCRIBE_OPTIONS:
             raise TypeError("unknown describe option %r" % k)
         setattr(o, k, v)
+    o.next = ctypes.addressof(heat) if heat is not None else None
+    return heat
 
 
 class _Progress:
@@ -782,15 +815,17 @@ class Index(_Owned):
             return self._result(buf, count.value, st, stats)
 
     def query_mesh(self, mesh, k, stats=False, **describe):
-        """Describes the mesh with the index's kind (describe options as for Mesh.describe), then knn."""
+        """Describes the mesh with the index's kind (describe options, heat_* ones too, as for
+        Mesh.describe), then knn."""
         if not isinstance(mesh, Mesh):
             raise TypeError("expected a Mesh, not %s" % type(mesh).__name__)
         o = _defaults(C.tm_describe_options, "tm_describe_options_init")
-        _describe_fields(o, describe.pop("kind", self.info()["kind"]), describe)
+        chain = _describe_fields(o, describe.pop("kind", self.info()["kind"]), describe)
         buf = (C.tm_index_hit * max(k, 1))()
         count = c_size_t()
         st = self._stats()
         self._call("tm_index_query_mesh", mesh._live(), byref(o), k, buf, k, byref(count), byref(st))
+        del chain  # borrowed by the call only
         return self._result(buf, count.value, st, stats)
 
     def serialize(self):

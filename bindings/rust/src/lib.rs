@@ -33,6 +33,7 @@ pub use sys::tm_describe_options as DescribeOptions;
 pub use sys::tm_distance_options as DistanceOptions;
 pub use sys::tm_feature as Feature;
 pub use sys::tm_flow as Flow;
+pub use sys::tm_heat_describe_options as HeatDescribeOptions;
 pub use sys::tm_index_hit as Hit;
 pub use sys::tm_index_options as IndexOptions;
 pub use sys::tm_index_query_stats as QueryStats;
@@ -216,9 +217,64 @@ macro_rules! default_from_init {
 default_from_init!(sys::tm_mesh_options, sys::tm_mesh_options_init);
 default_from_init!(sys::tm_creature_options, sys::tm_creature_options_init);
 default_from_init!(sys::tm_describe_options, sys::tm_describe_options_init);
+default_from_init!(sys::tm_heat_describe_options, sys::tm_heat_describe_options_init);
 default_from_init!(sys::tm_distance_options, sys::tm_distance_options_init);
 default_from_init!(sys::tm_index_options, sys::tm_index_options_init);
 default_from_init!(sys::tm_batch_options, sys::tm_batch_options_init);
+
+// ---------------------------------------------------------------------------------------------
+// Per-kind options, chained from DescribeOptions::next for one call
+
+/// The per-kind describe options of one call, each chained from `DescribeOptions::next` (the C
+/// ABI's chain, 0.4.0) by the `*_with` methods ([`Mesh::describe_with`],
+/// [`Context::describe_batch_with`], [`Index::query_mesh_with`]). The default chains nothing.
+///
+/// ```no_run
+/// # let ctx = topomatch::Context::new()?;
+/// # let mesh = ctx.load_mesh("cat0.off", &Default::default())?;
+/// let heat = topomatch::HeatDescribeOptions { times: 4, quantiles: 5, ..Default::default() };
+/// let kinds = topomatch::KindOptions::default().with_heat(heat);
+/// let signature = mesh.describe_with(&Default::default(), &kinds, None)?;
+/// # Ok::<(), topomatch::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default)]
+#[non_exhaustive] // a kind's new options arrive as a new field here
+pub struct KindOptions {
+    /// The heat kind's describe parameters (`TM_SIGNATURE_HEAT` and the heat part of
+    /// `TM_SIGNATURE_FUSED`; the other kinds ignore them): eigenpairs, times, min_time, max_time,
+    /// quantiles and spectrum, in place of `DescribeOptions::heat_eigenpairs` and `heat_spectrum`.
+    /// Start from `HeatDescribeOptions::default()` (the library's values). Its `next` is ignored.
+    pub heat: Option<HeatDescribeOptions>,
+}
+
+impl KindOptions {
+    /// These options with the heat link `heat`.
+    pub fn with_heat(mut self, heat: HeatDescribeOptions) -> KindOptions {
+        self.heat = Some(heat);
+        self
+    }
+}
+
+/// Runs `call` with a copy of `options` whose `next` chains copies of the links of `kinds`, alive
+/// for the call. The caller's own raw `next` pointers are never passed on (safe code could leave
+/// them dangling), and a link's `struct_size` never claims more than the copy holds.
+fn with_chain<R>(
+    options: &DescribeOptions,
+    kinds: &KindOptions,
+    call: impl FnOnce(&mut sys::tm_describe_options) -> R,
+) -> R {
+    let mut o = *options;
+    let heat = kinds.heat.map(|mut h| {
+        h.struct_size = h.struct_size.min(std::mem::size_of::<HeatDescribeOptions>() as u32);
+        h.next = ptr::null();
+        h
+    });
+    o.next = match &heat {
+        Some(h) => h as *const HeatDescribeOptions as *const c_void,
+        None => ptr::null(),
+    };
+    call(&mut o)
+}
 
 // ---------------------------------------------------------------------------------------------
 // Progress callbacks
@@ -492,19 +548,32 @@ impl Context {
         threads: u32,
         progress: Option<ProgressFn<'_>>,
     ) -> Result<Vec<Signature>> {
+        self.describe_batch_with(meshes, options, &KindOptions::default(), threads, progress)
+    }
+
+    /// As [`Context::describe_batch`], with the per-kind options `kinds` (see [`KindOptions`]).
+    pub fn describe_batch_with(
+        &self,
+        meshes: &[&Mesh],
+        options: &DescribeOptions,
+        kinds: &KindOptions,
+        threads: u32,
+        progress: Option<ProgressFn<'_>>,
+    ) -> Result<Vec<Signature>> {
         let raw: Vec<*const sys::tm_mesh> = meshes.iter().map(|m| m.ptr as *const sys::tm_mesh).collect();
         let mut out: Vec<*mut sys::tm_signature> = vec![ptr::null_mut(); meshes.len()];
-        let mut describe = *options;
-        describe.progress = None; // the library does not call it in a batch
-        describe.progress_user_data = ptr::null_mut();
         let status = with_progress(progress, |callback, user| {
-            let mut b: sys::tm_batch_options = Default::default();
-            b.num_threads = threads;
-            b.progress = callback;
-            b.progress_user_data = user;
-            unsafe {
-                sys::tm_signature_compute_batch(self.raw(), raw.as_ptr(), raw.len(), &describe, &b, out.as_mut_ptr())
-            }
+            with_chain(options, kinds, |describe| {
+                describe.progress = None; // the library does not call it in a batch
+                describe.progress_user_data = ptr::null_mut();
+                let mut b: sys::tm_batch_options = Default::default();
+                b.num_threads = threads;
+                b.progress = callback;
+                b.progress_user_data = user;
+                unsafe {
+                    sys::tm_signature_compute_batch(self.raw(), raw.as_ptr(), raw.len(), describe, &b, out.as_mut_ptr())
+                }
+            })
         });
         // All or nothing: on failure every entry is NULL and nothing is owned.
         self.check(status)?;
@@ -682,9 +751,11 @@ impl Mesh {
         Ok(r)
     }
 
-    /// The mesh's signature (deterministic for the same mesh and options).
+    /// The mesh's signature (deterministic for the same mesh and options). `options`' raw `next`
+    /// pointer is ignored here and in every describing call of this crate: per-kind options go
+    /// through [`Mesh::describe_with`].
     pub fn describe(&self, options: &DescribeOptions) -> Result<Signature> {
-        self.describe_with_progress(options, None)
+        self.describe_with(options, &KindOptions::default(), None)
     }
 
     /// As [`Mesh::describe`], reporting progress to `progress` (see [`ProgressFn`]); `options`'
@@ -694,12 +765,25 @@ impl Mesh {
         options: &DescribeOptions,
         progress: Option<ProgressFn<'_>>,
     ) -> Result<Signature> {
+        self.describe_with(options, &KindOptions::default(), progress)
+    }
+
+    /// As [`Mesh::describe_with_progress`], with the per-kind options `kinds` chained for the call
+    /// (see [`KindOptions`]); a value out of range is `TM_ERROR_INVALID_ARGUMENT` with the
+    /// library's message.
+    pub fn describe_with(
+        &self,
+        options: &DescribeOptions,
+        kinds: &KindOptions,
+        progress: Option<ProgressFn<'_>>,
+    ) -> Result<Signature> {
         let mut out = ptr::null_mut();
         let status = with_progress(progress, |callback, user| {
-            let mut o = *options;
-            o.progress = callback;
-            o.progress_user_data = user;
-            unsafe { sys::tm_signature_compute(self.ctx.raw(), self.ptr, &o, &mut out) }
+            with_chain(options, kinds, |o| {
+                o.progress = callback;
+                o.progress_user_data = user;
+                unsafe { sys::tm_signature_compute(self.ctx.raw(), self.ptr, o, &mut out) }
+            })
         });
         self.ctx.check(status)?;
         Ok(Signature {
@@ -1019,23 +1103,35 @@ impl Index {
 
     /// Describes the mesh, then [`Index::knn`].
     pub fn query_mesh(&self, mesh: &Mesh, describe: &DescribeOptions, k: usize) -> Result<(Vec<Hit>, QueryStats)> {
-        let mut o = *describe;
-        o.progress = None;
+        self.query_mesh_with(mesh, describe, &KindOptions::default(), k)
+    }
+
+    /// As [`Index::query_mesh`], describing with the per-kind options `kinds` (see [`KindOptions`]).
+    pub fn query_mesh_with(
+        &self,
+        mesh: &Mesh,
+        describe: &DescribeOptions,
+        kinds: &KindOptions,
+        k: usize,
+    ) -> Result<(Vec<Hit>, QueryStats)> {
         let mut out = vec![Hit { id: 0, distance: 0.0 }; k.max(1)];
         let (mut count, mut stats) = (0usize, query_stats());
-        self.ctx.check(unsafe {
-            sys::tm_index_query_mesh(
-                self.ctx.raw(),
-                self.ptr,
-                mesh.ptr,
-                &o,
-                k,
-                out.as_mut_ptr(),
-                k,
-                &mut count,
-                &mut stats,
-            )
-        })?;
+        self.ctx.check(with_chain(describe, kinds, |o| {
+            o.progress = None;
+            unsafe {
+                sys::tm_index_query_mesh(
+                    self.ctx.raw(),
+                    self.ptr,
+                    mesh.ptr,
+                    o,
+                    k,
+                    out.as_mut_ptr(),
+                    k,
+                    &mut count,
+                    &mut stats,
+                )
+            }
+        }))?;
         out.truncate(count);
         Ok((out, stats))
     }

@@ -55,6 +55,7 @@ pub const TM_SIGNATURE_FUSED: i32 = 6;
 pub const TM_SIGNATURE_HEAT: i32 = 7;
 pub const TM_FEATURE_POINT: i32 = 0;
 pub const TM_FEATURE_RING: i32 = 1;
+pub const TM_OPTIONS_HEAT_DESCRIBE: tm_options_type = 1;
 
 pub type tm_status = i32;
 pub type tm_mesh_format = i32;
@@ -62,6 +63,8 @@ pub type tm_geodesic_method = i32;
 pub type tm_creature_class = i32;
 pub type tm_signature_kind = i32;
 pub type tm_feature_kind = i32;
+/// The C enum `tm_options_type`, as the links' `uint32_t type` fields hold it.
+pub type tm_options_type = u32;
 
 // Opaque handles: only ever behind pointers.
 #[repr(C)]
@@ -193,6 +196,29 @@ pub struct tm_describe_options {
     pub mrg_base_vertices: u32,
     pub heat_eigenpairs: u32,
     pub heat_spectrum: u32,
+    pub next: *const c_void,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_options_link {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_heat_describe_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub eigenpairs: u32,
+    pub times: u32,
+    pub min_time: f64,
+    pub max_time: f64,
+    pub quantiles: u32,
+    pub spectrum: u32,
 }
 
 #[repr(C)]
@@ -402,6 +428,7 @@ extern "C" {
     ) -> tm_status;
     pub fn tm_creature_class_name(creature: tm_creature_class) -> *const c_char;
     pub fn tm_describe_options_init(options: *mut tm_describe_options, struct_size: usize) -> tm_status;
+    pub fn tm_heat_describe_options_init(options: *mut tm_heat_describe_options, struct_size: usize) -> tm_status;
     pub fn tm_distance_options_init(options: *mut tm_distance_options, struct_size: usize) -> tm_status;
     pub fn tm_signature_compute(
         context: *mut tm_context,

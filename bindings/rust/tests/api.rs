@@ -3,7 +3,8 @@ use std::sync::{Arc, Mutex};
 use std::thread;
 
 use topomatch::{
-    sys, Context, CreatureOptions, DescribeOptions, DistanceOptions, Format, Geodesic, Mesh, MeshOptions, Signature,
+    sys, Context, CreatureOptions, DescribeOptions, DistanceOptions, Format, Geodesic, HeatDescribeOptions,
+    IndexOptions, KindOptions, Mesh, MeshOptions, Signature,
 };
 
 const TETRA_OFF: &[u8] = b"OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
@@ -376,4 +377,87 @@ fn capabilities_list_every_kind_with_its_formats() {
     let e = topomatch::signature_kind_info(99).unwrap_err();
     assert_eq!(e.status, sys::TM_ERROR_INVALID_ARGUMENT);
     assert!(e.message.contains("tm_signature_kind"), "{}", e.message);
+}
+
+fn u32_at(bytes: &[u8], at: usize) -> u32 {
+    u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap())
+}
+
+#[test]
+fn heat_options_reach_the_descriptor_through_the_chained_link() {
+    let ctx = Context::new().unwrap();
+    let c = CreatureOptions {
+        creature: sys::TM_CREATURE_HAND,
+        resolution: 40.0,
+        ..Default::default()
+    };
+    let m = ctx.creature(&c, &MeshOptions::default()).unwrap();
+    let o = DescribeOptions {
+        kind: topomatch::KIND_HEAT,
+        ..Default::default()
+    };
+    assert!(o.next.is_null());
+    let d = HeatDescribeOptions::default();
+    assert_eq!(d.struct_size as usize, std::mem::size_of::<HeatDescribeOptions>());
+    assert_eq!(d.r#type, sys::TM_OPTIONS_HEAT_DESCRIBE);
+    assert!(d.next.is_null());
+    assert_eq!((d.eigenpairs, d.times, d.quantiles, d.spectrum), (60, 7, 10, 20));
+
+    let heat = HeatDescribeOptions {
+        times: 4,
+        quantiles: 5,
+        spectrum: 12,
+        ..Default::default()
+    };
+    let kinds = KindOptions::default().with_heat(heat);
+    let raw = m.describe_with(&o, &kinds, None).unwrap().serialize().unwrap();
+    // The saved heat form: kind, quantiles, times at offsets 8, 12, 16, the spectrum count at 24.
+    assert_eq!(
+        (u32_at(&raw, 8), u32_at(&raw, 12), u32_at(&raw, 16), u32_at(&raw, 24)),
+        (sys::TM_SIGNATURE_HEAT as u32, 5, 4, 12)
+    );
+
+    // The library's defaults given explicitly change nothing.
+    let plain = m.describe(&o).unwrap().serialize().unwrap();
+    let defaults = KindOptions::default().with_heat(d);
+    assert_eq!(
+        m.describe_with(&o, &defaults, None).unwrap().serialize().unwrap(),
+        plain
+    );
+
+    // The wrapper never passes on a raw `next`, the options' or the link's own (safe code may set them).
+    let stray = DescribeOptions {
+        next: 16 as *const std::os::raw::c_void,
+        ..o
+    };
+    assert_eq!(m.describe(&stray).unwrap().serialize().unwrap(), plain);
+    let stray_link = KindOptions::default().with_heat(HeatDescribeOptions {
+        next: 16 as *const std::os::raw::c_void,
+        ..heat
+    });
+    assert_eq!(
+        m.describe_with(&o, &stray_link, None).unwrap().serialize().unwrap(),
+        raw
+    );
+
+    // A bad value is the library's error and message.
+    let bad = KindOptions::default().with_heat(HeatDescribeOptions {
+        times: 0,
+        ..Default::default()
+    });
+    let e = m.describe_with(&o, &bad, None).err().unwrap();
+    assert_eq!(e.status, sys::TM_ERROR_INVALID_ARGUMENT);
+    assert!(e.message.contains("times must be in [1, 64]"), "{}", e.message);
+
+    // The batch and the index's query_mesh chain it too.
+    let batch = ctx.describe_batch_with(&[&m, &m], &o, &kinds, 1, None).unwrap();
+    assert_eq!(batch[1].serialize().unwrap(), raw);
+    let e = ctx.describe_batch_with(&[&m], &o, &bad, 1, None).err().unwrap();
+    assert!(e.message.contains("times must be in [1, 64]"), "{}", e.message);
+    let index = ctx.index(&IndexOptions::default()).unwrap();
+    index.add(1, &m.describe(&o).unwrap()).unwrap();
+    let (hits, _) = index.query_mesh_with(&m, &o, &defaults, 1).unwrap();
+    assert_eq!((hits.len(), hits[0].id, hits[0].distance), (1, 1, 0.0));
+    let e = index.query_mesh_with(&m, &o, &bad, 1).err().unwrap();
+    assert!(e.message.contains("times must be in [1, 64]"), "{}", e.message);
 }
