@@ -36,7 +36,23 @@ FUSED_GRID = [(s, b) for s in (0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9,
 # The metric composite EMD + c x heat (a weighted sum of two metrics is a metric, so it could be
 # indexed exactly; fused's product is not): c from 0 (BDLA alone) up, the heat part as for fused.
 SUM_GRID = [0.0, 0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1, 1.5, 2, 3, 5, 8, 13, 20, 50, 100]
-HEAT_DEFAULT, FUSED_DEFAULT, BDLA_DEFAULT = (20, 0.008), (0.4, 0.5), (0.0, 0.4, 0.1, 0.5, 0.0)
+# The heat kind's describe parameters, one at a time around the library's (60 eigenpairs, 7 times
+# log-spaced in [10^-2.2, 10^0.2], 10 quantiles): `topomatch describe --method heat` options per setting. Swept
+# on HEAT_DESCRIBE_TUNE only (a shrec07 describe took 13 min on the loaded VM); the other sets are
+# described at a setting only when a choice is reported there.
+HEAT_DESCRIBE = {"default": [],
+                 "eigenpairs 30": ["--eigenpairs", "30", "--spectrum", "29"],
+                 "eigenpairs 100": ["--eigenpairs", "100"],
+                 "times from 10^-2.6": ["--heat-min-time", "%.17g" % 10 ** -2.6],
+                 "times from 10^-1.8": ["--heat-min-time", "%.17g" % 10 ** -1.8],
+                 "times to 10^-0.2": ["--heat-max-time", "%.17g" % 10 ** -0.2],
+                 "times to 10^0.6": ["--heat-max-time", "%.17g" % 10 ** 0.6],
+                 "4 times": ["--heat-times", "4"],
+                 "12 times": ["--heat-times", "12"],
+                 "5 quantiles": ["--heat-quantiles", "5"],
+                 "20 quantiles": ["--heat-quantiles", "20"]}
+HEAT_DESCRIBE_TUNE = (TOSCA, GEN)
+HEAT_DEFAULT, FUSED_DEFAULT, BDLA_DEFAULT = ("default", 20, 0.008), (0.4, 0.5), (0.0, 0.4, 0.1, 0.5, 0.0)
 # Where the library's defaults were chosen (the comments at HeatDistanceOptions, FusedDistanceOptions
 # and GroundDistanceOptions), and the report sets that share models with those sets.
 IN = " (**in-sample**)"
@@ -58,28 +74,51 @@ def read_heat(path):
 
 
 class Set:
-    def __init__(self, name, rows, keep, out):
-        base = name.replace(" articulated", "")
+    def __init__(self, name, rows, keep, out, mesh_dir, topomatch):
+        self.base = name.replace(" articulated", "")
         self.name, self.keep, self.labels = name, keep, [r["class"] for r in rows]
-        stems = [os.path.splitext(os.path.basename(r["file"]))[0] for r in rows]
-        q, self.lam = map(np.array, zip(*(read_heat(os.path.join(out, base, "heat", s + ".tms")) for s in stems)))
-        self.l1 = np.abs(q[:, None, :] - q[None, :, :]).mean(2)
-        self.bdla = np.loadtxt(os.path.join(out, base + "-bdla.csv"), delimiter=",")
-        self.strings = np.loadtxt(os.path.join(out, base + "-strings.csv"), delimiter=",")
-        self._l2, self._scores = {}, {}
+        self.out, self.topomatch = out, topomatch
+        self.stems = [os.path.splitext(os.path.basename(r["file"]))[0] for r in rows]
+        self.meshes = [os.path.join(mesh_dir, r["file"]) for r in rows]
+        self.bdla = np.loadtxt(os.path.join(out, self.base + "-bdla.csv"), delimiter=",")
+        self.strings = np.loadtxt(os.path.join(out, self.base + "-strings.csv"), delimiter=",")
+        self._heat, self._l2, self._scores = {}, {}, {}
 
-    def heat(self, n, w):  # the heat kind's distance: quantiles' mean |difference| + w x ShapeDNA's L2 of n
+    def heat_files(self, d):
+        """(quantiles, eigenvalues) of every model at describe setting d (described once, cached)."""
+        if d not in self._heat:
+            folder = os.path.join(self.out, self.base, "heat" if d == "default" else "heat-" + d.replace(" ", "_"))
+            if not os.path.exists(os.path.join(folder, ".done")):
+                print(f"held_out: describe --method heat ({d}) on {self.base}", file=sys.stderr, flush=True)
+                t0 = time.time()
+                subprocess.run([self.topomatch, "describe", *self.meshes, "-o", folder, "--method", "heat",
+                                "--spectrum", "59", *HEAT_DESCRIBE[d]], check=True, stdout=subprocess.DEVNULL)
+                open(os.path.join(folder, ".done"), "w").close()
+                with open(os.path.join(self.out, "times.tsv"), "a") as f:
+                    f.write(f"{self.base} heat {d}\t{time.time() - t0:.0f}\n")
+            q, lam = map(np.array, zip(*(read_heat(os.path.join(folder, st + ".tms")) for st in self.stems)))
+            self._heat[d] = (np.abs(q[:, None, :] - q[None, :, :]).mean(2), lam)
+        return self._heat[d]
+
+    def heat(self, d, n, w):  # the heat kind's distance: quantiles' mean |difference| + w x ShapeDNA's L2 of n
+        l1, lam = self.heat_files(d)
         if n == 0:
-            return self.l1
-        if n not in self._l2:
-            x = self.lam[:, :n] / np.arange(1, n + 1)
-            self._l2[n] = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(2))
-        return self.l1 + w * self._l2[n]
+            return l1
+        if (d, n) not in self._l2:
+            x = lam[:, :n] / np.arange(1, n + 1)
+            self._l2[d, n] = np.sqrt(((x[:, None, :] - x[None, :, :]) ** 2).sum(2))
+        return l1 + w * self._l2[d, n]
 
     def score(self, key, matrix, baselines):
         if key not in self._scores:
             self._scores[key] = figures(matrix(), self.labels, self.keep, baselines)
         return self._scores[key]
+
+
+def heat_grid(a):
+    """The heat settings (describe setting, n, w) swept on set a; n stays below the eigenpairs."""
+    ds = HEAT_DESCRIBE if a in HEAT_DESCRIBE_TUNE else ["default"]
+    return [(d, n, w) for d in ds for n, w in HEAT_GRID if n < (30 if d == "eigenpairs 30" else 60)]
 
 
 def tune_weights_rows(text):
@@ -130,25 +169,32 @@ def choose(grid, score):
     return ties[0], len(ties)
 
 
+def heat_params(p):  # p = (describe setting, n, w)
+    spectrum = "quantiles only" if p[1] == 0 else f"n={p[1]}, w={p[2]:g}"
+    return spectrum if p[0] == "default" else f"{p[0]}, {spectrum}"
+
+
 def describe_params(kind, p):
     if kind == "heat":
-        return "quantiles only" if p[0] == 0 else f"n={p[0]}, w={p[1]:g}"
+        return heat_params(p)
     if kind == "sum":
-        return f"c={p[2]:g}; heat n={p[0]}, w={p[1]:g}" if p[0] else f"c={p[2]:g}; heat quantiles only"
+        return f"c={p[3]:g}; heat " + heat_params(p[:3])
     if kind == "fused":
-        return f"s={p[2]:g}, b={p[3]:g}; heat n={p[0]}, w={p[1]:g}" if p[0] else f"s={p[2]:g}, b={p[3]:g}; heat quantiles only"
+        return f"s={p[3]:g}, b={p[4]:g}; heat " + heat_params(p[:3])
     return "W=(" + " ".join(f"{x:g}" for x in p[:4]) + f"), kind {p[4]:g}"
 
 
 def main():
     ap = argparse.ArgumentParser()
-    for a in ("--data", "--out", "--baselines", "--tune-weights", "--doc"):
+    for a in ("--data", "--out", "--baselines", "--tune-weights", "--topomatch", "--doc"):
         ap.add_argument(a, required=True)
     ap.add_argument("--started", type=float, default=time.time())
     args = ap.parse_args()
     out, bl = args.out, args.baselines
     all_sets = labelled_sets(args.data) + [(GEN, list(csv.DictReader(open(os.path.join(out, GEN, "labels.csv")))), None)]
-    sets = {name: Set(name, rows, keep, out) for name, rows, keep in all_sets}
+    mesh_dir = {TOSCA: os.path.join(args.data, TOSCA), SHREC: os.path.join(args.data, SHREC),
+                ART: os.path.join(args.data, SHREC), GEN: os.path.join(out, GEN)}
+    sets = {name: Set(name, rows, keep, out, mesh_dir[name], args.topomatch) for name, rows, keep in all_sets}
     shapedna = dict(SHAPEDNA)
     shapedna[GEN] = [json.load(open(os.path.join(out, "base_generated.json")))["ShapeDNA"][k] for k in NAMES]
     bdla = Bdla(args.tune_weights, args.data, out, sets)
@@ -157,13 +203,13 @@ def main():
         s = sets[name]
         return s.score(("heat",) + p, lambda: s.heat(*p), bl)
 
-    def fused_score(name, p):  # p = (n, w, s, b)
+    def fused_score(name, p):  # p = (d, n, w, s, b)
         s = sets[name]
-        return s.score(("fused",) + p, lambda: (s.bdla + p[2] * s.strings) * s.heat(p[0], p[1]) ** p[3], bl)
+        return s.score(("fused",) + p, lambda: (s.bdla + p[3] * s.strings) * s.heat(*p[:3]) ** p[4], bl)
 
-    def sum_score(name, p):  # p = (n, w, c)
+    def sum_score(name, p):  # p = (d, n, w, c)
         s = sets[name]
-        return s.score(("sum",) + p, lambda: s.bdla + p[2] * s.heat(p[0], p[1]), bl)
+        return s.score(("sum",) + p, lambda: s.bdla + p[3] * s.heat(*p[:3]), bl)
 
     def bdla_score(name, p):
         if p == BDLA_DEFAULT:  # the CLI's own eval matrix
@@ -175,7 +221,7 @@ def main():
     default = {"heat": HEAT_DEFAULT, "fused": HEAT_DEFAULT + FUSED_DEFAULT, "bdla": BDLA_DEFAULT}
     chosen = {}  # (kind, set chosen on) -> (parameters, ties)
     for a in REPORT:
-        chosen["heat", a] = choose(HEAT_GRID, lambda p: heat_score(a, p))
+        chosen["heat", a] = choose(heat_grid(a), lambda p: heat_score(a, p))
         h = chosen["heat", a][0]
         chosen["fused", a] = choose([h + g for g in FUSED_GRID], lambda p: fused_score(a, p))
         chosen["sum", a] = choose([h + (c,) for c in SUM_GRID], lambda p: sum_score(a, p))
@@ -197,8 +243,12 @@ def main():
              "- Chosen on A, reported on B for every A != B among tosca5k, shrec07, generated; on the articulated",
              "  classes for A = tosca5k and A = generated (shrec07 contains them).",
              "- heat: n eigenvalues x weight w of scripts/tune_heat_spectrum.sh's grid (n in 0, 10 .. 59; w 0.004",
-             "  .. 0.016), rescored from one `describe --method heat --spectrum 59` of each set. The 60 eigenpairs,",
-             "  the HKS times and quantiles stay at the library's values (not held out).",
+             "  .. 0.016), rescored from one `describe --method heat --spectrum 59` of each set, and on "
+             + " and ".join(SHORT[a] for a in HEAT_DESCRIBE_TUNE) + " jointly",
+             "  with the describe parameters, one at a time around the library's (60 eigenpairs, 7 times from",
+             "  10^-2.2 to 10^0.2, 10 quantiles): " + "; ".join(d for d in HEAT_DESCRIBE if d != "default")
+             + " (`describe --eigenpairs`, `--heat-min-time`, ...). On the other sets the describe parameters",
+             "  stay at the library's.",
              "- fused: (BDLA EMD + s x strings) x heat^b, s = 0 .. 1 by 0.1, b in 0, 0.25 .. 5 (tune_fused_heat.sh's",
              "  list), from the `eval --method bdla` and `--method strings` matrices of each set; the heat part",
              "  uses the (n, w) the heat kind chose on the same set, so nothing of B enters a held-out row.",
@@ -294,6 +344,17 @@ def main():
               f"{len(rows)} held-out rows, from {min(r[1] - shapedna[b][1] for _, b, r in rows):+.3f} to "
               f"{max(r[1] - shapedna[b][1] for _, b, r in rows):+.3f} (lowest: chosen on {SHORT[worst[0]]}, "
               f"reported on {SHORT[worst[1]]}).", ""]
+    # What choosing the heat kind's describe parameters buys: the same held-out rows with only (n, w)
+    # chosen and the describe parameters at the library's.
+    fixed_rows = []
+    for a, b, _ in held["heat"]:
+        p, _ = choose([g for g in heat_grid(a) if g[0] == "default"], lambda q: heat_score(a, q))
+        fixed_rows.append(heat_score(b, p))
+    picked = ", ".join(f"{SHORT[a]}: {chosen['heat', a][0][0]}" for a in HEAT_DESCRIBE_TUNE)
+    lines += [f"The heat kind's describe parameters, chosen with (n, w) ({picked}), give a held-out mean sum of "
+              f"{np.mean([sum(r) for _, _, r in held['heat']]):.3f} over its {len(held['heat'])} held-out rows; with the "
+              f"describe parameters left at the library's and only (n, w) chosen the same rows give "
+              f"{np.mean([sum(r) for r in fixed_rows]):.3f}.", ""]
 
     # The defaults rows against RESULTS.md (compare_methods.sh's eval of the same kinds and sets).
     results = open(os.path.join(os.path.dirname(args.doc), "RESULTS.md")).read().split("\n## ")[1:]

@@ -10,7 +10,10 @@
 #
 # Every set is described once per kind and the sweeps rescore what was saved (build/held_out/):
 #   heat    `topomatch describe --method heat --spectrum 59`: the signatures, rescored for the n
-#           eigenvalues and weight w of scripts/tune_heat_spectrum.sh's grid;
+#           eigenvalues and weight w of scripts/tune_heat_spectrum.sh's grid; on tosca5k and the
+#           generated creatures also at other describe parameters (eigenpairs, time range, times,
+#           quantiles: `describe --eigenpairs`, `--heat-times`, ..., run by held_out.py when a
+#           setting is first needed);
 #   fused   the distance matrices of `topomatch eval --method bdla` and `--method strings` with the
 #           heat distance above: (EMD + s x strings) x heat^b for s and b, the heat part at the
 #           (n, w) the heat kind chose on the same set;
@@ -91,4 +94,4 @@ if [ ! -f "$out/base_generated.json" ]; then
 fi
 
 /usr/bin/python3 "$root/scripts/held_out.py" --data "$data" --out "$out" --baselines "$baselines" \
-  --tune-weights "$tune_weights" --doc "$root/docs/HELD_OUT.md" --started "$start"
+  --tune-weights "$tune_weights" --topomatch "$tool" --doc "$root/docs/HELD_OUT.md" --started "$start"
