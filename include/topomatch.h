@@ -412,7 +412,7 @@ typedef int32_t (*tm_progress_fn)(void* user_data, double fraction, const char* 
 /* How a mesh is described. A signature is immutable and may be read by many threads at once. */
 typedef struct tm_describe_options {
   uint32_t struct_size;
-  tm_signature_kind kind;            /* default TM_SIGNATURE_BDLA */
+  tm_signature_kind kind;            /* default TM_SIGNATURE_HEAT (since 0.3.0) */
   uint32_t seed_count;               /* Modified LSD seeds: the farthest pair (Sec. 5.2), then more by
                                       * farthest-point sampling against the slicing-direction problem;
                                       * default 4, chosen by retrieval measurements (README) */
