@@ -14,7 +14,7 @@
 #include "core/error.h"
 #include "match/emd.h"
 #include "match/ground_distance.h"
-#include "signature/signature_io.h"
+#include "kinds/signature_io.h"
 
 #include <benchmark/benchmark.h>
 

@@ -10,9 +10,9 @@
 #include "geodesic/integral_geodesic.h"
 #include "geodesic/surface_centre.h"
 #include "io/mesh_io.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "mesh/repair.h"
-#include "signature/describe.h"
+#include "kinds/describe.h"
 #include "synth/articulated.h"
 
 #include <benchmark/benchmark.h>

@@ -18,10 +18,10 @@
 #include "index/index_io.h"
 #include "index/signature_index.h"
 #include "io/mesh_io.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "mesh/repair.h"
-#include "signature/describe.h"
-#include "signature/signature_io.h"
+#include "kinds/describe.h"
+#include "kinds/signature_io.h"
 #include "support/signature_jitter.h"
 
 #include <dirent.h>

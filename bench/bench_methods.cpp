@@ -13,10 +13,10 @@
 #include "cli_common.h"
 #include "core/error.h"
 #include "io/mesh_io.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "mesh/repair.h"
-#include "signature/describe.h"
-#include "signature/signature_io.h"
+#include "kinds/describe.h"
+#include "kinds/signature_io.h"
 
 #include <dirent.h>
 #include <unistd.h>

@@ -10,9 +10,9 @@
 //     --curvature mean|normalized  --weights W1,W2,W3,W4  --kind-penalty P
 #include "eval/retrieval_metrics.h"
 #include "io/mesh_io.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "mesh/repair.h"
-#include "signature/describe.h"
+#include "kinds/describe.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -5,8 +5,8 @@
 // the saved signatures of described primitives and indexes of them. Deterministic.
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
-#include "signature/describe.h"
-#include "signature/signature_io.h"
+#include "kinds/describe.h"
+#include "kinds/signature_io.h"
 #include "synth/articulated.h"
 #include "synth/primitives.h"
 #include "topomatch.h"

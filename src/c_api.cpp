@@ -15,12 +15,12 @@
 #include "index/index_io.h"
 #include "index/signature_index.h"
 #include "io/mesh_io.h"
-#include "match/kind_table.h"
-#include "match/signature_distance.h"
+#include "kinds/kind_table.h"
+#include "kinds/signature_distance.h"
 #include "mesh/repair.h"
 #include "mesh/topology.h"
-#include "signature/describe.h"
-#include "signature/signature_io.h"
+#include "kinds/describe.h"
+#include "kinds/signature_io.h"
 #include "synth/articulated.h"
 
 #include <algorithm>
@@ -708,13 +708,13 @@ void log_repair(const tm_context* ctx, const tm_mesh* m) {
                               .c_str());
 }
 
-// A mask of the kinds of match/kind_table.h for which `has` holds (every kind when it is null).
+// A mask of the kinds of kinds/kind_table.h for which `has` holds (every kind when it is null).
 uint64_t kind_mask(bool (*has)(const tp::KindEntry&)) {
   size_t n = 0;
-  const tp::KindEntry* kinds = tp::kind_entries(&n);
+  const tp::KindEntry* const* kinds = tp::kind_entries(&n);
   uint64_t m = 0;
   for (size_t i = 0; i < n; ++i)
-    if (!has || has(kinds[i])) m |= uint64_t{1} << static_cast<uint32_t>(kinds[i].kind);
+    if (!has || has(*kinds[i])) m |= uint64_t{1} << static_cast<uint32_t>(kinds[i]->kind);
   return m;
 }
 

@@ -6,8 +6,8 @@
 
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
-#include "signature/describe.h"
-#include "signature/signature_io.h"
+#include "kinds/describe.h"
+#include "kinds/signature_io.h"
 #include "synth/articulated.h"
 #include "synth/primitives.h"
 

@@ -1,6 +1,6 @@
 // The saved form of signatures: round trip, and every corruption rejected with a status.
 #include "core/error.h"
-#include "signature/signature_io.h"
+#include "kinds/signature_io.h"
 
 #include <gtest/gtest.h>
 

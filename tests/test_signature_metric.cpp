@@ -3,10 +3,10 @@
 // (the index relies on it), agree with POT's exact solver, and keep transformed and
 // re-tessellated copies of a model closer to it than to models of other classes.
 #include "io/mesh_io.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "mesh/repair.h"
-#include "signature/describe.h"
-#include "signature/signature_io.h"
+#include "kinds/describe.h"
+#include "kinds/signature_io.h"
 #include "support/invariance.h"
 #include "support/real_signatures.h"
 #include "support/shared_data.h"

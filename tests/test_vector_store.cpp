@@ -6,7 +6,7 @@
 #include "index/index_io.h"
 #include "index/signature_index.h"
 #include "index/vector_store.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "support/real_signatures.h"
 #include "support/index_hits.h"
 #include "support/signature_jitter.h"

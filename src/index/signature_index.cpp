@@ -3,7 +3,7 @@
 #include "core/error.h"
 #include "core/random.h"
 #include "index/centroid_prefilter.h"
-#include "match/kind_table.h"
+#include "kinds/kind_table.h"
 
 #include <algorithm>
 #include <cmath>

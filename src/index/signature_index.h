@@ -19,7 +19,7 @@
 #include "index/signature_store.h"
 #include "index/vector_store.h"
 #include "index/vp_tree.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "signature/signature.h"
 
 #include <cstdint>

@@ -1,7 +1,7 @@
 #include "index/vector_store.h"
 
 #include "core/error.h"
-#include "match/kind_table.h"
+#include "kinds/kind_table.h"
 #include "signature/d2_distribution.h"
 #include "signature/heat_kernel.h"
 

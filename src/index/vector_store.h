@@ -11,7 +11,7 @@
 #pragma once
 
 #include "core/huge_pages.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "signature/signature.h"
 
 #include <cstddef>

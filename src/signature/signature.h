@@ -8,7 +8,7 @@
 // kernel signature (signature/heat_kernel.h); `features` stays empty for them.
 // The fused kind holds a BDLA feature set (`features`), topological strings (`strings`) and a heat
 // kernel descriptor (`heat`, absent in files of format version 1) of the same mesh, compared as
-// match/signature_distance.h's FusedDistanceOptions says.
+// kinds/signature_distance.h's FusedDistanceOptions says.
 #pragma once
 
 #include <array>

@@ -5,11 +5,11 @@
 #pragma once
 
 #include "io/mesh_io.h"
-#include "match/signature_distance.h"
+#include "kinds/signature_distance.h"
 #include "mesh/repair.h"
 #include "mesh_variants.h"
 #include "shared_data.h"
-#include "signature/describe.h"
+#include "kinds/describe.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,8 +9,8 @@
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
 #include "shared_data.h"
-#include "signature/describe.h"
-#include "signature/signature_io.h"
+#include "kinds/describe.h"
+#include "kinds/signature_io.h"
 
 #include <sys/stat.h>
 #include <cstdlib>

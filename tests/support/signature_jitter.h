@@ -3,7 +3,7 @@
 #pragma once
 
 #include "signature/signature.h"
-#include "signature/signature_io.h"
+#include "kinds/signature_io.h"
 
 #include <algorithm>
 #include <cstdint>
