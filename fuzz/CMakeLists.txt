@@ -27,7 +27,9 @@ target_include_directories(topomatch_fuzzlib
   PUBLIC ${TOPOMATCH_ROOT}/include ${TOPOMATCH_ROOT}/src
   PRIVATE ${TINYOBJLOADER_INCLUDE_DIR})
 target_link_libraries(topomatch_fuzzlib PUBLIC Eigen3::Eigen)
-target_compile_definitions(topomatch_fuzzlib PRIVATE TOPOMATCH_BUILDING_LIBRARY)
+# tinyobjloader compiled in, so that fuzz_obj instruments and sanitizes its parser too (the main
+# build links the system's uninstrumented libtinyobjloader_double).
+target_compile_definitions(topomatch_fuzzlib PRIVATE TOPOMATCH_BUILDING_LIBRARY TOPOMATCH_BUNDLED_TINYOBJLOADER)
 # libstdc++ headers give GCC size_t through <array>/<vector>, clang's view of them does not; until
 # every header includes <cstddef> itself, give it to all of them.
 target_compile_options(topomatch_fuzzlib PRIVATE ${TOPOMATCH_FUZZ_FLAGS} -fsanitize=fuzzer-no-link -include cstddef)

@@ -2,8 +2,14 @@
 
 #include "core/error.h"
 
+// Doubles: the build links tinyobjloader::tinyobjloader_double, whose target defines this too.
+#ifndef TINYOBJLOADER_USE_DOUBLE
 #define TINYOBJLOADER_USE_DOUBLE
+#endif
+// Only a build without the system's library compiles the implementation in (CMakeLists.txt).
+#ifdef TOPOMATCH_BUNDLED_TINYOBJLOADER
 #define TINYOBJLOADER_IMPLEMENTATION
+#endif
 #include <tiny_obj_loader.h>
 
 #include <algorithm>
@@ -12,7 +18,10 @@
 #include <istream>
 #include <limits>
 #include <streambuf>
+#include <type_traits>
 #include <vector>
+
+static_assert(std::is_same<tinyobj::real_t, double>::value, "tinyobjloader must read doubles");
 
 namespace topomatch {
 namespace {
