@@ -6,9 +6,10 @@
         b = ctx.load_mesh("cat1.off").describe()
         print(a.distance(b))
 
-The shared library is found through TOPOMATCH_LIBRARY (the file, or the folder holding
-libtopomatch.so), else next to this package, else on the system's library path. Every non-OK
-status raises topomatch.Error carrying .status, .status_name and the library's .message.
+The shared library is the one next to this file (bundled by `pip install ./bindings/python`),
+else TOPOMATCH_LIBRARY's (the file, or the folder holding libtopomatch.so), else the one installed
+beside the package by CMake, else the system's library path. Every non-OK status raises
+topomatch.Error carrying .status, .status_name and the library's .message.
 """
 
 from ._capi import HEADER_VERSION, LibraryNotFound

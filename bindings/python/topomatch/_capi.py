@@ -463,15 +463,17 @@ class LibraryNotFound(ImportError):
 
 
 def _candidates():
+    here = os.path.dirname(os.path.abspath(__file__))
+    # Bundled by `pip install` (pyproject.toml): built with this very binding, so it comes first.
+    yield os.path.join(here, "libtopomatch.so")
     env = os.environ.get("TOPOMATCH_LIBRARY")
     if env:
-        # A file, or a folder holding libtopomatch.so (a build or an installed lib directory).
+        # A file, or a folder holding libtopomatch.so (a build or an installed lib directory); when
+        # set it is the only other place tried, so a wrong setting fails instead of picking another.
         yield os.path.join(env, "libtopomatch.so") if os.path.isdir(env) else env
         return
-    here = os.path.dirname(os.path.abspath(__file__))
-    for name in ("libtopomatch.so", "libtopomatch.so.%d" % HEADER_VERSION[0]):
-        yield os.path.join(here, name)  # installed next to the package
-    # <prefix>/lib/python3/dist-packages/topomatch -> <prefix>/lib
+    yield os.path.join(here, "libtopomatch.so.%d" % HEADER_VERSION[0])
+    # Installed by CMake: <prefix>/lib/python3/dist-packages/topomatch -> <prefix>/lib
     yield os.path.normpath(os.path.join(here, "..", "..", "..", "libtopomatch.so.%d" % HEADER_VERSION[0]))
     found = ctypes.util.find_library("topomatch")
     if found:
@@ -492,8 +494,8 @@ def load_library():
         except OSError as e:
             tried[-1] += " (%s)" % e
     if lib is None:
-        raise LibraryNotFound("libtopomatch.so not found; set TOPOMATCH_LIBRARY to the library or its folder. "
-                              "Tried: " + ", ".join(tried))
+        raise LibraryNotFound("libtopomatch.so not found; pip install ./bindings/python bundles it, or set "
+                              "TOPOMATCH_LIBRARY to the library or its folder. Tried: " + ", ".join(tried))
     missing = [name for name in FUNCTIONS if not hasattr(lib, name)]
     if missing:
         raise LibraryNotFound("%s lacks %s: it is older than this binding" % (lib._name, ", ".join(missing)))
