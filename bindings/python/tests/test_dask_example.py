@@ -1,5 +1,5 @@
 """examples/dask_describe.py on a local Dask cluster of two worker processes builds exactly the
-index a single process builds (Debian's python3-distributed, installed by scripts/setup.sh)."""
+index a single process builds (Debian's python3-distributed, installed by scripts/setup.sh --tests)."""
 
 import importlib.util
 import os
