@@ -18,18 +18,10 @@
 
 namespace topomatch {
 
-// Four Modified LSD seeds (the farthest pair plus two by farthest-point sampling, the thesis's
-// own remedy for the slicing direction, Sec. 7.2) by measurement with topomatch eval --seeds:
-// NN/FT/ST/E/DCG on tosca5k .778/.642/.880/.434/.855 with 2 seeds, .852/.678/.891/.446/.877
-// with 3, .864/.679/.895/.450/.877 with 4, .864/.674/.888/.446/.878 with 6; on the 11
-// articulated SHREC classes .959/.686/.777/.565/.896 (2), .959/.688/.789/.571/.904 (4).
-// The final region (the body) keeps at least 30% of the area (BdlaOptions' own default is 0.1), by
-// measurement with bench/tune_weights --min-final F at W = (0, .4, .1, .5), NN + FT + ST + DCG summed
-// over tosca5k and the 11 articulated classes: 6.654 at 0.1, 6.718 / 6.715 / 6.713 / 6.740 / 6.719 at
-// 0.15 / 0.2 / 0.25 / 0.3 / 0.4 (a plateau: tosca5k .864/.679/.895/.450/.877 -> .901/.702/.901/.445/.890
-// at 0.3, the articulated classes .959/.688/.789/.571/.904 -> .955/.695/.792/.575/.904). Our reading,
-// not measured: fewer segment rings are cut from the torso, where their places move with the pose.
-// The full W grid at 0.3 peaks at (0, .5, .1, .4), 6.748, within 0.1% of the default W.
+// describe's BDLA topology settings: four Modified LSD seeds (the farthest pair plus two by
+// farthest-point sampling, the thesis's own remedy for the slicing direction, Sec. 7.2) and a final
+// region (the body) of at least 30% of the area (BdlaOptions' own default is 0.1). How they were
+// chosen, and on which sets: docs/KINDS.md, "BDLA: its settings".
 inline BdlaOptions default_describe_topology() {
   BdlaOptions o;
   o.seed_count = 4;
@@ -56,15 +48,16 @@ struct DescribeOptions {
   std::function<bool(double fraction, const char* stage)> progress;
 };
 
-// Peak bytes describe_mesh adds per mesh vertex: measured 447 with the default four seeds and
-// 542 with 16 on a 43k-vertex creature; the estimate keeps a third in hand (tests/test_limits.cpp,
-// describe_memory_estimate_covers_the_measured_peak).
+// Peak bytes describe_mesh adds per mesh vertex for BDLA (and its seeds), for strings (and the
+// sampled integral geodesic's bases); tests/test_limits.cpp checks that the estimate covers the
+// peak measured on a 43k-vertex creature (docs/BENCHMARKS.md, "Describe memory").
 constexpr uint64_t kDescribeBytesPerVertex = 640;
 constexpr uint64_t kDescribeBytesPerVertexPerSeed = 16;
-// kStrings: measured 1162 B per vertex with the default 128 bases on the same creature, of which
-// the sampled integral geodesic's float fields are 4 B per vertex and base (none when exact).
 constexpr uint64_t kDescribeBytesPerVertexStrings = 1024;
 constexpr uint64_t kDescribeBytesPerVertexPerBase = 4;
+// The peak bytes describe_mesh(mesh, options) is expected to add, for options.kind (each kind's
+// entry, kinds/kind_table.h); max_memory_bytes is checked against it. Error(kInvalidArgument) for
+// an unknown kind.
 uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions& options);
 
 // kBdla (thesis chapter 5): Bi-Directional LSD Analysis, then per-point and per-ring features.

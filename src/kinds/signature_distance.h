@@ -1,6 +1,7 @@
-// The distance between two models (thesis Sec. 5.4.2): the Earth Mover's Distance between their
-// signatures, with the features' effective areas as masses and Eq. 5.18 as the ground distance.
-// Both signatures carry total mass 1 and the ground distance is a norm, so this is a metric.
+// The distance between two signatures of one kind, and the correspondence behind it, through the
+// kind's entry (kinds/kind_table.h). For BDLA (thesis Sec. 5.4.2) it is the Earth Mover's Distance
+// between the feature sets, with the features' effective areas as masses and Eq. 5.18 as the ground
+// distance: both carry total mass 1 and the ground distance is a norm, so it is a metric.
 #pragma once
 
 #include "match/emd.h"
@@ -21,26 +22,16 @@ struct SignatureMatch {
   std::vector<double> cost;   // ground distance of each flow entry
 };
 
-// kFused: EMD(BDLA features) + strings_weight * (Hong & Kim's string distance). 0.4 by measurement
-// (the two parts' topomatch eval distance matrices summed with strings_weight 0 .. 1): NN + FT + ST
-// + DCG summed over tosca5k, all of shrec07-watertight and its 11 articulated classes is 10.227 at
-// 0.4, 10.225 at 0.3, 10.199 at 0.5, 10.194 at 0.2 and 9.732 at 0 (BDLA alone); docs/RESULTS.md.
-// The string distance is not a metric, so neither is the sum: the index takes BDLA signatures only.
-//
-// With a heat part (signatures described since format version 2), the sum is multiplied by the
-// heat kernel distance (signature/heat_kernel.h) to the power heat_exponent: the topological
-// features say which parts match, the heat kernel how the whole diffuses, and the product ranks
-// a shape first only when both agree, whatever the two distances' scales. 0.5 by measurement
-// (scripts/tune_fused_heat.sh: the fused and heat eval matrices combined; NN + FT + ST + E + DCG
-// summed over tosca5k, shrec07-watertight and its 11 articulated classes, the heat distance with
-// its eigenvalue term): 12.442 at 0.5, 12.341 at 0.25, 12.419 at 0.75, 12.374 at 1, against 12.350
-// for the best sum fused + w heat (w = 0.25), 11.834 for fused alone and 11.847 for heat alone;
-// 2.5 to 5 score less in sum but are below ShapeDNA on no figure of the three sets; README. A
-// fused signature with a heat part and one without (an older file), or with a heat part of
-// another format version, cannot be compared (Error(kInvalidArgument)): re-describe the older
-// one. Two meshes with equal heat descriptors are at distance 0 whatever their features (all 70
-// quantiles and 20 eigenvalues equal: on the real sets only between identical files, SHREC
-// 2007's 226/227 and 243/251).
+// kFused: (EMD(BDLA features) + strings_weight * (Hong & Kim's string distance)) * (heat kernel
+// distance ^ heat_exponent) when both signatures have a heat part (described since format version
+// 2), the sum alone when neither has one: the topological features say which parts match, the heat
+// kernel how the whole diffuses, and the product ranks a shape first only when both agree, whatever
+// the two distances' scales. The string distance is not a metric, so neither is the fused distance:
+// the index refuses the kind. A fused signature with a heat part and one without (an older file),
+// or with a heat part of another format version, cannot be compared (Error(kInvalidArgument)):
+// re-describe the older one. Two meshes with equal heat descriptors are at distance 0 whatever their
+// features. How the defaults were chosen, in-sample and held out: docs/KINDS.md ("BDLA + strings +
+// heat") and docs/HELD_OUT.md.
 struct FusedDistanceOptions {
   double strings_weight = 0.4;  // finite, >= 0
   double heat_exponent = 0.5;   // finite, >= 0; 0 leaves the heat part out

@@ -28,8 +28,7 @@ uint32_t check_saved_strings(const std::vector<TopologicalString>& strings) {
   return static_cast<uint32_t>(nodes);
 }
 
-// kStrings: measured 1162 B per vertex with the default 128 bases on a 43k-vertex creature, of
-// which the sampled integral geodesic's float fields are 4 B per vertex and base (none when exact).
+// The sampled integral geodesic's float fields are 4 B per vertex and base (none when exact).
 uint64_t strings_memory(const SurfaceMesh& mesh, const DescribeOptions& options) {
   return static_cast<uint64_t>(mesh.n_vertices()) *
          (kDescribeBytesPerVertexStrings +

@@ -14,7 +14,8 @@
 // class agree on both. Their term in the distance is ShapeDNA's, the L2 distance of lambda_i / i. The times are fixed
 // on the unit-area scale, so the descriptors of all meshes are comparable: t_min = 10^-2.2 is 4.6 / lambda_60 on
 // typical shapes (every dropped term weighs below exp(-4.6) = 1%, Sun et al.'s truncation rule with 4.6 for their 4 ln
-// 10), t_max = 10^0.2 where the heat has spread over a whole limb. Chosen by measurement on tosca5k (README).
+// 10), t_max = 10^0.2 where the heat has spread over a whole limb. How the defaults were chosen, in-sample
+// and held out: docs/KINDS.md ("The heat kernel signature") and docs/HELD_OUT.md.
 #pragma once
 
 #include "mesh/surface_mesh.h"
@@ -39,13 +40,12 @@ struct HeatKernelOptions {
   uint32_t times = 7;                     // log-spaced in [min_time, max_time]
   uint32_t quantiles = 10;                // area-weighted quantiles at (i + 0.5) / quantiles, i = 0 .. quantiles-1
   uint32_t spectrum = 20;                 // eigenvalues lambda_1 .. lambda_spectrum kept, < eigenpairs; 0 keeps none
-                                          // (the descriptor of format version 1). 20 by measurement (README)
+                                          // (the descriptor of format version 1)
 };
 
 // The spectrum's weight: distance = mean |quantile difference| + spectrum_weight x
-// sqrt(sum_i ((lambda_i(a) - lambda_i(b)) / i)^2). 0.008 by measurement (README: scripts/tune_heat_spectrum.sh
-// over tosca5k, shrec07-watertight and its articulated classes; with 20 eigenvalues the HKS and the
-// spectrum terms then have about equal medians).
+// sqrt(sum_i ((lambda_i(a) - lambda_i(b)) / i)^2); with 20 eigenvalues and the default weight the
+// two terms have about equal medians on the real sets (docs/KINDS.md, docs/HELD_OUT.md).
 struct HeatDistanceOptions {
   double spectrum_weight = 0.008;  // finite, >= 0; 0 leaves the spectrum out
 };
