@@ -126,7 +126,8 @@ def _build_library(build_dir, extra_args):
     stage = os.path.join(build_dir, "stage")
     configure = [cmake, "-S", _SOURCE_ROOT, "-B", build_dir, "--no-warn-unused-cli", "-DCMAKE_BUILD_TYPE=Release",
                  "-DBUILD_SHARED_LIBS=ON", "-DTOPOMATCH_BUILD_TESTS=OFF", "-DTOPOMATCH_BUILD_BENCH=OFF",
-                 "-DTOPOMATCH_BUILD_EXAMPLES=OFF", "-DTOPOMATCH_INSTALL_PYTHON=OFF", "-DCMAKE_INSTALL_LIBDIR=lib"]
+                 "-DTOPOMATCH_BUILD_EXAMPLES=OFF", "-DTOPOMATCH_INSTALL=ON", "-DTOPOMATCH_INSTALL_PYTHON=OFF",
+                 "-DCMAKE_INSTALL_LIBDIR=lib"]
     build = [cmake, "--build", build_dir]
     if not os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL"):
         build += ["--parallel", str(os.cpu_count() or 1)]
