@@ -56,6 +56,18 @@
  *
  * Changes (pre-1.0: the minor version marks an ABI change; compare tm_version() with
  * TOPOMATCH_VERSION)
+ * - 0.5.0: every kind's options as links (tm_options_type 2..11, each struct with its exported
+ *   _init): the describe links tm_bdla_, tm_d2_, tm_mlsd_, tm_strings_ and tm_mrg_describe_options
+ *   beside 0.4.0's heat one, and the distance links tm_heat_, tm_fused_, tm_mlsd_, tm_strings_ and
+ *   tm_mrg_distance_options, chained from tm_distance_options.next (appended: 104 bytes; a caller of
+ *   an older layout, 96 bytes, chains nothing). A link's fields replace the shared fields of the
+ *   same meaning, which stay for older callers; the shared structs no longer grow for a kind. New
+ *   parameters, only in links: BDLA's min_final_fraction and distances, MLSD's min_branch_fraction,
+ *   centre_samples and noise_filter, strings' tip_radius_factor and node_spacing_factor. One reader
+ *   for both chains: a link of the other chain is refused, and so is, now, a link out of range
+ *   whatever the kind described (0.4.0 checked a heat link only when describing HEAT or FUSED).
+ *   tm_index_get_distance_options fills the distance links chained from out->next.
+ *   tm_capabilities_info.options_types (appended: 56 bytes): the link types this build reads.
  * - 0.4.0: tm_signature_vertex_region_count, the length tm_signature_get_vertex_regions writes
  *   (the one array output that had no way to learn its length). Cheaper calls, same results:
  *   tm_signature_serialize and tm_index_serialize answer a size query (out = NULL) and a short
@@ -99,7 +111,7 @@
 #include <stdint.h>
 
 #define TOPOMATCH_VERSION_MAJOR 0
-#define TOPOMATCH_VERSION_MINOR 4
+#define TOPOMATCH_VERSION_MINOR 5
 #define TOPOMATCH_VERSION_PATCH 0
 #define TOPOMATCH_VERSION \
   (TOPOMATCH_VERSION_MAJOR * 10000 + TOPOMATCH_VERSION_MINOR * 100 + TOPOMATCH_VERSION_PATCH)
@@ -413,11 +425,13 @@ typedef int32_t (*tm_progress_fn)(void* user_data, double fraction, const char* 
 typedef struct tm_describe_options {
   uint32_t struct_size;
   tm_signature_kind kind;            /* default TM_SIGNATURE_HEAT (since 0.3.0) */
+  /* TM_SIGNATURE_BDLA (and FUSED's BDLA part); tm_bdla_describe_options replaces both: */
   uint32_t seed_count;               /* Modified LSD seeds: the farthest pair (Sec. 5.2), then more by
                                       * farthest-point sampling against the slicing-direction problem;
                                       * default 4, chosen by retrieval measurements (README) */
   double normal_angle_threshold_deg; /* Eq. 5.6 protrusion noise filter, default 50 */
-  /* TM_SIGNATURE_D2 only (seed_count and normal_angle_threshold_deg are BDLA's): */
+  /* TM_SIGNATURE_D2 only (seed_count and normal_angle_threshold_deg are BDLA's);
+   * tm_d2_describe_options replaces the three: */
   uint32_t d2_sample_pairs;          /* random point pairs, [1, 1e7], default 200000 */
   uint32_t d2_bins;                  /* histogram bins over [0, 3) x mean distance, [1, 4096], default 64 */
   uint64_t d2_seed;                  /* the sampler's seed: same mesh and seed, same signature */
@@ -432,36 +446,56 @@ typedef struct tm_describe_options {
    * kept. Default NULL. */
   tm_progress_fn progress;
   void* progress_user_data;
-  /* TM_SIGNATURE_STRINGS only: */
+  /* TM_SIGNATURE_STRINGS (and FUSED's strings part); tm_strings_describe_options replaces the four: */
   uint32_t strings_sdf_rays;         /* Shape Diameter Function rays per face, [1, 1024], default 30 */
   int32_t strings_exact_integral;    /* 0: integral geodesic from sampled base vertices (Hilaga), the
                                       * default; 1: exact, one field per vertex (slow) */
   double strings_cone_angle_deg;     /* SDF cone opening angle, (0, 180), default 120 */
   uint32_t strings_base_vertices;    /* base vertices of the sampled integral geodesic, [1, 65536],
                                       * default 128 */
-  /* TM_SIGNATURE_MRG only: */
+  /* TM_SIGNATURE_MRG only; tm_mrg_describe_options replaces both: */
   uint32_t mrg_resolution;     /* R: 2^R mu intervals at the finest level, [1, 10], default 6 (64) */
   uint32_t mrg_base_vertices;  /* base vertices of the sampled integral geodesic, [1, 65536], default 128 */
-  /* TM_SIGNATURE_HEAT and the heat part of TM_SIGNATURE_FUSED. Added after mrg_base_vertices: a
-   * caller whose struct_size ends before them gets the defaults. */
+  /* TM_SIGNATURE_HEAT and the heat part of TM_SIGNATURE_FUSED; tm_heat_describe_options replaces
+   * both. Added after mrg_base_vertices: a caller whose struct_size ends before them gets the
+   * defaults. */
   uint32_t heat_eigenpairs;    /* smallest Laplacian eigenpairs in the heat kernel's sum, [1, 1000], default 60 */
   uint32_t heat_spectrum;      /* eigenvalues lambda_1 .. lambda_n kept beside the quantiles, below
                                 * heat_eigenpairs, default 20 (chosen by retrieval measurements,
                                 * README); 0 keeps none (the descriptor of format version 1) */
-  /* 0.4.0: a chain of per-kind options structs (tm_heat_describe_options, ...), NULL for none.
-   * Each link starts with struct_size, type (a tm_options_type) and next; a link's fields replace
-   * the shared fields of the same meaning above (heat_eigenpairs and heat_spectrum for a heat
-   * link). An unknown type, a type given twice, a struct_size below the link's first release or a
-   * chain of more than 16 links is TM_ERROR_INVALID_ARGUMENT. Borrowed for the call. */
+  /* 0.4.0: a chain of per-kind describe links (tm_heat_describe_options, tm_bdla_describe_options,
+   * ...), NULL for none; borrowed for the call. Each link starts with struct_size, type (a
+   * tm_options_type) and next, and its fields replace the shared fields of the same meaning above.
+   * The shared fields are checked before the chain is read, replaced or not (so a struct of garbage
+   * is refused before its next is followed), except heat_eigenpairs and heat_spectrum when a heat
+   * link replaces them (0.4.0's rule). A link is checked whatever the kind described, and the kinds
+   * it is not for ignore it. Refused (TM_ERROR_INVALID_ARGUMENT, the message names the link and
+   * field): an unknown type, a chain of more than 16 links, a distance link (one of
+   * tm_distance_options' chain), a type given twice, a struct_size below the link's first release,
+   * a value out of range. */
   const void* next;
 } tm_describe_options;
 
-/* The types of the per-kind options structs chained from tm_describe_options.next. */
+/* The types of the per-kind options structs (links) chained from tm_describe_options.next (the
+ * *_DESCRIBE ones) and tm_distance_options.next (the *_DISTANCE ones). Values are never reused;
+ * tm_capabilities_info.options_types says which this build reads. */
 typedef enum tm_options_type {
-  TM_OPTIONS_HEAT_DESCRIBE = 1 /* tm_heat_describe_options */
+  TM_OPTIONS_HEAT_DESCRIBE = 1,     /* tm_heat_describe_options (0.4.0) */
+  TM_OPTIONS_BDLA_DESCRIBE = 2,     /* tm_bdla_describe_options (0.5.0) */
+  TM_OPTIONS_D2_DESCRIBE = 3,       /* tm_d2_describe_options (0.5.0) */
+  TM_OPTIONS_MLSD_DESCRIBE = 4,     /* tm_mlsd_describe_options (0.5.0) */
+  TM_OPTIONS_STRINGS_DESCRIBE = 5,  /* tm_strings_describe_options (0.5.0) */
+  TM_OPTIONS_MRG_DESCRIBE = 6,      /* tm_mrg_describe_options (0.5.0) */
+  TM_OPTIONS_HEAT_DISTANCE = 7,     /* tm_heat_distance_options (0.5.0) */
+  TM_OPTIONS_FUSED_DISTANCE = 8,    /* tm_fused_distance_options (0.5.0) */
+  TM_OPTIONS_MLSD_DISTANCE = 9,     /* tm_mlsd_distance_options (0.5.0) */
+  TM_OPTIONS_STRINGS_DISTANCE = 10, /* tm_strings_distance_options (0.5.0) */
+  TM_OPTIONS_MRG_DISTANCE = 11      /* tm_mrg_distance_options (0.5.0) */
 } tm_options_type;
 
-/* What every chained options struct starts with. */
+/* What every chained options struct starts with. Fill a link with its _init (which sets type and
+ * next = NULL), change fields, and point the shared struct's next (or the previous link's) at it.
+ * Links follow the struct_size rule of Conventions like every options struct. */
 typedef struct tm_options_link {
   uint32_t struct_size;
   uint32_t type; /* tm_options_type */
@@ -483,6 +517,65 @@ typedef struct tm_heat_describe_options {
                         * none (the descriptor of format version 1) */
 } tm_heat_describe_options;
 
+/* 0.5.0: the BDLA kind's describe parameters (TM_SIGNATURE_BDLA and the BDLA part of
+ * TM_SIGNATURE_FUSED), in place of tm_describe_options.seed_count and normal_angle_threshold_deg. */
+typedef struct tm_bdla_describe_options {
+  uint32_t struct_size;
+  uint32_t type;                     /* TM_OPTIONS_BDLA_DESCRIBE (set by the init) */
+  const void* next;                  /* the next link, or NULL */
+  uint32_t seed_count;               /* Modified LSD seeds, [2, 64], default 4 */
+  tm_geodesic_method distances;      /* the fields of the features' bands and geodesic sums:
+                                      * DIJKSTRA (the default), HEAT or FAST_MARCHING */
+  double normal_angle_threshold_deg; /* Eq. 5.6 protrusion noise filter, [0, 180], default 50 */
+  double min_final_fraction;         /* a segment region is cut only if the final region (the body)
+                                      * keeps this share of the area, [0, 1], default 0.3 */
+} tm_bdla_describe_options;
+
+/* 0.5.0: the D2 kind's describe parameters, in place of tm_describe_options.d2_*. */
+typedef struct tm_d2_describe_options {
+  uint32_t struct_size;
+  uint32_t type;         /* TM_OPTIONS_D2_DESCRIBE (set by the init) */
+  const void* next;      /* the next link, or NULL */
+  uint32_t sample_pairs; /* random point pairs, [1, 1e7], default 200000 */
+  uint32_t bins;         /* histogram bins over [0, 3) x mean distance, [1, 4096], default 64 */
+  uint64_t seed;         /* the sampler's seed: same mesh and seed, same signature */
+} tm_d2_describe_options;
+
+/* 0.5.0: the MLSD kind's describe parameters (the shared struct has none). */
+typedef struct tm_mlsd_describe_options {
+  uint32_t struct_size;
+  uint32_t type;              /* TM_OPTIONS_MLSD_DESCRIBE (set by the init) */
+  const void* next;           /* the next link, or NULL */
+  double min_branch_fraction; /* a branch shorter than this share of the sweep is dropped with its
+                               * saddle, [0, 1), default 0.05; 0: the thesis's noise rule only */
+  uint32_t centre_samples;    /* bases of the sampled surface centre (G_min), [1, 65536], default 24 */
+  int32_t noise_filter;       /* 1 (default): the thesis's rule, two critical points one vertex apart
+                               * are noise; 0: off */
+} tm_mlsd_describe_options;
+
+/* 0.5.0: the strings kind's describe parameters (TM_SIGNATURE_STRINGS and the strings part of
+ * TM_SIGNATURE_FUSED), in place of tm_describe_options.strings_*. */
+typedef struct tm_strings_describe_options {
+  uint32_t struct_size;
+  uint32_t type;              /* TM_OPTIONS_STRINGS_DESCRIBE (set by the init) */
+  const void* next;           /* the next link, or NULL */
+  uint32_t sdf_rays;          /* Shape Diameter Function rays per face, [1, 1024], default 30 */
+  int32_t exact_integral;     /* 0 (default): integral geodesic from sampled base vertices; 1: exact */
+  double cone_angle_deg;      /* SDF cone opening angle, (0, 180), default 120 */
+  uint32_t base_vertices;     /* bases of the sampled integral geodesic, [1, 65536], default 128 */
+  double tip_radius_factor;   /* tips are the maxima within this x sqrt(0.005 area), > 0, default 3 */
+  double node_spacing_factor; /* a node every this x sqrt(0.005 area), > 0, default 0.75 */
+} tm_strings_describe_options;
+
+/* 0.5.0: the MRG kind's describe parameters, in place of tm_describe_options.mrg_*. */
+typedef struct tm_mrg_describe_options {
+  uint32_t struct_size;
+  uint32_t type;          /* TM_OPTIONS_MRG_DESCRIBE (set by the init) */
+  const void* next;       /* the next link, or NULL */
+  uint32_t resolution;    /* R: 2^R mu intervals at the finest level, [1, 10], default 6 */
+  uint32_t base_vertices; /* bases of the sampled integral geodesic, [1, 65536], default 128 */
+} tm_mrg_describe_options;
+
 /* How two signatures are compared: the weights W1..W4 of Eq. 5.18, which must sum to 1. */
 typedef struct tm_distance_options {
   uint32_t struct_size;
@@ -490,16 +583,19 @@ typedef struct tm_distance_options {
   double w_curvature;  /* K histogram */
   double w_area;       /* A histogram */
   double w_distance;   /* H histogram */
-  /* TM_SIGNATURE_MLSD only (W1..W4 are BDLA's and are ignored for the other kinds): */
+  /* TM_SIGNATURE_MLSD only (W1..W4 are BDLA's and are ignored for the other kinds);
+   * tm_mlsd_distance_options replaces both: */
   double mlsd_w_t;     /* Eq. 4.7 weight of the geodesic sum against the curvature, [0, 1], default 0.5 */
   double mlsd_w_s;     /* Eq. 4.11 weight of the saddles against the maxima, [0, 1], default 0.5 */
-  /* TM_SIGNATURE_STRINGS only: */
+  /* TM_SIGNATURE_STRINGS (and FUSED's strings part); tm_strings_distance_options.alpha replaces it: */
   double strings_alpha; /* Eq. 4 penalty slope of the extended part of the shorter string, >= 0,
                          * default 0.2 */
-  /* TM_SIGNATURE_MRG only: w of Hilaga's sim = w min(area) + (1 - w) min(length), [0, 1], default 0.5 */
+  /* TM_SIGNATURE_MRG only: w of Hilaga's sim = w min(area) + (1 - w) min(length), [0, 1], default 0.5
+   * (tm_mrg_distance_options.weight replaces it) */
   double mrg_weight;
   /* TM_SIGNATURE_FUSED only (it also uses W1..W4 and strings_alpha): the weight of the strings
-   * distance added to the EMD, >= 0, default 0.4 (chosen by retrieval measurements, README) */
+   * distance added to the EMD, >= 0, default 0.4 (chosen by retrieval measurements, README;
+   * tm_fused_distance_options replaces it and fused_heat_exponent) */
   double fused_strings_weight;
   /* TM_SIGNATURE_FUSED with a heat part: (EMD + fused_strings_weight x strings distance) is
    * multiplied by the heat distance to this power, >= 0, 0 leaves the heat part out, default 0.5
@@ -509,14 +605,80 @@ typedef struct tm_distance_options {
   /* TM_SIGNATURE_HEAT and the heat part of TM_SIGNATURE_FUSED: the weight of the spectrum term
    * (ShapeDNA's L2 distance of lambda_i / i) added to the mean quantile difference, >= 0, 0 leaves
    * it out, default 0.008 (chosen by retrieval measurements, README). Added after
-   * fused_heat_exponent: a caller whose struct_size ends before it gets the default. */
+   * fused_heat_exponent: a caller whose struct_size ends before it gets the default.
+   * tm_heat_distance_options.spectrum_weight replaces it. */
   double heat_spectrum_weight;
+  /* 0.5.0: a chain of per-kind distance links (tm_heat_distance_options, ...), NULL for none;
+   * borrowed for the call (tm_index_create: for that call). A link's fields replace the shared
+   * fields of the same meaning above. The shared fields are checked first, replaced or not (so a
+   * struct of garbage is refused before its next is followed); then the chain is read and refused
+   * as tm_describe_options.next's is (a describe link here is refused too). A caller whose
+   * struct_size ends before next (96 bytes, 0.4.0's) chains nothing. */
+  const void* next;
 } tm_distance_options;
+
+/* 0.5.0: the distance links. Each is checked whatever the kinds compared; the kinds it is not for
+ * ignore it. Fill with its _init. */
+/* TM_SIGNATURE_HEAT and the heat part of TM_SIGNATURE_FUSED (heat_spectrum_weight). */
+typedef struct tm_heat_distance_options {
+  uint32_t struct_size;
+  uint32_t type;          /* TM_OPTIONS_HEAT_DISTANCE (set by the init) */
+  const void* next;       /* the next link, or NULL */
+  double spectrum_weight; /* the spectrum term's weight, >= 0, finite, default 0.008 */
+} tm_heat_distance_options;
+
+/* TM_SIGNATURE_FUSED (fused_strings_weight, fused_heat_exponent). Its parts' own options are the
+ * BDLA weights W1..W4, the strings link's alpha and the heat link's spectrum_weight. */
+typedef struct tm_fused_distance_options {
+  uint32_t struct_size;
+  uint32_t type;         /* TM_OPTIONS_FUSED_DISTANCE (set by the init) */
+  const void* next;      /* the next link, or NULL */
+  double strings_weight; /* the strings distance's weight in the sum, >= 0, finite, default 0.4 */
+  double heat_exponent;  /* the heat factor's power, >= 0, finite, 0 leaves it out, default 0.5 */
+} tm_fused_distance_options;
+
+/* TM_SIGNATURE_MLSD (mlsd_w_t, mlsd_w_s). */
+typedef struct tm_mlsd_distance_options {
+  uint32_t struct_size;
+  uint32_t type;    /* TM_OPTIONS_MLSD_DISTANCE (set by the init) */
+  const void* next; /* the next link, or NULL */
+  double w_t;       /* Eq. 4.7 weight of the geodesic sum against the curvature, [0, 1], default 0.5 */
+  double w_s;       /* Eq. 4.11 weight of the saddles against the maxima, [0, 1], default 0.5 */
+} tm_mlsd_distance_options;
+
+/* TM_SIGNATURE_STRINGS and the strings part of TM_SIGNATURE_FUSED (strings_alpha). */
+typedef struct tm_strings_distance_options {
+  uint32_t struct_size;
+  uint32_t type;    /* TM_OPTIONS_STRINGS_DISTANCE (set by the init) */
+  const void* next; /* the next link, or NULL */
+  double alpha;     /* Eq. 4 penalty slope of the shorter string's extension, >= 0, finite, default 0.2 */
+} tm_strings_distance_options;
+
+/* TM_SIGNATURE_MRG (mrg_weight). */
+typedef struct tm_mrg_distance_options {
+  uint32_t struct_size;
+  uint32_t type;    /* TM_OPTIONS_MRG_DISTANCE (set by the init) */
+  const void* next; /* the next link, or NULL */
+  double weight;    /* w of sim = w min(area) + (1 - w) min(length), [0, 1], default 0.5 */
+} tm_mrg_distance_options;
 
 TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) TM_NOEXCEPT;
 /* 0.4.0: the library's heat describe parameters and type = TM_OPTIONS_HEAT_DESCRIBE, next = NULL. */
 TM_API tm_status tm_heat_describe_options_init(tm_heat_describe_options* options, size_t struct_size) TM_NOEXCEPT;
 TM_API tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) TM_NOEXCEPT;
+/* 0.5.0: each link's library defaults (those of the shared fields it replaces), its type, next = NULL. */
+TM_API tm_status tm_bdla_describe_options_init(tm_bdla_describe_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_d2_describe_options_init(tm_d2_describe_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_mlsd_describe_options_init(tm_mlsd_describe_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_strings_describe_options_init(tm_strings_describe_options* options,
+                                                  size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_mrg_describe_options_init(tm_mrg_describe_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_heat_distance_options_init(tm_heat_distance_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_fused_distance_options_init(tm_fused_distance_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_mlsd_distance_options_init(tm_mlsd_distance_options* options, size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_strings_distance_options_init(tm_strings_distance_options* options,
+                                                  size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_mrg_distance_options_init(tm_mrg_distance_options* options, size_t struct_size) TM_NOEXCEPT;
 
 /* Describe a mesh. Deterministic: the same mesh and options give a byte-identical signature. */
 TM_API tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const tm_describe_options* options,
@@ -630,6 +792,7 @@ typedef struct tm_capabilities_info {
   uint32_t index_format_version;     /* the newest saved-index format version it reads and writes */
   int32_t with_flann;                /* 1: built with FLANN (the index's prefilter may be its kd-tree) */
   int32_t with_assimp;               /* 1: built with Assimp (TM_FORMAT_ASSIMP loads glTF, FBX, ...) */
+  uint64_t options_types;            /* 0.5.0: bit t (1 << t) set for each tm_options_type it reads */
 } tm_capabilities_info;
 
 /* Fills out (set out->struct_size first; the struct_size rule of Conventions). Takes no context:
@@ -739,8 +902,10 @@ typedef struct tm_index_info {
 } tm_index_info;
 /* info->struct_size bytes at most are written (any size from the first release's on). */
 TM_API tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) TM_NOEXCEPT;
-/* The index's ground distance (its W1..W4; the other fields the library's defaults). Set
- * out->struct_size first (tm_distance_options_init does); at most that many bytes are written. */
+/* The index's distance options, every kind's (the shared fields, and from 0.5.0 each distance link
+ * chained from out->next: those links are written too, so they must be writable, and are refused
+ * as an input chain would be). Set out->struct_size first (tm_distance_options_init does); at most
+ * that many bytes are written; out's next and its links' type and next are kept. */
 TM_API tm_status tm_index_get_distance_options(tm_context* context, const tm_index* index, tm_distance_options* out) TM_NOEXCEPT;
 /* Recomputes every distance the index's tree stores from its signatures and fails with
  * TM_ERROR_CORRUPT_DATA, naming the first that disagrees. The saved form's checksum catches

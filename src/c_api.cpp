@@ -320,17 +320,98 @@ struct Layouts<tm_heat_describe_options> {
 };
 static_assert(Layouts<tm_heat_describe_options>::ends[0] == TM_FIELD_END(tm_heat_describe_options, spectrum), "layout");
 
+// The links of 0.5.0, chained from tm_describe_options.next and tm_distance_options.next.
+template <>
+struct Layouts<tm_bdla_describe_options> {
+  static constexpr size_t ends[] = {
+      40,  // 0.5.0: min_final_fraction
+  };
+};
+static_assert(Layouts<tm_bdla_describe_options>::ends[0] == TM_FIELD_END(tm_bdla_describe_options, min_final_fraction),
+              "layout");
+template <>
+struct Layouts<tm_d2_describe_options> {
+  static constexpr size_t ends[] = {
+      32,  // 0.5.0: seed
+  };
+};
+static_assert(Layouts<tm_d2_describe_options>::ends[0] == TM_FIELD_END(tm_d2_describe_options, seed), "layout");
+template <>
+struct Layouts<tm_mlsd_describe_options> {
+  static constexpr size_t ends[] = {
+      32,  // 0.5.0: noise_filter
+  };
+};
+static_assert(Layouts<tm_mlsd_describe_options>::ends[0] == TM_FIELD_END(tm_mlsd_describe_options, noise_filter),
+              "layout");
+template <>
+struct Layouts<tm_strings_describe_options> {
+  static constexpr size_t ends[] = {
+      56,  // 0.5.0: node_spacing_factor
+  };
+};
+static_assert(Layouts<tm_strings_describe_options>::ends[0] ==
+                  TM_FIELD_END(tm_strings_describe_options, node_spacing_factor),
+              "layout");
+template <>
+struct Layouts<tm_mrg_describe_options> {
+  static constexpr size_t ends[] = {
+      24,  // 0.5.0: base_vertices
+  };
+};
+static_assert(Layouts<tm_mrg_describe_options>::ends[0] == TM_FIELD_END(tm_mrg_describe_options, base_vertices),
+              "layout");
+template <>
+struct Layouts<tm_heat_distance_options> {
+  static constexpr size_t ends[] = {
+      24,  // 0.5.0: spectrum_weight
+  };
+};
+static_assert(Layouts<tm_heat_distance_options>::ends[0] == TM_FIELD_END(tm_heat_distance_options, spectrum_weight),
+              "layout");
+template <>
+struct Layouts<tm_fused_distance_options> {
+  static constexpr size_t ends[] = {
+      32,  // 0.5.0: heat_exponent
+  };
+};
+static_assert(Layouts<tm_fused_distance_options>::ends[0] == TM_FIELD_END(tm_fused_distance_options, heat_exponent),
+              "layout");
+template <>
+struct Layouts<tm_mlsd_distance_options> {
+  static constexpr size_t ends[] = {
+      32,  // 0.5.0: w_s
+  };
+};
+static_assert(Layouts<tm_mlsd_distance_options>::ends[0] == TM_FIELD_END(tm_mlsd_distance_options, w_s), "layout");
+template <>
+struct Layouts<tm_strings_distance_options> {
+  static constexpr size_t ends[] = {
+      24,  // 0.5.0: alpha
+  };
+};
+static_assert(Layouts<tm_strings_distance_options>::ends[0] == TM_FIELD_END(tm_strings_distance_options, alpha),
+              "layout");
+template <>
+struct Layouts<tm_mrg_distance_options> {
+  static constexpr size_t ends[] = {
+      24,  // 0.5.0: weight
+  };
+};
+static_assert(Layouts<tm_mrg_distance_options>::ends[0] == TM_FIELD_END(tm_mrg_distance_options, weight), "layout");
+
 // tm_distance_options (read, and written by tm_index_get_distance_options)
 template <>
 struct Layouts<tm_distance_options> {
   static constexpr size_t ends[] = {
-      40,  // 0.1.0 (b642360): w_distance
-      56,  // 0.1.0 (43e79fd), 0.2.0 (80a7be7): mlsd_w_s
-      64,  // 0.1.0 (6f998b7), 0.2.0: strings_alpha
-      72,  // 0.2.0 (061ace3): mrg_weight
-      80,  // 0.2.0 (b495b0c): fused_strings_weight
-      88,  // 0.2.0 (8df4057): fused_heat_exponent
-      96,  // 0.2.0 (418c828) .. 0.3.0: heat_spectrum_weight
+      40,   // 0.1.0 (b642360): w_distance
+      56,   // 0.1.0 (43e79fd), 0.2.0 (80a7be7): mlsd_w_s
+      64,   // 0.1.0 (6f998b7), 0.2.0: strings_alpha
+      72,   // 0.2.0 (061ace3): mrg_weight
+      80,   // 0.2.0 (b495b0c): fused_strings_weight
+      88,   // 0.2.0 (8df4057): fused_heat_exponent
+      96,   // 0.2.0 (418c828) .. 0.4.0: heat_spectrum_weight
+      104,  // 0.5.0: next
   };
 };
 static_assert(Layouts<tm_distance_options>::ends[0] == TM_FIELD_END(tm_distance_options, w_distance), "layout");
@@ -343,6 +424,7 @@ static_assert(Layouts<tm_distance_options>::ends[5] == TM_FIELD_END(tm_distance_
               "layout");
 static_assert(Layouts<tm_distance_options>::ends[6] == TM_FIELD_END(tm_distance_options, heat_spectrum_weight),
               "layout");
+static_assert(Layouts<tm_distance_options>::ends[7] == TM_FIELD_END(tm_distance_options, next), "layout");
 
 // tm_batch_options
 template <>
@@ -389,10 +471,12 @@ static_assert(Layouts<tm_index_info>::ends[1] == TM_FIELD_END(tm_index_info, kin
 template <>
 struct Layouts<tm_capabilities_info> {
   static constexpr size_t ends[] = {
-      48,  // 0.3.0: with_assimp
+      48,  // 0.3.0, 0.4.0: with_assimp
+      56,  // 0.5.0: options_types
   };
 };
 static_assert(Layouts<tm_capabilities_info>::ends[0] == TM_FIELD_END(tm_capabilities_info, with_assimp), "layout");
+static_assert(Layouts<tm_capabilities_info>::ends[1] == TM_FIELD_END(tm_capabilities_info, options_types), "layout");
 
 // tm_signature_kind_info (written)
 template <>
@@ -413,6 +497,16 @@ TM_CHECK_LAYOUTS(tm_centre_result);
 TM_CHECK_LAYOUTS(tm_creature_options);
 TM_CHECK_LAYOUTS(tm_describe_options);
 TM_CHECK_LAYOUTS(tm_heat_describe_options);
+TM_CHECK_LAYOUTS(tm_bdla_describe_options);
+TM_CHECK_LAYOUTS(tm_d2_describe_options);
+TM_CHECK_LAYOUTS(tm_mlsd_describe_options);
+TM_CHECK_LAYOUTS(tm_strings_describe_options);
+TM_CHECK_LAYOUTS(tm_mrg_describe_options);
+TM_CHECK_LAYOUTS(tm_heat_distance_options);
+TM_CHECK_LAYOUTS(tm_fused_distance_options);
+TM_CHECK_LAYOUTS(tm_mlsd_distance_options);
+TM_CHECK_LAYOUTS(tm_strings_distance_options);
+TM_CHECK_LAYOUTS(tm_mrg_distance_options);
 TM_CHECK_LAYOUTS(tm_distance_options);
 TM_CHECK_LAYOUTS(tm_batch_options);
 TM_CHECK_LAYOUTS(tm_index_options);
@@ -564,45 +658,273 @@ tm_heat_describe_options heat_describe_defaults() {
   return o;
 }
 
-// The per-kind links chained from tm_describe_options.next, each read over its defaults.
-struct DescribeLinks {
-  bool has_heat = false;
-  tm_heat_describe_options heat = heat_describe_defaults();
+tm_geodesic_method to_method(tp::GeodesicSolver solver) {
+  return solver == tp::GeodesicSolver::kDijkstra     ? TM_GEODESIC_DIJKSTRA
+         : solver == tp::GeodesicSolver::kHeatMethod ? TM_GEODESIC_HEAT
+                                                     : TM_GEODESIC_FAST_MARCHING;
+}
+
+tp::GeodesicSolver to_solver(tm_geodesic_method method) {
+  return method == TM_GEODESIC_DIJKSTRA ? tp::GeodesicSolver::kDijkstra
+         : method == TM_GEODESIC_HEAT   ? tp::GeodesicSolver::kHeatMethod
+                                        : tp::GeodesicSolver::kFastMarching;
+}
+
+// Every link's defaults are those of describe (tp::DescribeOptions) or of the distance
+// (tp::DistanceOptions), the same values the shared structs' defaults come from.
+template <class T>
+T link_head(uint32_t type) {
+  T o;
+  std::memset(&o, 0, sizeof o);
+  o.struct_size = sizeof o;
+  o.type = type;
+  o.next = nullptr;
+  return o;
+}
+
+tm_bdla_describe_options bdla_describe_defaults() {
+  auto o = link_head<tm_bdla_describe_options>(TM_OPTIONS_BDLA_DESCRIBE);
+  const tp::DescribeOptions d;
+  o.seed_count = d.topology.seed_count;
+  o.distances = to_method(d.features.distances);
+  o.normal_angle_threshold_deg = d.topology.normal_angle_threshold_deg;
+  o.min_final_fraction = d.topology.min_final_fraction;
+  return o;
+}
+
+tm_d2_describe_options d2_describe_defaults() {
+  auto o = link_head<tm_d2_describe_options>(TM_OPTIONS_D2_DESCRIBE);
+  const tp::D2Options d;
+  o.sample_pairs = d.sample_pairs;
+  o.bins = d.bins;
+  o.seed = d.seed;
+  return o;
+}
+
+tm_mlsd_describe_options mlsd_describe_defaults() {
+  auto o = link_head<tm_mlsd_describe_options>(TM_OPTIONS_MLSD_DESCRIBE);
+  const tp::MlsdFeatureOptions d;
+  o.min_branch_fraction = d.min_branch_fraction;
+  o.centre_samples = d.centre_samples;
+  o.noise_filter = d.lsd.noise_filter ? 1 : 0;
+  return o;
+}
+
+tm_strings_describe_options strings_describe_defaults() {
+  auto o = link_head<tm_strings_describe_options>(TM_OPTIONS_STRINGS_DESCRIBE);
+  const tp::TopologicalStringOptions d;
+  o.sdf_rays = d.sdf.rays;
+  o.exact_integral = d.exact_integral_geodesic ? 1 : 0;
+  o.cone_angle_deg = d.sdf.cone_angle_deg;
+  o.base_vertices = d.base_vertices;
+  o.tip_radius_factor = d.tip_radius_factor;
+  o.node_spacing_factor = d.node_spacing_factor;
+  return o;
+}
+
+tm_mrg_describe_options mrg_describe_defaults() {
+  auto o = link_head<tm_mrg_describe_options>(TM_OPTIONS_MRG_DESCRIBE);
+  const tp::MrgFeatureOptions d;
+  o.resolution = d.graph.resolution;
+  o.base_vertices = d.integral.base_vertices;
+  return o;
+}
+
+tm_heat_distance_options heat_distance_defaults() {
+  auto o = link_head<tm_heat_distance_options>(TM_OPTIONS_HEAT_DISTANCE);
+  o.spectrum_weight = tp::HeatDistanceOptions{}.spectrum_weight;
+  return o;
+}
+
+tm_fused_distance_options fused_distance_defaults() {
+  auto o = link_head<tm_fused_distance_options>(TM_OPTIONS_FUSED_DISTANCE);
+  o.strings_weight = tp::FusedDistanceOptions{}.strings_weight;
+  o.heat_exponent = tp::FusedDistanceOptions{}.heat_exponent;
+  return o;
+}
+
+tm_mlsd_distance_options mlsd_distance_defaults() {
+  auto o = link_head<tm_mlsd_distance_options>(TM_OPTIONS_MLSD_DISTANCE);
+  o.w_t = tp::MlsdDistanceOptions{}.w_t;
+  o.w_s = tp::MlsdDistanceOptions{}.w_s;
+  return o;
+}
+
+tm_strings_distance_options strings_distance_defaults() {
+  auto o = link_head<tm_strings_distance_options>(TM_OPTIONS_STRINGS_DISTANCE);
+  o.alpha = tp::StringDistanceOptions{}.alpha;
+  return o;
+}
+
+tm_mrg_distance_options mrg_distance_defaults() {
+  auto o = link_head<tm_mrg_distance_options>(TM_OPTIONS_MRG_DISTANCE);
+  o.weight = tp::ReebDistanceOptions{}.weight;
+  return o;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Chained per-kind options (STYLE.md, "Kinds as plug-ins"): one reader for both chains, with the
+// links' table below; a new link is its struct, its defaults, its Layouts block and its row.
+
+// The links read from one chain, each over its defaults; `given` has bit t for each type t read.
+struct OptionLinks {
+  uint32_t given = 0;
+  tm_heat_describe_options heat_describe = heat_describe_defaults();
+  tm_bdla_describe_options bdla_describe = bdla_describe_defaults();
+  tm_d2_describe_options d2_describe = d2_describe_defaults();
+  tm_mlsd_describe_options mlsd_describe = mlsd_describe_defaults();
+  tm_strings_describe_options strings_describe = strings_describe_defaults();
+  tm_mrg_describe_options mrg_describe = mrg_describe_defaults();
+  tm_heat_distance_options heat_distance = heat_distance_defaults();
+  tm_fused_distance_options fused_distance = fused_distance_defaults();
+  tm_mlsd_distance_options mlsd_distance = mlsd_distance_defaults();
+  tm_strings_distance_options strings_distance = strings_distance_defaults();
+  tm_mrg_distance_options mrg_distance = mrg_distance_defaults();
+  bool has(uint32_t type) const { return (given >> type) & 1u; }
 };
+
+enum class Chain : uint8_t { kDescribe, kDistance };
+
+const char* chain_name(Chain chain) {
+  return chain == Chain::kDescribe ? "tm_describe_options" : "tm_distance_options";
+}
+
+struct LinkType {
+  uint32_t type;
+  Chain chain;              // the shared struct whose next it hangs from
+  const char* type_name;    // "TM_OPTIONS_HEAT_DESCRIBE"
+  const char* struct_name;  // "tm_heat_describe_options"
+  size_t first_release;     // Layouts<T>::ends[0]
+  // The caller's link over its defaults in links (false: struct_size below the first release).
+  bool (*read)(const void* link, OptionLinks& links);
+  // values' link of this type into the caller's (its struct_size checked), keeping its type and next.
+  void (*write)(void* link, const OptionLinks& values);
+};
+
+template <class T, T OptionLinks::*Member>
+bool read_link(const void* link, OptionLinks& links) {
+  return read_options(static_cast<const T*>(link), links.*Member);
+}
+
+template <class T, T OptionLinks::*Member>
+void write_link(void* link, const OptionLinks& values) {
+  T* out = static_cast<T*>(link);
+  T v = values.*Member;
+  std::memcpy(&v.type, &out->type, sizeof v.type);
+  std::memcpy(&v.next, &out->next, sizeof v.next);
+  write_result(out, v);
+}
+
+#define TM_LINK(T, member, TYPE, chain)                                              \
+  {                                                                                  \
+    TYPE, chain, #TYPE, #T, Layouts<T>::ends[0], read_link<T, &OptionLinks::member>, \
+        write_link<T, &OptionLinks::member>                                          \
+  }
+
+const LinkType kLinkTypes[] = {
+    TM_LINK(tm_heat_describe_options, heat_describe, TM_OPTIONS_HEAT_DESCRIBE, Chain::kDescribe),
+    TM_LINK(tm_bdla_describe_options, bdla_describe, TM_OPTIONS_BDLA_DESCRIBE, Chain::kDescribe),
+    TM_LINK(tm_d2_describe_options, d2_describe, TM_OPTIONS_D2_DESCRIBE, Chain::kDescribe),
+    TM_LINK(tm_mlsd_describe_options, mlsd_describe, TM_OPTIONS_MLSD_DESCRIBE, Chain::kDescribe),
+    TM_LINK(tm_strings_describe_options, strings_describe, TM_OPTIONS_STRINGS_DESCRIBE, Chain::kDescribe),
+    TM_LINK(tm_mrg_describe_options, mrg_describe, TM_OPTIONS_MRG_DESCRIBE, Chain::kDescribe),
+    TM_LINK(tm_heat_distance_options, heat_distance, TM_OPTIONS_HEAT_DISTANCE, Chain::kDistance),
+    TM_LINK(tm_fused_distance_options, fused_distance, TM_OPTIONS_FUSED_DISTANCE, Chain::kDistance),
+    TM_LINK(tm_mlsd_distance_options, mlsd_distance, TM_OPTIONS_MLSD_DISTANCE, Chain::kDistance),
+    TM_LINK(tm_strings_distance_options, strings_distance, TM_OPTIONS_STRINGS_DISTANCE, Chain::kDistance),
+    TM_LINK(tm_mrg_distance_options, mrg_distance, TM_OPTIONS_MRG_DISTANCE, Chain::kDistance),
+};
+#undef TM_LINK
+
+constexpr uint32_t kLinkTypeCount = sizeof kLinkTypes / sizeof kLinkTypes[0];
+static_assert(kLinkTypeCount < 32, "OptionLinks::given holds a bit per type");
+
+// The row of a type, or nullptr.
+const LinkType* find_link_type(uint32_t type) {
+  for (const LinkType& t : kLinkTypes)
+    if (t.type == type) return &t;
+  return nullptr;
+}
+
+uint64_t link_type_mask() {
+  uint64_t m = 0;
+  for (const LinkType& t : kLinkTypes) m |= uint64_t{1} << t.type;
+  return m;
+}
 
 constexpr int kMaxOptionLinks = 16;
 
-// False with the status reported for an unknown, repeated or too small link or too long a chain.
-bool read_describe_links(const tm_context* ctx, const void* next, DescribeLinks& links, tm_status& status) {
-  for (int n = 0; next; ++n) {
-    if (n == kMaxOptionLinks) {
-      status = report(ctx, TM_ERROR_INVALID_ARGUMENT,
-                      "tm_describe_options.next: a chain of more than %d links (a loop?)", kMaxOptionLinks);
+// The links of one chain, in chain order (for writing into them).
+struct ChainLinks {
+  const void* link[kMaxOptionLinks];
+  const LinkType* type[kMaxOptionLinks];
+  int count = 0;
+};
+
+// Reads the chain that starts at next (the `chain` struct's next) into links. False, with the
+// status reported, for an unknown type, a chain of more than kMaxOptionLinks links (a loop), a
+// link of the other chain, a type given twice or a link below its first release. Only a known
+// link's next is followed, and the length is checked before anything else about the links, so a
+// loop is named as one.
+bool read_links(const tm_context* ctx, Chain chain, const void* next, OptionLinks& links, ChainLinks* out,
+                tm_status& status) {
+  ChainLinks found;
+  const char* name = chain_name(chain);
+  for (; next; ++found.count) {
+    if (found.count == kMaxOptionLinks) {
+      status = report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s.next: a chain of more than %d links (a loop?)", name,
+                      kMaxOptionLinks);
       return false;
     }
     tm_options_link head;
     std::memcpy(&head, next, sizeof head);
-    if (head.type == TM_OPTIONS_HEAT_DESCRIBE) {
-      if (links.has_heat) {
-        status =
-            report(ctx, TM_ERROR_INVALID_ARGUMENT, "tm_describe_options.next: TM_OPTIONS_HEAT_DESCRIBE given twice");
-        return false;
-      }
-      if (!read_options(static_cast<const tm_heat_describe_options*>(next), links.heat)) {
-        status = report(ctx, TM_ERROR_INVALID_ARGUMENT,
-                        "tm_heat_describe_options.struct_size is below the first release's (use "
-                        "tm_heat_describe_options_init)");
-        return false;
-      }
-      links.has_heat = true;
-    } else {
+    const LinkType* t = find_link_type(head.type);
+    if (!t) {
       status = report(ctx, TM_ERROR_INVALID_ARGUMENT,
-                      "tm_describe_options.next: unknown options type %u (this library knows "
-                      "TM_OPTIONS_HEAT_DESCRIBE = 1)",
-                      head.type);
+                      "%s.next: link %d: unknown options type %u (this library reads tm_options_type 1 to %u; "
+                      "tm_capabilities_info.options_types)",
+                      name, found.count + 1, head.type, kLinkTypeCount);
       return false;
     }
+    found.link[found.count] = next;
+    found.type[found.count] = t;
     next = head.next;
+  }
+  for (int i = 0; i < found.count; ++i) {
+    const LinkType& t = *found.type[i];
+    if (t.chain != chain) {
+      status =
+          report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s.next: link %d: type %s (%s) belongs to %s.next, not to %s.next",
+                 name, i + 1, t.type_name, t.struct_name, chain_name(t.chain), name);
+      return false;
+    }
+    if (links.has(t.type)) {
+      status =
+          report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s.next: link %d: type %s given twice", name, i + 1, t.type_name);
+      return false;
+    }
+    if (!t.read(found.link[i], links)) {
+      uint32_t size = 0;
+      std::memcpy(&size, found.link[i], sizeof size);
+      status =
+          report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s.struct_size %u is below the first release's %zu (use %s_init)",
+                 t.struct_name, size, t.first_release, t.struct_name);
+      return false;
+    }
+    links.given |= 1u << t.type;
+  }
+  if (out) *out = found;
+  return true;
+}
+
+// A check function of the library on one link's values: its message, after the link's name.
+template <class Check>
+bool check_link(const tm_context* ctx, const char* link, const Check& check, tm_status& st) {
+  try {
+    check();
+  } catch (const tp::Error& e) {
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s: %s", link, e.what());
+    return false;
   }
   return true;
 }
@@ -624,6 +946,7 @@ tm_distance_options distance_defaults() {
   o.fused_strings_weight = tp::FusedDistanceOptions{}.strings_weight;
   o.fused_heat_exponent = tp::FusedDistanceOptions{}.heat_exponent;
   o.heat_spectrum_weight = tp::HeatDistanceOptions{}.spectrum_weight;
+  o.next = nullptr;
   return o;
 }
 
@@ -686,12 +1009,6 @@ tm_mesh* make_mesh(const tp::TriangleSoup& soup, const MeshSettings& s) {
   m->box = tp::bounding_box(m->mesh);
   m->area = tp::total_area(m->mesh);
   return m;
-}
-
-tp::GeodesicSolver to_solver(tm_geodesic_method method) {
-  return method == TM_GEODESIC_DIJKSTRA ? tp::GeodesicSolver::kDijkstra
-         : method == TM_GEODESIC_HEAT   ? tp::GeodesicSolver::kHeatMethod
-                                        : tp::GeodesicSolver::kFastMarching;
 }
 
 void log_repair(const tm_context* ctx, const tm_mesh* m) {
@@ -796,6 +1113,7 @@ tm_status tm_capabilities(tm_capabilities_info* out) noexcept {
 #ifdef TOPOMATCH_HAVE_ASSIMP
   c.with_assimp = 1;
 #endif
+  c.options_types = link_type_mask();
   write_result(out, c);
   return TM_OK;
 }
@@ -1208,11 +1526,33 @@ tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_s
   TM_CATCH(nullptr)
 }
 
+#define TM_LINK_INIT(T, defaults)                                \
+  tm_status T##_init(T* options, size_t struct_size) noexcept {  \
+    TM_TRY                                                       \
+    return write_defaults(options, struct_size, defaults(), #T); \
+    TM_CATCH(nullptr)                                            \
+  }
+TM_LINK_INIT(tm_bdla_describe_options, bdla_describe_defaults)
+TM_LINK_INIT(tm_d2_describe_options, d2_describe_defaults)
+TM_LINK_INIT(tm_mlsd_describe_options, mlsd_describe_defaults)
+TM_LINK_INIT(tm_strings_describe_options, strings_describe_defaults)
+TM_LINK_INIT(tm_mrg_describe_options, mrg_describe_defaults)
+TM_LINK_INIT(tm_heat_distance_options, heat_distance_defaults)
+TM_LINK_INIT(tm_fused_distance_options, fused_distance_defaults)
+TM_LINK_INIT(tm_mlsd_distance_options, mlsd_distance_defaults)
+TM_LINK_INIT(tm_strings_distance_options, strings_distance_defaults)
+TM_LINK_INIT(tm_mrg_distance_options, mrg_distance_defaults)
+#undef TM_LINK_INIT
+
 namespace {
 
 // The C options as the library's, every kind's checked (a bad field is refused even when the
-// signatures compared are of another kind, so a mistake cannot wait for the first such pair).
-bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out, tm_status& st) {
+// signatures compared are of another kind, so a mistake cannot wait for the first such pair). The
+// shared fields are checked first, replaced by a link or not: a struct of garbage is refused
+// before its next pointer is followed. Then each link's fields replace the shared ones of the
+// same meaning, checked by the kind's own check.
+bool to_distance_unguarded(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out,
+                           tm_status& st) {
   tm_distance_options o = distance_defaults();
   if (!read_options(options, o)) {
     st = report(ctx, TM_ERROR_INVALID_ARGUMENT,
@@ -1230,14 +1570,228 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
   out.fused.strings_weight = o.fused_strings_weight;
   out.fused.heat_exponent = o.fused_heat_exponent;
   out.heat.spectrum_weight = o.heat_spectrum_weight;
-  try {
-    tp::check_distance_options(out);
-  } catch (const tp::Error& e) {
-    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s", e.what());
+  if (!check_link(
+          ctx, "tm_distance_options", [&] { tp::check_distance_options(out); }, st))
     return false;
+  OptionLinks links;
+  if (!read_links(ctx, Chain::kDistance, o.next, links, nullptr, st)) return false;
+  if (links.has(TM_OPTIONS_MLSD_DISTANCE)) {
+    out.mlsd.w_t = links.mlsd_distance.w_t;
+    out.mlsd.w_s = links.mlsd_distance.w_s;
+    if (!check_link(
+            ctx, "tm_mlsd_distance_options", [&] { tp::check_mlsd_distance_options(out.mlsd); }, st))
+      return false;
+  }
+  if (links.has(TM_OPTIONS_STRINGS_DISTANCE)) {
+    out.strings.alpha = links.strings_distance.alpha;
+    if (!check_link(
+            ctx, "tm_strings_distance_options", [&] { tp::check_string_distance_options(out.strings); }, st))
+      return false;
+  }
+  if (links.has(TM_OPTIONS_MRG_DISTANCE)) {
+    out.reeb.weight = links.mrg_distance.weight;
+    if (!check_link(
+            ctx, "tm_mrg_distance_options", [&] { tp::check_reeb_distance_options(out.reeb); }, st))
+      return false;
+  }
+  if (links.has(TM_OPTIONS_FUSED_DISTANCE)) {
+    out.fused.strings_weight = links.fused_distance.strings_weight;
+    out.fused.heat_exponent = links.fused_distance.heat_exponent;
+    if (!check_link(
+            ctx, "tm_fused_distance_options", [&] { tp::check_fused_distance_options(out.fused); }, st))
+      return false;
+  }
+  if (links.has(TM_OPTIONS_HEAT_DISTANCE)) {
+    out.heat.spectrum_weight = links.heat_distance.spectrum_weight;
+    if (!check_link(
+            ctx, "tm_heat_distance_options", [&] { tp::check_heat_distance_options(out.heat); }, st))
+      return false;
   }
   return true;
 }
+
+// to_distance_unguarded for the entry points that call it before their TM_TRY: nothing escapes.
+bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out, tm_status& st) {
+  try {
+    return to_distance_unguarded(ctx, options, out, st);
+  } catch (const std::bad_alloc&) {
+    st = report(ctx, TM_ERROR_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    st = report(ctx, TM_ERROR_INTERNAL, "internal error: %s", e.what());
+  } catch (...) {
+    st = report(ctx, TM_ERROR_INTERNAL, "internal error: unknown exception");
+  }
+  return false;
+}
+
+// The shared struct's fields of one kind as that kind's link, for the kinds without a link: one
+// check and one conversion serve both.
+tm_bdla_describe_options shared_bdla(const tm_describe_options& o) {
+  tm_bdla_describe_options l = bdla_describe_defaults();
+  l.seed_count = o.seed_count;
+  l.normal_angle_threshold_deg = o.normal_angle_threshold_deg;
+  return l;
+}
+
+tm_d2_describe_options shared_d2(const tm_describe_options& o) {
+  tm_d2_describe_options l = d2_describe_defaults();
+  l.sample_pairs = o.d2_sample_pairs;
+  l.bins = o.d2_bins;
+  l.seed = o.d2_seed;
+  return l;
+}
+
+tm_strings_describe_options shared_strings(const tm_describe_options& o) {
+  tm_strings_describe_options l = strings_describe_defaults();
+  l.sdf_rays = o.strings_sdf_rays;
+  l.exact_integral = o.strings_exact_integral;
+  l.cone_angle_deg = o.strings_cone_angle_deg;
+  l.base_vertices = o.strings_base_vertices;
+  return l;
+}
+
+tm_mrg_describe_options shared_mrg(const tm_describe_options& o) {
+  tm_mrg_describe_options l = mrg_describe_defaults();
+  l.resolution = o.mrg_resolution;
+  l.base_vertices = o.mrg_base_vertices;
+  return l;
+}
+
+tm_heat_describe_options shared_heat(const tm_describe_options& o) {
+  tm_heat_describe_options l = heat_describe_defaults();
+  l.eigenpairs = o.heat_eigenpairs;
+  l.spectrum = o.heat_spectrum;
+  return l;
+}
+
+#define TM_LINK_REQUIRE(cond, ...)                              \
+  do {                                                          \
+    if (!(cond)) {                                              \
+      st = report(ctx, TM_ERROR_INVALID_ARGUMENT, __VA_ARGS__); \
+      return false;                                             \
+    }                                                           \
+  } while (0)
+
+// The checks of one kind's parameters, for its shared fields (p: their prefix, "strings_") and for
+// its link's ("tm_strings_describe_options."), so both give the same messages but for the names.
+bool check_bdla(const tm_context* ctx, const tm_bdla_describe_options& b, const char* p, tm_status& st) {
+  TM_LINK_REQUIRE(b.seed_count >= 2 && b.seed_count <= tp::kMaxBdlaSeeds, "%sseed_count must be in [2, 64]", p);
+  TM_LINK_REQUIRE(std::isfinite(b.normal_angle_threshold_deg) && b.normal_angle_threshold_deg >= 0 &&
+                      b.normal_angle_threshold_deg <= 180,
+                  "%snormal_angle_threshold_deg must be in [0, 180]", p);
+  // The bounds bidirectional_lsd_analysis and bdla_signature check, before any work.
+  TM_LINK_REQUIRE(b.min_final_fraction >= 0 && b.min_final_fraction <= 1, "%smin_final_fraction must be in [0, 1]", p);
+  TM_LINK_REQUIRE(b.distances == TM_GEODESIC_DIJKSTRA || b.distances == TM_GEODESIC_HEAT ||
+                      b.distances == TM_GEODESIC_FAST_MARCHING,
+                  "%sdistances must be TM_GEODESIC_DIJKSTRA, TM_GEODESIC_HEAT or TM_GEODESIC_FAST_MARCHING", p);
+  return true;
+}
+
+bool check_d2(const tm_context* ctx, const tm_d2_describe_options& x, const char* p, tm_status& st) {
+  TM_LINK_REQUIRE(x.sample_pairs >= 1 && x.sample_pairs <= tp::kMaxD2Pairs, "%ssample_pairs must be in [1, 1e7]", p);
+  TM_LINK_REQUIRE(x.bins >= 1 && x.bins <= tp::kMaxD2Bins, "%sbins must be in [1, 4096]", p);
+  return true;
+}
+
+bool check_strings(const tm_context* ctx, const tm_strings_describe_options& x, const char* p, tm_status& st) {
+  TM_LINK_REQUIRE(x.sdf_rays >= 1 && x.sdf_rays <= 1024, "%ssdf_rays must be in [1, 1024]", p);
+  TM_LINK_REQUIRE(x.exact_integral == 0 || x.exact_integral == 1, "%sexact_integral must be 0 or 1", p);
+  TM_LINK_REQUIRE(x.cone_angle_deg > 0 && x.cone_angle_deg < 180, "%scone_angle_deg must be in (0, 180)", p);
+  TM_LINK_REQUIRE(x.base_vertices >= 1 && x.base_vertices <= 65536, "%sbase_vertices must be in [1, 65536]", p);
+  return true;
+}
+
+bool check_mrg(const tm_context* ctx, const tm_mrg_describe_options& x, const char* p, tm_status& st) {
+  TM_LINK_REQUIRE(x.resolution >= 1 && x.resolution <= tp::kMaxReebResolution, "%sresolution must be in [1, 10]", p);
+  TM_LINK_REQUIRE(x.base_vertices >= 1 && x.base_vertices <= 65536, "%sbase_vertices must be in [1, 65536]", p);
+  return true;
+}
+
+// The shared fields of every kind, checked before the chain is read (so a struct of garbage is
+// refused before its next is followed), whatever links replace them; the heat fields only when no
+// heat link replaces them (0.4.0's rule), in to_describe_kinds.
+bool check_shared_describe(const tm_context* ctx, const tm_describe_options& o, tm_status& st) {
+  return check_strings(ctx, shared_strings(o), "strings_", st) && check_mrg(ctx, shared_mrg(o), "mrg_", st) &&
+         check_d2(ctx, shared_d2(o), "d2_", st) && check_bdla(ctx, shared_bdla(o), "", st);
+}
+
+// Each kind's describe parameters set in d: from its link when one is chained (and checked), else
+// from the shared fields (checked by check_shared_describe). A link is checked whatever the kind
+// described, as the shared fields always were.
+bool to_describe_kinds(const tm_context* ctx, const tm_describe_options& o, const OptionLinks& links,
+                       tp::DescribeOptions& d, tm_status& st) {
+  {
+    const bool linked = links.has(TM_OPTIONS_BDLA_DESCRIBE);
+    const tm_bdla_describe_options b = linked ? links.bdla_describe : shared_bdla(o);
+    if (linked && !check_bdla(ctx, b, "tm_bdla_describe_options.", st)) return false;
+    d.topology.seed_count = b.seed_count;
+    d.topology.normal_angle_threshold_deg = b.normal_angle_threshold_deg;
+    d.topology.min_final_fraction = b.min_final_fraction;
+    d.features.distances = to_solver(b.distances);
+  }
+  {
+    const bool linked = links.has(TM_OPTIONS_D2_DESCRIBE);
+    const tm_d2_describe_options x = linked ? links.d2_describe : shared_d2(o);
+    if (linked && !check_d2(ctx, x, "tm_d2_describe_options.", st)) return false;
+    d.d2.sample_pairs = x.sample_pairs;
+    d.d2.bins = x.bins;
+    d.d2.seed = x.seed;
+  }
+  if (links.has(TM_OPTIONS_MLSD_DESCRIBE)) {  // the shared struct has no MLSD fields
+    const tm_mlsd_describe_options& m = links.mlsd_describe;
+    const char* p = "tm_mlsd_describe_options.";
+    // The bounds mlsd_signature checks, before any work; centre_samples capped as base vertices are.
+    TM_LINK_REQUIRE(m.min_branch_fraction >= 0 && m.min_branch_fraction < 1, "%smin_branch_fraction must be in [0, 1)",
+                    p);
+    TM_LINK_REQUIRE(m.centre_samples >= 1 && m.centre_samples <= 65536, "%scentre_samples must be in [1, 65536]", p);
+    TM_LINK_REQUIRE(m.noise_filter == 0 || m.noise_filter == 1, "%snoise_filter must be 0 or 1", p);
+    d.mlsd.min_branch_fraction = m.min_branch_fraction;
+    d.mlsd.centre_samples = m.centre_samples;
+    d.mlsd.lsd.noise_filter = m.noise_filter != 0;
+  }
+  {
+    const bool linked = links.has(TM_OPTIONS_STRINGS_DESCRIBE);
+    const tm_strings_describe_options x = linked ? links.strings_describe : shared_strings(o);
+    if (linked && !check_strings(ctx, x, "tm_strings_describe_options.", st)) return false;
+    d.strings.sdf.rays = x.sdf_rays;
+    d.strings.exact_integral_geodesic = x.exact_integral != 0;
+    d.strings.sdf.cone_angle_deg = x.cone_angle_deg;
+    d.strings.base_vertices = x.base_vertices;
+    d.strings.tip_radius_factor = x.tip_radius_factor;
+    d.strings.node_spacing_factor = x.node_spacing_factor;
+    if (linked && !check_link(
+                      ctx, "tm_strings_describe_options", [&] { tp::check_topological_string_options(d.strings); }, st))
+      return false;
+  }
+  {
+    const bool linked = links.has(TM_OPTIONS_MRG_DESCRIBE);
+    const tm_mrg_describe_options x = linked ? links.mrg_describe : shared_mrg(o);
+    if (linked && !check_mrg(ctx, x, "tm_mrg_describe_options.", st)) return false;
+    d.mrg.graph.resolution = x.resolution;
+    d.mrg.integral.base_vertices = x.base_vertices;
+  }
+  {
+    const bool linked = links.has(TM_OPTIONS_HEAT_DESCRIBE);
+    const tm_heat_describe_options h = linked ? links.heat_describe : shared_heat(o);
+    d.heat.eigenpairs = h.eigenpairs;
+    d.heat.times = h.times;
+    d.heat.min_time = h.min_time;
+    d.heat.max_time = h.max_time;
+    d.heat.quantiles = h.quantiles;
+    d.heat.spectrum = h.spectrum;
+    if (linked) {  // the heat kernel's own check names the link's fields
+      if (!check_link(
+              ctx, "tm_heat_describe_options", [&] { tp::check_heat_kernel_options(d.heat); }, st))
+        return false;
+    } else {
+      TM_LINK_REQUIRE(h.eigenpairs >= 1 && h.eigenpairs <= tp::kMaxHeatEigenpairs,
+                      "heat_eigenpairs must be in [1, 1000]");
+      TM_LINK_REQUIRE(h.spectrum < h.eigenpairs, "heat_spectrum must be below heat_eigenpairs");
+    }
+  }
+  return true;
+}
+#undef TM_LINK_REQUIRE
 
 }  // namespace
 
@@ -1254,60 +1808,15 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   TM_REQUIRE(context, o.kind >= 0 && tp::find_kind(static_cast<tp::SignatureKind>(o.kind)),
              "unknown tm_signature_kind (TM_SIGNATURE_BDLA, TM_SIGNATURE_D2, TM_SIGNATURE_MLSD, "
              "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG, TM_SIGNATURE_FUSED or TM_SIGNATURE_HEAT)");
-  TM_REQUIRE(context, o.strings_sdf_rays >= 1 && o.strings_sdf_rays <= 1024, "strings_sdf_rays must be in [1, 1024]");
-  TM_REQUIRE(context, o.strings_exact_integral == 0 || o.strings_exact_integral == 1,
-             "strings_exact_integral must be 0 or 1");
-  TM_REQUIRE(context, o.strings_cone_angle_deg > 0 && o.strings_cone_angle_deg < 180,
-             "strings_cone_angle_deg must be in (0, 180)");
-  TM_REQUIRE(context, o.strings_base_vertices >= 1 && o.strings_base_vertices <= 65536,
-             "strings_base_vertices must be in [1, 65536]");
-  TM_REQUIRE(context, o.mrg_resolution >= 1 && o.mrg_resolution <= tp::kMaxReebResolution,
-             "mrg_resolution must be in [1, 10]");
-  TM_REQUIRE(context, o.mrg_base_vertices >= 1 && o.mrg_base_vertices <= 65536,
-             "mrg_base_vertices must be in [1, 65536]");
-  DescribeLinks links;
-  {
-    tm_status link_status = TM_OK;
-    if (!read_describe_links(context, o.next, links, link_status)) return link_status;
-  }
-  // A heat link's parameters are checked by the heat kernel itself (its messages name them).
-  if (!links.has_heat) {
-    TM_REQUIRE(context, o.heat_eigenpairs >= 1 && o.heat_eigenpairs <= tp::kMaxHeatEigenpairs,
-               "heat_eigenpairs must be in [1, 1000]");
-    TM_REQUIRE(context, o.heat_spectrum < o.heat_eigenpairs, "heat_spectrum must be below heat_eigenpairs");
-  }
-  TM_REQUIRE(context, o.d2_sample_pairs >= 1 && o.d2_sample_pairs <= tp::kMaxD2Pairs,
-             "d2_sample_pairs must be in [1, 1e7]");
-  TM_REQUIRE(context, o.d2_bins >= 1 && o.d2_bins <= tp::kMaxD2Bins, "d2_bins must be in [1, 4096]");
-  TM_REQUIRE(context, o.seed_count >= 2 && o.seed_count <= 64, "seed_count must be in [2, 64]");
-  TM_REQUIRE(context,
-             std::isfinite(o.normal_angle_threshold_deg) && o.normal_angle_threshold_deg >= 0 &&
-                 o.normal_angle_threshold_deg <= 180,
-             "normal_angle_threshold_deg must be in [0, 180]");
   TM_TRY
+  OptionLinks links;
   tp::DescribeOptions d;
-  d.topology.seed_count = o.seed_count;
-  d.topology.normal_angle_threshold_deg = o.normal_angle_threshold_deg;
   d.kind = static_cast<tp::SignatureKind>(o.kind);
-  d.d2.sample_pairs = o.d2_sample_pairs;
-  d.d2.bins = o.d2_bins;
-  d.d2.seed = o.d2_seed;
-  d.strings.sdf.rays = o.strings_sdf_rays;
-  d.strings.exact_integral_geodesic = o.strings_exact_integral != 0;
-  d.strings.sdf.cone_angle_deg = o.strings_cone_angle_deg;
-  d.strings.base_vertices = o.strings_base_vertices;
-  d.mrg.graph.resolution = o.mrg_resolution;
-  d.mrg.integral.base_vertices = o.mrg_base_vertices;
-  d.heat.eigenpairs = o.heat_eigenpairs;
-  d.heat.spectrum = o.heat_spectrum;
-  if (links.has_heat) {
-    d.heat.eigenpairs = links.heat.eigenpairs;
-    d.heat.times = links.heat.times;
-    d.heat.min_time = links.heat.min_time;
-    d.heat.max_time = links.heat.max_time;
-    d.heat.quantiles = links.heat.quantiles;
-    d.heat.spectrum = links.heat.spectrum;
-  }
+  tm_status st = TM_OK;
+  if (!check_shared_describe(context, o, st)) return st;
+  if (!read_links(context, Chain::kDescribe, o.next, links, nullptr, st)) return st;
+  if (!to_describe_kinds(context, o, links, d, st)) return st;
+  // The shared heat fields' other parameters are the kernel's defaults: checked where they are used.
   if (d.kind == tp::SignatureKind::kHeat || d.kind == tp::SignatureKind::kFused) tp::check_heat_kernel_options(d.heat);
   d.max_vertices = o.max_vertices;
   d.max_faces = o.max_faces;
@@ -1851,6 +2360,13 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
              "tm_distance_options.struct_size is below the first release's (use tm_distance_options_init)");
   TM_TRY
   const tp::DistanceOptions& x = index->index.options().distance;
+  // The caller's chain, refused as an input chain would be, before anything is written.
+  OptionLinks links;
+  ChainLinks chain;
+  const bool has_next = caller_end<tm_distance_options>(out->struct_size) >= TM_FIELD_END(tm_distance_options, next);
+  const void* next = has_next ? out->next : nullptr;
+  tm_status st = TM_OK;
+  if (!read_links(context, Chain::kDistance, next, links, &chain, st)) return st;
   tm_distance_options d = distance_defaults();
   d.w_geodesic = x.bdla.w_geodesic;
   d.w_curvature = x.bdla.w_curvature;
@@ -1863,7 +2379,18 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
   d.fused_strings_weight = x.fused.strings_weight;
   d.fused_heat_exponent = x.fused.heat_exponent;
   d.heat_spectrum_weight = x.heat.spectrum_weight;
+  d.next = next;
+  links.heat_distance.spectrum_weight = x.heat.spectrum_weight;
+  links.fused_distance.strings_weight = x.fused.strings_weight;
+  links.fused_distance.heat_exponent = x.fused.heat_exponent;
+  links.mlsd_distance.w_t = x.mlsd.w_t;
+  links.mlsd_distance.w_s = x.mlsd.w_s;
+  links.strings_distance.alpha = x.strings.alpha;
+  links.mrg_distance.weight = x.reeb.weight;
   write_result(out, d);
+  // The header types next as const (it is read everywhere else); here the caller's links are its
+  // own writable structs, as the header says.
+  for (int i = 0; i < chain.count; ++i) chain.type[i]->write(const_cast<void*>(chain.link[i]), links);
   return TM_OK;
   TM_CATCH(context)
 }

@@ -29,7 +29,8 @@ struct Layout {
 };
 
 const std::vector<Layout> kDescribeLayouts = {{24, 24}, {80, 80}, {100, 104}, {108, 112}, {116, 120}, {128, 128}};
-const std::vector<Layout> kDistanceLayouts = {{40, 40}, {56, 56}, {64, 64}, {72, 72}, {80, 80}, {88, 88}, {96, 96}};
+const std::vector<Layout> kDistanceLayouts = {{40, 40}, {56, 56}, {64, 64}, {72, 72},
+                                              {80, 80}, {88, 88}, {96, 96}, {104, 104}};  // 0.5.0: next
 const std::vector<Layout> kMeshOptionsLayouts = {{56, 56}, {64, 64}};
 
 // A struct as an old host holds it: inited with the old size, then the bytes from the layout's end
@@ -74,6 +75,7 @@ TEST(CApiLayouts, newest_layouts_end_at_the_headers_last_field) {
   EXPECT_EQ(kDescribeLayouts.back().end, offsetof(tm_describe_options, next) + sizeof(void*));
   EXPECT_EQ(kDescribeLayouts.back().size, sizeof(tm_describe_options));
   EXPECT_EQ(kDistanceLayouts.back().end, sizeof(tm_distance_options));
+  EXPECT_EQ(kDistanceLayouts.back().end, offsetof(tm_distance_options, next) + sizeof(void*));
   EXPECT_EQ(kMeshOptionsLayouts.back().end, sizeof(tm_mesh_options));
 }
 
@@ -240,6 +242,8 @@ TEST(CApiLayouts, results_are_written_only_up_to_the_callers_layout) {
     OldStruct<tm_distance_options> d;
     std::memset(d.buf, kCanary, sizeof d.buf);
     d.get()->struct_size = static_cast<uint32_t>(l.size);
+    // A layout with next must say where its links are (none here); an older one's bytes there are not read.
+    if (l.end >= offsetof(tm_distance_options, next) + sizeof(void*)) d.get()->next = nullptr;
     ASSERT_EQ(tm_index_get_distance_options(c.ctx, index, d.get()), TM_OK) << tm_context_last_error(c.ctx);
     EXPECT_EQ(d.get()->struct_size, l.size);
     EXPECT_EQ(std::memcmp(d.buf + 8, reinterpret_cast<const unsigned char*>(&defaults) + 8, l.end - 8), 0);
@@ -294,4 +298,52 @@ TEST(CApiLayouts, every_init_at_every_past_layout_writes_that_layouts_fields) {
   init_old(ba, tm_batch_options_init, {24, 24}, kCanary);
   OldStruct<tm_index_options> io;
   init_old(io, tm_index_options_init, {48, 48}, kCanary);
+}
+
+// The links of 0.4.0 and 0.5.0 (chained from the describe and distance options) and 0.5.0's
+// tm_capabilities_info: each link has one released layout, written by its init only up to it.
+TEST(CApiLayouts, every_link_has_its_released_layout) {
+  EXPECT_EQ(sizeof(tm_options_link), 16u);
+  EXPECT_EQ(offsetof(tm_options_link, next), 8u);
+  EXPECT_EQ(sizeof(tm_heat_describe_options), 48u);
+  EXPECT_EQ(sizeof(tm_bdla_describe_options), 40u);
+  EXPECT_EQ(sizeof(tm_d2_describe_options), 32u);
+  EXPECT_EQ(sizeof(tm_mlsd_describe_options), 32u);
+  EXPECT_EQ(sizeof(tm_strings_describe_options), 56u);
+  EXPECT_EQ(sizeof(tm_mrg_describe_options), 24u);
+  EXPECT_EQ(sizeof(tm_heat_distance_options), 24u);
+  EXPECT_EQ(sizeof(tm_fused_distance_options), 32u);
+  EXPECT_EQ(sizeof(tm_mlsd_distance_options), 32u);
+  EXPECT_EQ(sizeof(tm_strings_distance_options), 24u);
+  EXPECT_EQ(sizeof(tm_mrg_distance_options), 24u);
+  EXPECT_EQ(sizeof(tm_capabilities_info), 56u);
+  EXPECT_EQ(offsetof(tm_capabilities_info, options_types), 48u);
+  OldStruct<tm_heat_describe_options> hd;
+  init_old(hd, tm_heat_describe_options_init, {48, 48}, kCanary);
+  OldStruct<tm_bdla_describe_options> bd;
+  init_old(bd, tm_bdla_describe_options_init, {40, 40}, kCanary);
+  OldStruct<tm_d2_describe_options> dd;
+  init_old(dd, tm_d2_describe_options_init, {32, 32}, kCanary);
+  OldStruct<tm_mlsd_describe_options> md;
+  init_old(md, tm_mlsd_describe_options_init, {32, 32}, kCanary);
+  OldStruct<tm_strings_describe_options> sd;
+  init_old(sd, tm_strings_describe_options_init, {56, 56}, kCanary);
+  OldStruct<tm_mrg_describe_options> rd;
+  init_old(rd, tm_mrg_describe_options_init, {24, 24}, kCanary);
+  OldStruct<tm_heat_distance_options> hx;
+  init_old(hx, tm_heat_distance_options_init, {24, 24}, kCanary);
+  OldStruct<tm_fused_distance_options> fx;
+  init_old(fx, tm_fused_distance_options_init, {32, 32}, kCanary);
+  OldStruct<tm_mlsd_distance_options> mx;
+  init_old(mx, tm_mlsd_distance_options_init, {32, 32}, kCanary);
+  OldStruct<tm_strings_distance_options> sx;
+  init_old(sx, tm_strings_distance_options_init, {24, 24}, kCanary);
+  OldStruct<tm_mrg_distance_options> rx;
+  init_old(rx, tm_mrg_distance_options_init, {24, 24}, kCanary);
+  // A newer (larger) link keeps the bytes past the library's struct; struct_size says how many it knows.
+  OldStruct<tm_mlsd_distance_options> big;
+  std::memset(big.buf, kCanary, sizeof big.buf);
+  ASSERT_EQ(tm_mlsd_distance_options_init(big.get(), sizeof big.buf), TM_OK);
+  EXPECT_EQ(big.get()->struct_size, sizeof(tm_mlsd_distance_options));
+  for (size_t i = sizeof(tm_mlsd_distance_options); i < sizeof big.buf; ++i) ASSERT_EQ(big.buf[i], kCanary) << i;
 }

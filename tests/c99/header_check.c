@@ -12,6 +12,8 @@ int main(void) {
   tm_mesh_info info;
   tm_capabilities_info caps;
   tm_signature_kind_info heat;
+  tm_distance_options distance;
+  tm_heat_distance_options heat_distance;
   static const char off[] = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
   if (tm_version() != TOPOMATCH_VERSION) {
     fprintf(stderr, "header/library version mismatch: %u vs %u\n", (unsigned)tm_version(), (unsigned)TOPOMATCH_VERSION);
@@ -25,6 +27,13 @@ int main(void) {
   memset(&heat, 0, sizeof heat);
   heat.struct_size = sizeof heat;
   if (tm_signature_kind_get_info(TM_SIGNATURE_HEAT, &heat) != TM_OK || strcmp(heat.name, "heat") != 0) return 1;
+  /* A per-kind link (0.5.0) chained from the shared options, as a C host writes it. */
+  if (!(caps.options_types & ((uint64_t)1 << TM_OPTIONS_HEAT_DISTANCE))) return 1;
+  if (tm_distance_options_init(&distance, sizeof distance) != TM_OK || distance.next != NULL) return 1;
+  if (tm_heat_distance_options_init(&heat_distance, sizeof heat_distance) != TM_OK ||
+      heat_distance.type != TM_OPTIONS_HEAT_DISTANCE || heat_distance.spectrum_weight != distance.heat_spectrum_weight)
+    return 1;
+  distance.next = &heat_distance;
   /* Sized init: a size below the first release's is refused (nothing written), sizeof works. */
   if (tm_mesh_options_init(&options, 4) != TM_ERROR_INVALID_ARGUMENT || tm_context_last_error(NULL)[0] == '\0')
     return 1;
