@@ -27,18 +27,28 @@ use std::ptr;
 use std::sync::Arc;
 
 pub use sys::tm_batch_options as BatchOptions;
+pub use sys::tm_bdla_describe_options as BdlaDescribeOptions;
 pub use sys::tm_centre_result as CentreResult;
 pub use sys::tm_creature_options as CreatureOptions;
+pub use sys::tm_d2_describe_options as D2DescribeOptions;
 pub use sys::tm_describe_options as DescribeOptions;
 pub use sys::tm_distance_options as DistanceOptions;
 pub use sys::tm_feature as Feature;
 pub use sys::tm_flow as Flow;
+pub use sys::tm_fused_distance_options as FusedDistanceOptions;
 pub use sys::tm_heat_describe_options as HeatDescribeOptions;
+pub use sys::tm_heat_distance_options as HeatDistanceOptions;
 pub use sys::tm_index_hit as Hit;
 pub use sys::tm_index_options as IndexOptions;
 pub use sys::tm_index_query_stats as QueryStats;
 pub use sys::tm_mesh_info as MeshInfo;
 pub use sys::tm_mesh_options as MeshOptions;
+pub use sys::tm_mlsd_describe_options as MlsdDescribeOptions;
+pub use sys::tm_mlsd_distance_options as MlsdDistanceOptions;
+pub use sys::tm_mrg_describe_options as MrgDescribeOptions;
+pub use sys::tm_mrg_distance_options as MrgDistanceOptions;
+pub use sys::tm_strings_describe_options as StringsDescribeOptions;
+pub use sys::tm_strings_distance_options as StringsDistanceOptions;
 
 // ---------------------------------------------------------------------------------------------
 // Errors
@@ -218,16 +228,70 @@ default_from_init!(sys::tm_mesh_options, sys::tm_mesh_options_init);
 default_from_init!(sys::tm_creature_options, sys::tm_creature_options_init);
 default_from_init!(sys::tm_describe_options, sys::tm_describe_options_init);
 default_from_init!(sys::tm_heat_describe_options, sys::tm_heat_describe_options_init);
+default_from_init!(sys::tm_bdla_describe_options, sys::tm_bdla_describe_options_init);
+default_from_init!(sys::tm_d2_describe_options, sys::tm_d2_describe_options_init);
+default_from_init!(sys::tm_mlsd_describe_options, sys::tm_mlsd_describe_options_init);
+default_from_init!(sys::tm_strings_describe_options, sys::tm_strings_describe_options_init);
+default_from_init!(sys::tm_mrg_describe_options, sys::tm_mrg_describe_options_init);
+default_from_init!(sys::tm_heat_distance_options, sys::tm_heat_distance_options_init);
+default_from_init!(sys::tm_fused_distance_options, sys::tm_fused_distance_options_init);
+default_from_init!(sys::tm_mlsd_distance_options, sys::tm_mlsd_distance_options_init);
+default_from_init!(sys::tm_strings_distance_options, sys::tm_strings_distance_options_init);
+default_from_init!(sys::tm_mrg_distance_options, sys::tm_mrg_distance_options_init);
 default_from_init!(sys::tm_distance_options, sys::tm_distance_options_init);
 default_from_init!(sys::tm_index_options, sys::tm_index_options_init);
 default_from_init!(sys::tm_batch_options, sys::tm_batch_options_init);
 
 // ---------------------------------------------------------------------------------------------
-// Per-kind options, chained from DescribeOptions::next for one call
+// Per-kind options, chained from DescribeOptions::next and DistanceOptions::next for one call
+
+/// A link of the C ABI's chains: the wrapper sets its `struct_size` (never above the copy's),
+/// `type` and `next`, whatever safe code left in them.
+trait Link: Copy {
+    const TYPE: sys::tm_options_type;
+    fn header(&mut self) -> (&mut u32, &mut u32, &mut *const c_void);
+}
+
+macro_rules! link {
+    ($t:ty, $type:expr) => {
+        impl Link for $t {
+            const TYPE: sys::tm_options_type = $type;
+            fn header(&mut self) -> (&mut u32, &mut u32, &mut *const c_void) {
+                (&mut self.struct_size, &mut self.r#type, &mut self.next)
+            }
+        }
+    };
+}
+
+link!(sys::tm_heat_describe_options, sys::TM_OPTIONS_HEAT_DESCRIBE);
+link!(sys::tm_bdla_describe_options, sys::TM_OPTIONS_BDLA_DESCRIBE);
+link!(sys::tm_d2_describe_options, sys::TM_OPTIONS_D2_DESCRIBE);
+link!(sys::tm_mlsd_describe_options, sys::TM_OPTIONS_MLSD_DESCRIBE);
+link!(sys::tm_strings_describe_options, sys::TM_OPTIONS_STRINGS_DESCRIBE);
+link!(sys::tm_mrg_describe_options, sys::TM_OPTIONS_MRG_DESCRIBE);
+link!(sys::tm_heat_distance_options, sys::TM_OPTIONS_HEAT_DISTANCE);
+link!(sys::tm_fused_distance_options, sys::TM_OPTIONS_FUSED_DISTANCE);
+link!(sys::tm_mlsd_distance_options, sys::TM_OPTIONS_MLSD_DISTANCE);
+link!(sys::tm_strings_distance_options, sys::TM_OPTIONS_STRINGS_DISTANCE);
+link!(sys::tm_mrg_distance_options, sys::TM_OPTIONS_MRG_DISTANCE);
+
+/// Puts the copy in `slot` (if any) in front of the chain at `head`.
+fn push_link<T: Link>(slot: &mut Option<T>, head: &mut *const c_void) {
+    if let Some(link) = slot.as_mut() {
+        let (size, ty, next) = link.header();
+        *size = (*size).min(std::mem::size_of::<T>() as u32);
+        *ty = T::TYPE;
+        *next = *head;
+        *head = link as *const T as *const c_void;
+    }
+}
 
 /// The per-kind describe options of one call, each chained from `DescribeOptions::next` (the C
-/// ABI's chain, 0.4.0) by the `*_with` methods ([`Mesh::describe_with`],
-/// [`Context::describe_batch_with`], [`Index::query_mesh_with`]). The default chains nothing.
+/// ABI's chain) by the `*_with` methods ([`Mesh::describe_with`],
+/// [`Context::describe_batch_with`], [`Index::query_mesh_with`]). The default chains nothing. A
+/// link's fields replace the `DescribeOptions` fields of the same meaning; start each from its
+/// `Default` (the library's values). Its `type` and `next` are the wrapper's to set. A link is
+/// checked whatever the kind described; the kinds it is not for ignore it.
 ///
 /// ```no_run
 /// # let ctx = topomatch::Context::new()?;
@@ -241,16 +305,110 @@ default_from_init!(sys::tm_batch_options, sys::tm_batch_options_init);
 #[non_exhaustive] // a kind's new options arrive as a new field here
 pub struct KindOptions {
     /// The heat kind's describe parameters (`TM_SIGNATURE_HEAT` and the heat part of
-    /// `TM_SIGNATURE_FUSED`; the other kinds ignore them): eigenpairs, times, min_time, max_time,
-    /// quantiles and spectrum, in place of `DescribeOptions::heat_eigenpairs` and `heat_spectrum`.
-    /// Start from `HeatDescribeOptions::default()` (the library's values). Its `next` is ignored.
+    /// `TM_SIGNATURE_FUSED`): eigenpairs, times, min_time, max_time, quantiles and spectrum, in
+    /// place of `DescribeOptions::heat_eigenpairs` and `heat_spectrum`.
     pub heat: Option<HeatDescribeOptions>,
+    /// BDLA's (and the fused kind's BDLA part): seed_count and normal_angle_threshold_deg in place
+    /// of the shared ones, and min_final_fraction and distances (0.5.0).
+    pub bdla: Option<BdlaDescribeOptions>,
+    /// D2's sample_pairs, bins and seed, in place of `DescribeOptions::d2_*`.
+    pub d2: Option<D2DescribeOptions>,
+    /// MLSD's min_branch_fraction, centre_samples and noise_filter (0.5.0).
+    pub mlsd: Option<MlsdDescribeOptions>,
+    /// The strings kind's (and the fused kind's strings part): `DescribeOptions::strings_*`, and
+    /// tip_radius_factor and node_spacing_factor (0.5.0).
+    pub strings: Option<StringsDescribeOptions>,
+    /// MRG's resolution and base_vertices, in place of `DescribeOptions::mrg_*`.
+    pub mrg: Option<MrgDescribeOptions>,
 }
 
 impl KindOptions {
     /// These options with the heat link `heat`.
     pub fn with_heat(mut self, heat: HeatDescribeOptions) -> KindOptions {
         self.heat = Some(heat);
+        self
+    }
+    /// These options with the BDLA link `bdla`.
+    pub fn with_bdla(mut self, bdla: BdlaDescribeOptions) -> KindOptions {
+        self.bdla = Some(bdla);
+        self
+    }
+    /// These options with the D2 link `d2`.
+    pub fn with_d2(mut self, d2: D2DescribeOptions) -> KindOptions {
+        self.d2 = Some(d2);
+        self
+    }
+    /// These options with the MLSD link `mlsd`.
+    pub fn with_mlsd(mut self, mlsd: MlsdDescribeOptions) -> KindOptions {
+        self.mlsd = Some(mlsd);
+        self
+    }
+    /// These options with the strings link `strings`.
+    pub fn with_strings(mut self, strings: StringsDescribeOptions) -> KindOptions {
+        self.strings = Some(strings);
+        self
+    }
+    /// These options with the MRG link `mrg`.
+    pub fn with_mrg(mut self, mrg: MrgDescribeOptions) -> KindOptions {
+        self.mrg = Some(mrg);
+        self
+    }
+}
+
+/// The per-kind distance options of one call, each chained from `DistanceOptions::next` by
+/// [`Signature::distance_with`], [`Signature::match_with_kinds`] and [`Context::index_with`]. The
+/// default chains nothing. A link's fields replace the `DistanceOptions` fields of the same
+/// meaning (which the library still checks); start each from its `Default`.
+///
+/// ```no_run
+/// # let ctx = topomatch::Context::new()?;
+/// # let a = ctx.load_mesh("cat0.off", &Default::default())?.describe(&Default::default())?;
+/// # let b = ctx.load_mesh("cat1.off", &Default::default())?.describe(&Default::default())?;
+/// let heat = topomatch::HeatDistanceOptions { spectrum_weight: 0.02, ..Default::default() };
+/// let kinds = topomatch::KindDistanceOptions::default().with_heat(heat);
+/// let d = a.distance_with(&b, None, &kinds)?;
+/// # Ok::<(), topomatch::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, Default)]
+#[non_exhaustive] // a kind's new options arrive as a new field here
+pub struct KindDistanceOptions {
+    /// The heat kind's (and the fused kind's heat part): spectrum_weight, in place of
+    /// `DistanceOptions::heat_spectrum_weight`.
+    pub heat: Option<HeatDistanceOptions>,
+    /// The fused kind's strings_weight and heat_exponent, in place of `fused_*`.
+    pub fused: Option<FusedDistanceOptions>,
+    /// MLSD's w_t and w_s, in place of `mlsd_w_t` and `mlsd_w_s`.
+    pub mlsd: Option<MlsdDistanceOptions>,
+    /// The strings kind's (and the fused kind's strings part) alpha, in place of `strings_alpha`.
+    pub strings: Option<StringsDistanceOptions>,
+    /// MRG's weight, in place of `mrg_weight`.
+    pub mrg: Option<MrgDistanceOptions>,
+}
+
+impl KindDistanceOptions {
+    /// These options with the heat link `heat`.
+    pub fn with_heat(mut self, heat: HeatDistanceOptions) -> KindDistanceOptions {
+        self.heat = Some(heat);
+        self
+    }
+    /// These options with the fused link `fused`.
+    pub fn with_fused(mut self, fused: FusedDistanceOptions) -> KindDistanceOptions {
+        self.fused = Some(fused);
+        self
+    }
+    /// These options with the MLSD link `mlsd`.
+    pub fn with_mlsd(mut self, mlsd: MlsdDistanceOptions) -> KindDistanceOptions {
+        self.mlsd = Some(mlsd);
+        self
+    }
+    /// These options with the strings link `strings`.
+    pub fn with_strings(mut self, strings: StringsDistanceOptions) -> KindDistanceOptions {
+        self.strings = Some(strings);
+        self
+    }
+    /// These options with the MRG link `mrg`.
+    pub fn with_mrg(mut self, mrg: MrgDistanceOptions) -> KindDistanceOptions {
+        self.mrg = Some(mrg);
         self
     }
 }
@@ -264,16 +422,36 @@ fn with_chain<R>(
     call: impl FnOnce(&mut sys::tm_describe_options) -> R,
 ) -> R {
     let mut o = *options;
-    let heat = kinds.heat.map(|mut h| {
-        h.struct_size = h.struct_size.min(std::mem::size_of::<HeatDescribeOptions>() as u32);
-        h.next = ptr::null();
-        h
-    });
-    o.next = match &heat {
-        Some(h) => h as *const HeatDescribeOptions as *const c_void,
-        None => ptr::null(),
-    };
+    let (mut heat, mut bdla, mut d2, mut mlsd, mut strings, mut mrg) =
+        (kinds.heat, kinds.bdla, kinds.d2, kinds.mlsd, kinds.strings, kinds.mrg);
+    let mut head = ptr::null();
+    push_link(&mut mrg, &mut head);
+    push_link(&mut strings, &mut head);
+    push_link(&mut mlsd, &mut head);
+    push_link(&mut d2, &mut head);
+    push_link(&mut bdla, &mut head);
+    push_link(&mut heat, &mut head);
+    o.next = head;
     call(&mut o)
+}
+
+/// As [`with_chain`] for the distance options (`None`: the library's defaults).
+fn with_distance_chain<R>(
+    options: Option<&DistanceOptions>,
+    kinds: &KindDistanceOptions,
+    call: impl FnOnce(&sys::tm_distance_options) -> R,
+) -> R {
+    let mut o = options.copied().unwrap_or_default();
+    let (mut heat, mut fused, mut mlsd, mut strings, mut mrg) =
+        (kinds.heat, kinds.fused, kinds.mlsd, kinds.strings, kinds.mrg);
+    let mut head = ptr::null();
+    push_link(&mut mrg, &mut head);
+    push_link(&mut strings, &mut head);
+    push_link(&mut mlsd, &mut head);
+    push_link(&mut fused, &mut head);
+    push_link(&mut heat, &mut head);
+    o.next = head;
+    call(&o)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -596,6 +774,24 @@ impl Context {
         })
     }
 
+    /// As [`Context::index`], with the distance options `distance` (`None`: the library's) and
+    /// the per-kind distance options `kinds` chained from them (see [`KindDistanceOptions`]), in
+    /// place of `options.distance`.
+    pub fn index_with(
+        &self,
+        options: &IndexOptions,
+        distance: Option<&DistanceOptions>,
+        kinds: &KindDistanceOptions,
+    ) -> Result<Index> {
+        with_distance_chain(distance, kinds, |d| {
+            let o = IndexOptions {
+                distance: d,
+                ..*options
+            };
+            self.index(&o)
+        })
+    }
+
     pub fn load_index(&self, path: impl AsRef<Path>) -> Result<Index> {
         let path = c_path(path.as_ref())?;
         let mut out = ptr::null_mut();
@@ -812,10 +1008,6 @@ impl Drop for Signature {
     }
 }
 
-fn opt_ptr<T>(o: Option<&T>) -> *const T {
-    o.map_or(ptr::null(), |o| o as *const T)
-}
-
 impl Signature {
     pub fn kind(&self) -> Result<i32> {
         let mut k = 0;
@@ -824,19 +1016,48 @@ impl Signature {
         Ok(k)
     }
 
-    /// The kind's distance to `other` (BDLA: EMD, a metric). `None`: default weights.
+    /// The kind's distance to `other` (BDLA: EMD, a metric). `None`: default weights. `options`'
+    /// raw `next` pointer is ignored here and in every distance call of this crate: per-kind
+    /// options go through [`Signature::distance_with`].
     pub fn distance(&self, other: &Signature, options: Option<&DistanceOptions>) -> Result<f64> {
+        self.distance_with(other, options, &KindDistanceOptions::default())
+    }
+
+    /// As [`Signature::distance`], with the per-kind distance options `kinds` chained for the call
+    /// (see [`KindDistanceOptions`]); a value out of range is `TM_ERROR_INVALID_ARGUMENT` with the
+    /// library's message.
+    pub fn distance_with(
+        &self,
+        other: &Signature,
+        options: Option<&DistanceOptions>,
+        kinds: &KindDistanceOptions,
+    ) -> Result<f64> {
         let mut d = 0.0;
-        self.ctx.check(unsafe {
-            sys::tm_signature_distance(self.ctx.raw(), self.ptr, other.ptr, opt_ptr(options), &mut d)
-        })?;
+        let status = with_distance_chain(options, kinds, |o| unsafe {
+            sys::tm_signature_distance(self.ctx.raw(), self.ptr, other.ptr, o, &mut d)
+        });
+        self.ctx.check(status)?;
         Ok(d)
     }
 
     /// The distance and the flow realising it, largest masses first.
     pub fn match_with(&self, other: &Signature, options: Option<&DistanceOptions>) -> Result<(f64, Vec<Flow>)> {
+        self.match_with_kinds(other, options, &KindDistanceOptions::default())
+    }
+
+    /// As [`Signature::match_with`], with the per-kind distance options `kinds` (see
+    /// [`KindDistanceOptions`]).
+    pub fn match_with_kinds(
+        &self,
+        other: &Signature,
+        options: Option<&DistanceOptions>,
+        kinds: &KindDistanceOptions,
+    ) -> Result<(f64, Vec<Flow>)> {
+        with_distance_chain(options, kinds, |o| self.match_raw(other, o))
+    }
+
+    fn match_raw(&self, other: &Signature, o: *const sys::tm_distance_options) -> Result<(f64, Vec<Flow>)> {
         let (mut count, mut d) = (0usize, 0.0);
-        let o = opt_ptr(options);
         self.ctx.check(unsafe {
             sys::tm_signature_match(
                 self.ctx.raw(),

@@ -7,7 +7,7 @@
 use std::os::raw::{c_char, c_void};
 
 pub const TOPOMATCH_VERSION_MAJOR: u32 = 0;
-pub const TOPOMATCH_VERSION_MINOR: u32 = 4;
+pub const TOPOMATCH_VERSION_MINOR: u32 = 5;
 pub const TOPOMATCH_VERSION_PATCH: u32 = 0;
 
 pub const TM_OK: i32 = 0;
@@ -56,6 +56,16 @@ pub const TM_SIGNATURE_HEAT: i32 = 7;
 pub const TM_FEATURE_POINT: i32 = 0;
 pub const TM_FEATURE_RING: i32 = 1;
 pub const TM_OPTIONS_HEAT_DESCRIBE: tm_options_type = 1;
+pub const TM_OPTIONS_BDLA_DESCRIBE: tm_options_type = 2;
+pub const TM_OPTIONS_D2_DESCRIBE: tm_options_type = 3;
+pub const TM_OPTIONS_MLSD_DESCRIBE: tm_options_type = 4;
+pub const TM_OPTIONS_STRINGS_DESCRIBE: tm_options_type = 5;
+pub const TM_OPTIONS_MRG_DESCRIBE: tm_options_type = 6;
+pub const TM_OPTIONS_HEAT_DISTANCE: tm_options_type = 7;
+pub const TM_OPTIONS_FUSED_DISTANCE: tm_options_type = 8;
+pub const TM_OPTIONS_MLSD_DISTANCE: tm_options_type = 9;
+pub const TM_OPTIONS_STRINGS_DISTANCE: tm_options_type = 10;
+pub const TM_OPTIONS_MRG_DISTANCE: tm_options_type = 11;
 
 pub type tm_status = i32;
 pub type tm_mesh_format = i32;
@@ -223,6 +233,64 @@ pub struct tm_heat_describe_options {
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
+pub struct tm_bdla_describe_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub seed_count: u32,
+    pub distances: tm_geodesic_method,
+    pub normal_angle_threshold_deg: f64,
+    pub min_final_fraction: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_d2_describe_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub sample_pairs: u32,
+    pub bins: u32,
+    pub seed: u64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_mlsd_describe_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub min_branch_fraction: f64,
+    pub centre_samples: u32,
+    pub noise_filter: i32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_strings_describe_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub sdf_rays: u32,
+    pub exact_integral: i32,
+    pub cone_angle_deg: f64,
+    pub base_vertices: u32,
+    pub tip_radius_factor: f64,
+    pub node_spacing_factor: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_mrg_describe_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub resolution: u32,
+    pub base_vertices: u32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
 pub struct tm_distance_options {
     pub struct_size: u32,
     pub w_geodesic: f64,
@@ -236,6 +304,54 @@ pub struct tm_distance_options {
     pub fused_strings_weight: f64,
     pub fused_heat_exponent: f64,
     pub heat_spectrum_weight: f64,
+    pub next: *const c_void,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_heat_distance_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub spectrum_weight: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_fused_distance_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub strings_weight: f64,
+    pub heat_exponent: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_mlsd_distance_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub w_t: f64,
+    pub w_s: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_strings_distance_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub alpha: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_mrg_distance_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub weight: f64,
 }
 
 #[repr(C)]
@@ -279,6 +395,7 @@ pub struct tm_capabilities_info {
     pub index_format_version: u32,
     pub with_flann: i32,
     pub with_assimp: i32,
+    pub options_types: u64,
 }
 
 #[repr(C)]
@@ -430,6 +547,18 @@ extern "C" {
     pub fn tm_describe_options_init(options: *mut tm_describe_options, struct_size: usize) -> tm_status;
     pub fn tm_heat_describe_options_init(options: *mut tm_heat_describe_options, struct_size: usize) -> tm_status;
     pub fn tm_distance_options_init(options: *mut tm_distance_options, struct_size: usize) -> tm_status;
+    pub fn tm_bdla_describe_options_init(options: *mut tm_bdla_describe_options, struct_size: usize) -> tm_status;
+    pub fn tm_d2_describe_options_init(options: *mut tm_d2_describe_options, struct_size: usize) -> tm_status;
+    pub fn tm_mlsd_describe_options_init(options: *mut tm_mlsd_describe_options, struct_size: usize) -> tm_status;
+    pub fn tm_strings_describe_options_init(options: *mut tm_strings_describe_options, struct_size: usize)
+        -> tm_status;
+    pub fn tm_mrg_describe_options_init(options: *mut tm_mrg_describe_options, struct_size: usize) -> tm_status;
+    pub fn tm_heat_distance_options_init(options: *mut tm_heat_distance_options, struct_size: usize) -> tm_status;
+    pub fn tm_fused_distance_options_init(options: *mut tm_fused_distance_options, struct_size: usize) -> tm_status;
+    pub fn tm_mlsd_distance_options_init(options: *mut tm_mlsd_distance_options, struct_size: usize) -> tm_status;
+    pub fn tm_strings_distance_options_init(options: *mut tm_strings_distance_options, struct_size: usize)
+        -> tm_status;
+    pub fn tm_mrg_distance_options_init(options: *mut tm_mrg_distance_options, struct_size: usize) -> tm_status;
     pub fn tm_signature_compute(
         context: *mut tm_context,
         mesh: *const tm_mesh,

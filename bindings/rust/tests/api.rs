@@ -51,7 +51,7 @@ fn version_matches_the_declarations() {
             sys::TOPOMATCH_VERSION_PATCH
         )
     );
-    assert_eq!(topomatch::version_string(), "0.4.0");
+    assert_eq!(topomatch::version_string(), "0.5.0");
     assert_eq!(topomatch::status_string(sys::TM_ERROR_TRUNCATED), "TM_ERROR_TRUNCATED");
 }
 
