@@ -7,21 +7,25 @@
 //   build/release/bench/bench_index --signatures DIR [--sizes 1000,10000,100000] [--queries 1000]
 //                                   [--brute 20] [--k 10] [--sigma 0.01] [--threads 2] [--flann 0|1]
 //                                   [--file PATH] [--keep 1] [--groups G] [--leaf L] [--method KIND]
+//                                   [--refine F]
 //
 // DIR holds .tms files of one kind (`topomatch describe MESHES... -o DIR [--method heat]`), which is
 // the index's kind; without --signatures the meshes under $TOPOMATCH_DATA_DIR are described first
-// with --method (bdla, heat or d2; default bdla), a few minutes. Perturbed copies: BDLA's
-// jitter_signature, the vector kinds' jitter_vector_signature (tests/support/signature_jitter.h).
+// with --method (bdla, heat, d2 or fused; default bdla), a few minutes. Perturbed copies: BDLA's
+// jitter_signature, the other kinds' jitter_vector_signature (tests/support/signature_jitter.h; for
+// fused both, its features and its heat part). fused is served by filter-and-refine (--refine F heat candidates
+// per neighbour, IndexOptions::refine_factor): its answers are not exact, so "same" counts the
+// queries answered exactly and a line gives the recall against brute force.
 #include "core/error.h"
 #include "core/file_io.h"
 #include "index/centroid_prefilter.h"
 #include "index/index_io.h"
 #include "index/signature_index.h"
 #include "io/mesh_io.h"
-#include "kinds/signature_distance.h"
-#include "mesh/repair.h"
 #include "kinds/describe.h"
+#include "kinds/signature_distance.h"
 #include "kinds/signature_io.h"
+#include "mesh/repair.h"
 #include "support/signature_jitter.h"
 
 #include <dirent.h>
@@ -99,6 +103,7 @@ int main(int argc, char** argv) {
                       // /dev/shm for memory)
   uint32_t groups = IndexOptions{}.bands_per_group, leaf = IndexOptions{}.leaf_size;
   SignatureKind kind = SignatureKind::kBdla;
+  uint32_t refine = IndexOptions{}.refine_factor;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--signatures")
@@ -125,8 +130,13 @@ int main(int argc, char** argv) {
       groups = static_cast<uint32_t>(std::stoul(v));
     else if (a == "--leaf")
       leaf = static_cast<uint32_t>(std::stoul(v));
-    else if (a == "--method" && (v == "bdla" || v == "heat" || v == "d2"))
-      kind = v == "bdla" ? SignatureKind::kBdla : v == "heat" ? SignatureKind::kHeat : SignatureKind::kD2;
+    else if (a == "--method" && (v == "bdla" || v == "heat" || v == "d2" || v == "fused"))
+      kind = v == "bdla"   ? SignatureKind::kBdla
+             : v == "heat" ? SignatureKind::kHeat
+             : v == "d2"   ? SignatureKind::kD2
+                           : SignatureKind::kFused;
+    else if (a == "--refine")
+      refine = static_cast<uint32_t>(std::stoul(v));
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -139,6 +149,8 @@ int main(int argc, char** argv) {
   }
   kind = real[0].kind;
   const auto jitter = [&](const Signature& s, uint64_t seed) {
+    if (kind == SignatureKind::kFused)  // its features and its heat part
+      return testing::jitter_vector_signature(testing::jitter_signature(s, sigma, seed), sigma, seed ^ 0x9e3779b9u);
     return kind == SignatureKind::kBdla ? testing::jitter_signature(s, sigma, seed)
                                         : testing::jitter_vector_signature(s, sigma, seed);
   };
@@ -165,6 +177,7 @@ int main(int argc, char** argv) {
     o.use_flann = flann;
     o.bands_per_group = groups;
     o.leaf_size = leaf;
+    o.refine_factor = refine;
     SignatureIndex index(o);
     double t0 = now();
     index.add_batch(ids, ptrs);
@@ -182,7 +195,7 @@ int main(int argc, char** argv) {
     }
     const size_t nb = std::min(brute, query_set.size());
     double brute_s = 0, index_b_s = 0;
-    size_t same = 0;
+    size_t same = 0, found = 0, wanted = 0;
     for (size_t i = 0; i < nb; ++i) {
       const Signature& q = query_set[i * (query_set.size() / nb)];
       t0 = now();
@@ -194,7 +207,16 @@ int main(int argc, char** argv) {
       bool eq = b.size() == x.size();
       for (size_t j = 0; eq && j < b.size(); ++j) eq = b[j].id == x[j].id && b[j].distance == x[j].distance;
       same += eq;
+      for (const auto& h : x)
+        found +=
+            static_cast<size_t>(std::count_if(b.begin(), b.end(), [&](const IndexHit& t) { return t.id == h.id; }));
+      wanted += b.size();
     }
+    if (!index.exact())
+      std::printf(
+          "# N=%zu: filter-and-refine (%s candidates x %u): recall@%zu against brute force %.4f over %zu queries\n", n,
+          signature_kind_name(index.filter()->kind()), refine, k,
+          wanted ? static_cast<double>(found) / static_cast<double>(wanted) : 1.0, nb);
     // Scale of the data: the mean k-th neighbour distance against the median distance to the library.
     std::vector<double> spread;
     for (size_t i = 0; i < std::min<size_t>(n, 400); ++i)
@@ -231,7 +253,7 @@ int main(int argc, char** argv) {
                 bytes.size() / 1e6, same, nb);
     std::fflush(stdout);
     if (loaded.size() != index.size()) return 1;
-    if (same != nb) return 1;
+    if (index.exact() && same != nb) return 1;
   }
   return 0;
 }

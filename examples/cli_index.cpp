@@ -20,7 +20,8 @@
 namespace {
 
 const char* kIndexUsage =
-    "usage: topomatch index build INPUT... -o LIBRARY.tmi [--method heat|bdla|d2] [--threads N] [--leaf N] [--json]\n"
+    "usage: topomatch index build INPUT... -o LIBRARY.tmi [--method heat|bdla|d2|fused] [--threads N] [--leaf N]\n"
+    "                          [--json]\n"
     "       topomatch index add LIBRARY.tmi INPUT... [--first-id N] [--json]\n"
     "       topomatch index info LIBRARY.tmi [--verify] [--json]\n"
     "  INPUT is a mesh (.obj .off .ply .stl), a signature (.tms), or a folder: a dataset folder\n"
@@ -28,7 +29,9 @@ const char* kIndexUsage =
     "  folder its mesh and .tms files in name order. Entries get ids 0, 1, 2, ... in input\n"
     "  order (add: after the largest id, or from --first-id) and their path as label. build\n"
     "  describes every mesh with the kind of --method (default heat, the library's default kind;\n"
-    "  any kind whose distance is a metric: heat, bdla, d2) and its default options, then builds\n"
+    "  any kind whose distance is a metric: heat, bdla, d2, answered exactly; or fused, answered by\n"
+    "  filter-and-refine: its heat part's 10 x K nearest re-ranked by the fused distance, which can\n"
+    "  miss a neighbour) and its default options, then builds\n"
     "  the tree once (--threads for the build, default 1); .tms inputs must be of that kind. add\n"
     "  and query describe with the library's kind.\n"
     "  The library file is replaced atomically. info --verify recomputes every distance the tree\n"
@@ -41,9 +44,10 @@ const char* kQueryUsage =
     "  The K (default 10) nearest entries of the library to a mesh or .tms signature, nearest\n"
     "  first, with id, label and distance (the library's kind: a mesh is described with it); or,\n"
     "  with --radius, every entry within R. Also prints how many exact distance evaluations the\n"
-    "  search needed out of the library's size.\n"
-    "  --json  {\"query\", \"entries\", \"exact_evaluations\", \"hits\": [{\"rank\", \"id\", \"label\",\n"
-    "          \"distance\"}]}\n";
+    "  search needed out of the library's size. A fused library answers by filter-and-refine (not\n"
+    "  exact, no --radius).\n"
+    "  --json  {\"query\", \"entries\", \"exact_evaluations\", \"exact\", \"hits\": [{\"rank\", \"id\",\n"
+    "          \"label\", \"distance\"}]}\n";
 
 using cli::bad_number;
 using cli::fail;
@@ -119,6 +123,15 @@ tm_status signature_of(tm_context* ctx, const std::string& path, tm_signature_ki
   if (st == TM_OK) st = tm_signature_compute(ctx, mesh, &d, out);
   tm_mesh_destroy(mesh);
   return st;
+}
+
+// Whether an index of this kind answers exactly: its distance is a metric (fused is served by
+// filter-and-refine).
+bool exact_kind(tm_signature_kind kind) {
+  tm_signature_kind_info info;
+  std::memset(&info, 0, sizeof info);
+  info.struct_size = sizeof info;
+  return tm_signature_kind_get_info(kind, &info) == TM_OK && info.is_metric;
 }
 
 tm_signature_kind kind_of(tm_context* ctx, const tm_index* index) {
@@ -312,17 +325,21 @@ int index_info(tm_context* ctx, int argc, char** argv) {
                   w.w_curvature, w.w_area, w.w_distance);
   else if (info.kind == TM_SIGNATURE_HEAT)
     std::snprintf(distance, sizeof distance, "mean |quantile difference| + %.3g x ShapeDNA L2", w.heat_spectrum_weight);
+  else if (info.kind == TM_SIGNATURE_FUSED)
+    std::snprintf(distance, sizeof distance,
+                  "(EMD + %.3g x strings) x heat^%.3g, by filter-and-refine over the heat part (not exact)",
+                  w.fused_strings_weight, w.fused_heat_exponent);
   else
     std::snprintf(distance, sizeof distance, "L1 between the histograms");
   if (json) {
     std::printf(
         "{\"path\":%s,\"kind\":%s,\"entries\":%llu,\"file_bytes\":%lld,\"tree_depth\":%llu,\"leaf_size\":%u,"
         "\"signature_bytes\":%llu,\"index_bytes\":%llu,\"prefilter\":\"%s\","
-        "\"weights\":[%.9g,%.9g,%.9g,%.9g],\"heat_spectrum_weight\":%.9g,\"verified\":%s}\n",
+        "\"weights\":[%.9g,%.9g,%.9g,%.9g],\"heat_spectrum_weight\":%.9g,\"exact\":%s,\"verified\":%s}\n",
         json_string(argv[0]).c_str(), json_string(cli::kind_name(info.kind)).c_str(), (unsigned long long)info.entries,
         file_bytes, (unsigned long long)info.tree_depth, info.leaf_size, (unsigned long long)info.signature_bytes,
         (unsigned long long)info.index_bytes, prefilter, w.w_geodesic, w.w_curvature, w.w_area, w.w_distance,
-        w.heat_spectrum_weight, verify ? "true" : "false");
+        w.heat_spectrum_weight, exact_kind(info.kind) ? "true" : "false", verify ? "true" : "false");
   } else {
     std::printf(
         "%s\n  kind         %s\n  entries      %llu (file %lld bytes)\n  tree         depth %llu, leaves of up to %u\n"
@@ -408,8 +425,9 @@ int cmd_query(tm_context* ctx, int argc, char** argv) {
   } else {
     hits.resize(count);
     if (json) {
-      std::printf("{\"query\":%s,\"entries\":%llu,\"exact_evaluations\":%llu,\"hits\":[", json_string(pos[1]).c_str(),
-                  (unsigned long long)stats.entries, (unsigned long long)stats.exact_evaluations);
+      std::printf("{\"query\":%s,\"entries\":%llu,\"exact_evaluations\":%llu,\"exact\":%s,\"hits\":[",
+                  json_string(pos[1]).c_str(), (unsigned long long)stats.entries,
+                  (unsigned long long)stats.exact_evaluations, exact_kind(kind_of(ctx, index)) ? "true" : "false");
       for (size_t i = 0; i < hits.size(); ++i)
         std::printf("%s{\"rank\":%zu,\"id\":%llu,\"label\":%s,\"distance\":%.17g}", i ? "," : "", i + 1,
                     (unsigned long long)hits[i].id, json_string(label_of(ctx, index, hits[i].id)).c_str(),
@@ -423,6 +441,8 @@ int cmd_query(tm_context* ctx, int argc, char** argv) {
       std::printf("%llu exact distance evaluations for %llu entries (%.1f%%)\n",
                   (unsigned long long)stats.exact_evaluations, (unsigned long long)stats.entries,
                   stats.entries ? 100.0 * stats.exact_evaluations / stats.entries : 0.0);
+      if (!exact_kind(kind_of(ctx, index)))
+        std::printf("filter-and-refine: the heat part's nearest re-ranked by the fused distance (not exact)\n");
     }
   }
   tm_signature_destroy(q);

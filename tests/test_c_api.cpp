@@ -60,7 +60,8 @@ TEST(CApi, capabilities_describe_the_kinds_of_this_build) {
   EXPECT_EQ(c.metric_kinds,
             (uint64_t{1} << TM_SIGNATURE_BDLA) | (uint64_t{1} << TM_SIGNATURE_D2) | (uint64_t{1} << TM_SIGNATURE_HEAT));
   EXPECT_TRUE(c.indexable_kinds & (uint64_t{1} << TM_SIGNATURE_BDLA));
-  EXPECT_EQ(c.indexable_kinds & ~c.metric_kinds, 0u);  // the index needs a metric
+  // The index needs a metric, or a kind it filters by one (fused, served by filter-and-refine).
+  EXPECT_EQ(c.indexable_kinds & ~c.metric_kinds, uint64_t{1} << TM_SIGNATURE_FUSED);
   EXPECT_EQ(c.signature_format_version, 3u);
   EXPECT_GE(c.index_format_version, 1u);
   EXPECT_TRUE(c.with_flann == 0 || c.with_flann == 1);

@@ -2,8 +2,8 @@
 // signature, compared by (EMD + w x string distance) x heat distance ^ b. Each part must equal its
 // own kind's signature, the distance must be exactly that, files of format version 1 (no heat
 // part) must still load and compare among themselves, the saved form must reject every corruption
-// (also a part of the wrong kind and a fused part nested in a fused signature), and the index must
-// refuse it (not a metric).
+// (also a part of the wrong kind and a fused part nested in a fused signature), and an index of
+// another kind must refuse it (a fused index is served by filter-and-refine: test_refine_index.cpp).
 #include "core/checksum.h"
 #include "core/error.h"
 #include "index/signature_index.h"
@@ -339,7 +339,7 @@ TEST(Fused, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_cl
   }
 }
 
-TEST(Fused, the_index_refuses_it) {
+TEST(Fused, an_index_of_another_kind_refuses_it) {
   const Signature s = describe_mesh(creature(CreatureClass::kHand, 1), of_kind(SignatureKind::kFused));
   SignatureIndex index;
   EXPECT_EQ(code_of([&] { index.add(1, s); }), ErrorCode::kInvalidArgument);
@@ -415,7 +415,7 @@ TEST(Fused, kind_through_the_c_abi) {
   double matched = -1;
   ASSERT_EQ(tm_signature_match(ctx, sig[0], sig[2], nullptr, nullptr, 0, &count, &matched), TM_OK);
   EXPECT_GE(count, nf);
-  // Through bytes and back, and into an index: refused.
+  // Through bytes and back, and into an index of another kind: refused.
   size_t size = 0;
   ASSERT_EQ(tm_signature_serialize(ctx, sig[0], nullptr, 0, &size), TM_OK);
   std::vector<uint8_t> buf(size);

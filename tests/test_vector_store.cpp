@@ -196,8 +196,7 @@ INSTANTIATE_TEST_SUITE_P(Kinds, VectorIndex, ::testing::Values(SignatureKind::kH
                          });
 
 TEST(VectorIndexRefusals, kinds_whose_distance_is_not_a_metric_are_refused) {
-  for (SignatureKind kind :
-       {SignatureKind::kMlsd, SignatureKind::kStrings, SignatureKind::kReeb, SignatureKind::kFused}) {
+  for (SignatureKind kind : {SignatureKind::kMlsd, SignatureKind::kStrings, SignatureKind::kReeb}) {
     std::string why;
     EXPECT_FALSE(index_kind_supported(kind, &why));
     EXPECT_NE(why.find("not a metric"), std::string::npos) << why;
@@ -206,8 +205,8 @@ TEST(VectorIndexRefusals, kinds_whose_distance_is_not_a_metric_are_refused) {
     expect_code(
         ErrorCode::kInvalidArgument, [&] { SignatureIndex index(o); }, "not a metric");
   }
-  for (SignatureKind kind : {SignatureKind::kBdla, SignatureKind::kHeat, SignatureKind::kD2})
-    EXPECT_TRUE(index_kind_supported(kind));
+  for (SignatureKind kind : {SignatureKind::kBdla, SignatureKind::kHeat, SignatureKind::kD2, SignatureKind::kFused})
+    EXPECT_TRUE(index_kind_supported(kind));  // fused by filter-and-refine (test_refine_index.cpp)
   IndexOptions o;
   o.kind = static_cast<SignatureKind>(99);
   expect_code(

@@ -5,6 +5,8 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "index/centroid_prefilter.h"
+#include "kinds/kind_table.h"
+#include "kinds/signature_io.h"
 
 #include <algorithm>
 #include <cmath>
@@ -120,6 +122,106 @@ class Emitter {
 }  // namespace
 
 struct IndexCodec {
+  // Format version 3, the filter-and-refine kinds (index_io.h): the filter index's saved form and
+  // each entry's own signature, by increasing id.
+  static constexpr size_t kRefineHeaderBytes = 104;
+
+  static std::vector<uint64_t> refine_ids(const SignatureIndex& ix) {
+    std::vector<uint64_t> ids;
+    ids.reserve(ix.refined_.size());
+    for (const auto& entry : ix.refined_) ids.push_back(entry.first);
+    std::sort(ids.begin(), ids.end());
+    return ids;
+  }
+
+  // The caller holds the reader lock.
+  static size_t refine_size(const SignatureIndex& ix) {
+    size_t n = kRefineHeaderBytes + serialized_index_size(*ix.filter_) + 4;
+    for (const auto& entry : ix.refined_) n += 12 + serialized_signature_size(entry.second);
+    return n;
+  }
+
+  static std::string refine_save(const SignatureIndex& ix) {
+    std::string out;
+    out.reserve(refine_size(ix));
+    const std::string filter = serialize_index(*ix.filter_);
+    Emitter w([&](const uint8_t* p, size_t n) { out.append(reinterpret_cast<const char*>(p), n); });
+    w.bytes(kMagic, 4);
+    w.u16(3);
+    w.u16(kByteOrderMark);
+    w.u32(static_cast<uint32_t>(ix.options_.kind));
+    w.u32(static_cast<uint32_t>(ix.filter_->options().kind));
+    w.u32(ix.options_.refine_factor);
+    w.u32(0);
+    const DistanceOptions& d = ix.options_.distance;
+    for (double x : {d.bdla.w_geodesic, d.bdla.w_curvature, d.bdla.w_area, d.bdla.w_distance, d.bdla.kind_penalty,
+                     d.strings.alpha, d.fused.strings_weight, d.fused.heat_exponent})
+      w.f64(x);
+    w.u64(ix.refined_.size());
+    w.u64(filter.size());
+    w.bytes(filter.data(), filter.size());
+    for (uint64_t id : refine_ids(ix)) {
+      const std::string sig = serialize_signature(ix.refined_.at(id));
+      w.u64(id);
+      w.u32(static_cast<uint32_t>(sig.size()));
+      w.bytes(sig.data(), sig.size());
+    }
+    w.finish();
+    return out;
+  }
+
+  static SignatureIndex refine_load(const uint8_t* data, size_t size) {
+    ByteReader r(data, size, "index");
+    r.need(kRefineHeaderBytes + 4);
+    if (crc32c(data, size - 4) != static_cast<uint32_t>(get_le<uint32_t>(data + size - 4)))
+      corrupt("checksum mismatch");
+    r.take(8);  // magic, version, byte order: checked by load
+    const uint32_t kind = r.u32(), filter_kind = r.u32();
+    const KindEntry* entry = find_kind(static_cast<SignatureKind>(kind));
+    if (!entry || entry->index != IndexStorage::kRefine || static_cast<uint32_t>(entry->filter_kind) != filter_kind)
+      fail(ErrorCode::kVersionMismatch, "index: signature kind " + std::to_string(kind) + " filtered by kind " +
+                                            std::to_string(filter_kind) +
+                                            " is not one this library indexes in format version 3");
+    const uint32_t refine_factor = r.u32();
+    if (r.u32() != 0) fail(ErrorCode::kMalformed, "index: reserved header bytes are not zero");
+    double v[8];
+    for (double& x : v) x = r.f64();
+    const uint64_t n = r.u64(), filter_bytes = r.u64();
+    if (filter_bytes > r.remaining() - 4) corrupt("the filter index runs past the file");
+    const uint8_t* filter_data = r.take(static_cast<size_t>(filter_bytes));
+    // The filter index is of a kind stored in format version 1 or 2, so this recursion stops here.
+    SignatureIndex filter = load(filter_data, static_cast<size_t>(filter_bytes));
+    if (static_cast<uint32_t>(filter.options().kind) != filter_kind) corrupt("the filter index is of another kind");
+    if (n != filter.size() || n > (r.remaining() - 4) / 12) corrupt("entry count does not match the filter index");
+    IndexOptions o = filter.options();
+    o.kind = static_cast<SignatureKind>(kind);
+    o.refine_factor = refine_factor;
+    o.distance.bdla.w_geodesic = v[0];
+    o.distance.bdla.w_curvature = v[1];
+    o.distance.bdla.w_area = v[2];
+    o.distance.bdla.w_distance = v[3];
+    o.distance.bdla.kind_penalty = v[4];
+    o.distance.strings.alpha = v[5];
+    o.distance.fused.strings_weight = v[6];
+    o.distance.fused.heat_exponent = v[7];
+    SignatureIndex ix(o);  // checks the options (Error(kInvalidArgument) -> malformed below)
+    ix.filter_ = std::make_unique<SignatureIndex>(std::move(filter));
+    ix.refined_.reserve(static_cast<size_t>(n));
+    for (uint64_t i = 0; i < n; ++i) {
+      const size_t at = r.offset();
+      r.need(12);
+      const uint64_t id = r.u64();
+      const uint32_t length = r.u32();
+      if (length > r.remaining() - 4) corrupt("entry at byte " + std::to_string(at) + " runs past the file");
+      Signature s = deserialize_signature(r.take(length), length);
+      if (s.kind != o.kind) corrupt("entry " + std::to_string(id) + " is of another kind");
+      if (!ix.filter_->contains(id)) corrupt("entry " + std::to_string(id) + " is not in the filter index");
+      if (!ix.refined_.emplace(id, std::move(s)).second) corrupt("repeated id " + std::to_string(id));
+    }
+    if (r.remaining() != 4) fail(ErrorCode::kMalformed, "index: trailing bytes");
+    return ix;
+  }
+
   // Bytes the saved form takes.
   static size_t saved_size(const SignatureIndex& ix, bool& labels, size_t& label_bytes, size_t& leaf_entries) {
     labels = !ix.labels_.empty();
@@ -138,6 +240,7 @@ struct IndexCodec {
 
   static size_t size(const SignatureIndex& ix) {
     std::shared_lock<std::shared_mutex> lock(ix.mutex_);
+    if (ix.filter_) return refine_size(ix);
     bool labels;
     size_t label_bytes, leaf_entries;
     return saved_size(ix, labels, label_bytes, leaf_entries);
@@ -145,6 +248,7 @@ struct IndexCodec {
 
   static std::string save(const SignatureIndex& ix) {
     std::shared_lock<std::shared_mutex> lock(ix.mutex_);
+    if (ix.filter_) return refine_save(ix);
     bool labels;
     size_t label_bytes, leaf_entries;
     std::string out;
@@ -156,7 +260,12 @@ struct IndexCodec {
   static void save_file(const SignatureIndex& ix, const std::string& path) {
     std::shared_lock<std::shared_mutex> lock(ix.mutex_);
     AtomicFileWriter file(path);
-    emit(ix, [&](const uint8_t* p, size_t n) { file.write(p, n); });
+    if (ix.filter_) {
+      const std::string bytes = refine_save(ix);
+      file.write(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+    } else {
+      emit(ix, [&](const uint8_t* p, size_t n) { file.write(p, n); });
+    }
     file.commit();
   }
 
@@ -169,7 +278,7 @@ struct IndexCodec {
     w.bytes(kMagic, 4);
     const VectorStore* vs = ix.vectors_.get();
     // BDLA indexes keep format version 1, so that older libraries still read them.
-    w.u16(vs ? kIndexFormatVersion : 1);
+    w.u16(vs ? 2 : 1);
     w.u16(kByteOrderMark);
     w.u32(static_cast<uint32_t>(ix.options_.kind));
     if (vs) {
@@ -254,6 +363,14 @@ struct IndexCodec {
                                             " is not supported (this library reads 1.." +
                                             std::to_string(kIndexFormatVersion) + ")");
     if (r.u16() != kByteOrderMark) fail(ErrorCode::kVersionMismatch, "index: written with another byte order");
+    if (version == 3) {
+      try {
+        return refine_load(data, size);
+      } catch (const Error& e) {
+        if (e.code() == ErrorCode::kInvalidArgument) fail(ErrorCode::kMalformed, std::string(e.what()));
+        throw;
+      }
+    }
     const uint32_t kind = r.u32();
     // Version 1 holds BDLA signatures; version 2 the vector kinds (heat, D2).
     const bool vector_kind = vector_store_kind(static_cast<SignatureKind>(kind));

@@ -1,5 +1,6 @@
 // The saved form of a SignatureIndex: little-endian, self-describing, checksummed. Version 1 holds
-// BDLA signatures (and is still what BDLA indexes are written as); version 2 the vector kinds.
+// BDLA signatures (and is still what BDLA indexes are written as); version 2 the vector kinds;
+// version 3 the filter-and-refine kinds.
 //
 // Version 1 (BDLA):
 //   offset  size  field
@@ -40,6 +41,22 @@
 //   144     ...   T times (f64); N slots as above with feature count 1; N entries: Q x f32, S x f64;
 //                 then the tree, labels and CRC as above
 //
+// Version 3 (filter-and-refine kinds: fused, filtered by heat; signature_index.h):
+//   0       4     magic "TMIX"
+//   4       2     format version (3)
+//   6       2     byte-order mark 0x0102
+//   8       4     signature kind (6, fused)
+//   12      4     filter kind (7, heat)
+//   16      4     refine factor
+//   20      4     zero
+//   24      64    the kind's distance: W1..W4, kind penalty, strings alpha, strings weight, heat exponent (f64)
+//   88      8     entries N
+//   96      8     filter index bytes L
+//   104     L     the filter index's saved form (a complete version 1 or 2 file with its own checksum;
+//                 its options are the index's leaf size, seed, ... and the heat spectrum weight)
+//   ...           N entries by increasing id: id u64, signature bytes u32, the signature's saved form
+//   end-4   4     CRC-32C of every byte before it
+//
 // Every count is checked against the bytes present before anything is allocated, the checksum
 // before anything is parsed, and every value (masses summing to 1, histogram values, ids unique
 // among live entries, a tree that reaches each slot exactly once) before the index is returned.
@@ -53,11 +70,12 @@
 
 namespace topomatch {
 
-constexpr uint16_t kIndexFormatVersion = 2;  // the newest this library reads and writes
+constexpr uint16_t kIndexFormatVersion = 3;  // the newest this library reads and writes
 
 std::string serialize_index(const SignatureIndex& index);
-// serialize_index(index).size() from the index's counts, without encoding (both format versions:
-// a pass over the slots' labels and the tree's leaves, no signature is read).
+// serialize_index(index).size() from the index's counts, without encoding (versions 1 and 2: a
+// pass over the slots' labels and the tree's leaves, no signature is read; version 3 adds each
+// entry's serialized_signature_size).
 size_t serialized_index_size(const SignatureIndex& index);
 // Throws Error: kTruncated, kMalformed, kVersionMismatch (newer version, other byte order, other
 // kind), kCorruptData (checksum or structure).

@@ -4,6 +4,7 @@
 #include "core/random.h"
 #include "index/centroid_prefilter.h"
 #include "kinds/kind_table.h"
+#include "kinds/signature_io.h"
 
 #include <algorithm>
 #include <cmath>
@@ -68,7 +69,8 @@ bool index_kind_supported(SignatureKind kind, std::string* why) {
     *why = !k ? "signature kind " + std::to_string(static_cast<uint32_t>(kind)) + " is unknown"
               : std::string(k->label) +
                     " signatures cannot be indexed: their distance is not a metric (it breaks the triangle "
-                    "inequality), so the tree's pruning would lose answers; index the heat, BDLA or D2 kind";
+                    "inequality), so the tree's pruning would lose answers; index the heat, BDLA or D2 kind (or fused, "
+                    "served by filter-and-refine)";
   return false;
 }
 
@@ -183,7 +185,14 @@ SignatureIndex::SignatureIndex(const IndexOptions& options) : options_(options) 
   if (!(options.max_dead_fraction > 0 && options.max_dead_fraction <= 1))
     fail(ErrorCode::kInvalidArgument, "index: max_dead_fraction must be in (0, 1]");
   if (options.num_threads > 256) fail(ErrorCode::kInvalidArgument, "index: num_threads must be at most 256");
-  if (find_kind(options.kind)->index == IndexStorage::kFeatures) {
+  if (options.refine_factor == 0 || options.refine_factor > 1000)
+    fail(ErrorCode::kInvalidArgument, "index: refine_factor must be in [1, 1000]");
+  const KindEntry& entry = *find_kind(options.kind);
+  if (entry.index == IndexStorage::kRefine) {
+    IndexOptions filter = options;
+    filter.kind = entry.filter_kind;
+    filter_ = std::make_unique<SignatureIndex>(filter);
+  } else if (entry.index == IndexStorage::kFeatures) {
     bound_ = std::make_unique<CentroidBound>(options.distance.bdla, options.bands_per_group);
     prefilter_ = std::make_unique<CentroidPrefilter>(*bound_, options.use_flann);
   } else {
@@ -208,7 +217,9 @@ SignatureIndex::SignatureIndex(SignatureIndex&& o) noexcept
       tree_(std::move(o.tree_)),
       live_count_(o.live_count_),
       built_count_(o.built_count_),
-      prefilter_(std::move(o.prefilter_)) {}
+      prefilter_(std::move(o.prefilter_)),
+      filter_(std::move(o.filter_)),
+      refined_(std::move(o.refined_)) {}
 
 SignatureIndex& SignatureIndex::operator=(SignatureIndex&& o) noexcept {
   if (this != &o) {
@@ -225,11 +236,14 @@ SignatureIndex& SignatureIndex::operator=(SignatureIndex&& o) noexcept {
     live_count_ = o.live_count_;
     built_count_ = o.built_count_;
     prefilter_ = std::move(o.prefilter_);
+    filter_ = std::move(o.filter_);
+    refined_ = std::move(o.refined_);
   }
   return *this;
 }
 
 size_t SignatureIndex::size() const {
+  if (filter_) return filter_->size();
   std::shared_lock<std::shared_mutex> lock(mutex_);
   return live_count_;
 }
@@ -286,17 +300,32 @@ void SignatureIndex::append_entry(uint64_t id, uint32_t slot) {
 }
 
 bool SignatureIndex::contains(uint64_t id) const {
+  if (filter_) return filter_->contains(id);
   std::shared_lock<std::shared_mutex> lock(mutex_);
   return find_slot(id) != kVpNone;
 }
 
+void SignatureIndex::check_kind(const Signature& s, const char* what) const {
+  if (s.kind != options_.kind)
+    fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(options_.kind) +
+                                          " signatures; " + what + " " + signature_kind_name(s.kind));
+}
+
 void SignatureIndex::add(uint64_t id, const Signature& signature) {
   std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (filter_) {
+    check_kind(signature, "this one is");
+    const Signature part = find_kind(options_.kind)->filter_part(signature);
+    std::unordered_map<uint64_t, Signature> node;
+    node.emplace(id, signature);
+    refined_.reserve(refined_.size() + 1);
+    filter_->add(id, part);  // refuses a present id
+    refined_.merge(node);    // reserved above: moves the node, allocates nothing
+    return;
+  }
   if (find_slot(id) != kVpNone)
     fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is already present");
-  if (signature.kind != options_.kind)
-    fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(options_.kind) +
-                                          " signatures; this one is " + signature_kind_name(signature.kind));
+  check_kind(signature, "this one is");
   const size_t slots_before = ids_.size(), live_before = live_count_;
   const bool had_layout = vectors_ && vectors_->has_layout();
   const uint32_t slot = vectors_ ? vectors_->add(signature) : store_.add(signature);
@@ -346,6 +375,27 @@ bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vect
                                const Progress& progress) {
   if (ids.size() != signatures.size()) fail(ErrorCode::kInvalidArgument, "index: ids and signatures differ in count");
   std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (filter_) {
+    // Everything that can fail happens before the filter index changes, and nothing after it.
+    const KindEntry& entry = *find_kind(options_.kind);
+    std::vector<Signature> parts;
+    parts.reserve(signatures.size());
+    std::unordered_map<uint64_t, Signature> staged;
+    staged.reserve(signatures.size());
+    for (size_t i = 0; i < signatures.size(); ++i) {
+      if (!signatures[i]) fail(ErrorCode::kInvalidArgument, "index: null signature");
+      check_kind(*signatures[i], "one of the batch is");
+      parts.push_back(entry.filter_part(*signatures[i]));
+      if (!staged.emplace(ids[i], *signatures[i]).second)
+        fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(ids[i]) + " is repeated or already present");
+    }
+    std::vector<const Signature*> part_list(parts.size());
+    for (size_t i = 0; i < parts.size(); ++i) part_list[i] = &parts[i];
+    refined_.reserve(refined_.size() + staged.size());
+    if (!filter_->add_batch(ids, part_list, progress)) return false;
+    refined_.merge(staged);  // reserved above: moves the nodes, no rehash
+    return true;
+  }
   {
     std::unordered_set<uint64_t> seen;
     for (uint64_t id : ids)
@@ -358,9 +408,7 @@ bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vect
   if (vectors_) staged_vectors = std::make_unique<VectorStore>(vectors_->compacted({}));  // same layout, empty
   for (const Signature* s : signatures) {
     if (!s) fail(ErrorCode::kInvalidArgument, "index: null signature");
-    if (s->kind != options_.kind)
-      fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(options_.kind) +
-                                            " signatures; one of the batch is " + signature_kind_name(s->kind));
+    check_kind(*s, "one of the batch is");
     if (staged_vectors)
       staged_vectors->add(*s);
     else
@@ -396,6 +444,11 @@ bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vect
 
 bool SignatureIndex::remove(uint64_t id) {
   std::unique_lock<std::shared_mutex> lock(mutex_);
+  if (filter_) {
+    if (!filter_->remove(id)) return false;
+    refined_.erase(id);
+    return true;
+  }
   const uint32_t slot = find_slot(id);
   if (slot == kVpNone) return false;
   live_[slot] = 0;
@@ -413,12 +466,27 @@ bool SignatureIndex::needs_rebuild_locked() const {
 }
 
 void SignatureIndex::rebuild() {
+  if (filter_) return filter_->rebuild();
   std::unique_lock<std::shared_mutex> lock(mutex_);
   rebuild_locked(nullptr);
 }
 
 void SignatureIndex::verify() const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
+  if (filter_) {
+    filter_->verify();
+    // Each entry's filter part is what the filter index holds: its distance to itself there is 0.
+    const KindEntry& entry = *find_kind(options_.kind);
+    if (refined_.size() != filter_->size())
+      fail(ErrorCode::kCorruptData, "index: the refine entries and the filter index differ in count");
+    for (const auto& [id, signature] : refined_) {
+      const std::vector<IndexHit> hit = filter_->knn(entry.filter_part(signature), 1);
+      if (hit.empty() || hit[0].distance != 0)
+        fail(ErrorCode::kCorruptData,
+             "index: entry " + std::to_string(id) + "'s filter part is not in the filter index");
+    }
+    return;
+  }
   const uint32_t threads = std::max<uint32_t>(1, options_.num_threads);
   std::string problem;
   if (vectors_) {
@@ -516,6 +584,7 @@ void SignatureIndex::prefilter_rebuild_locked() {
 }
 
 void SignatureIndex::set_label(uint64_t id, const std::string& label) {
+  if (filter_) return filter_->set_label(id, label);
   std::unique_lock<std::shared_mutex> lock(mutex_);
   const uint32_t slot = find_slot(id);
   if (slot == kVpNone) fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is not present");
@@ -525,6 +594,7 @@ void SignatureIndex::set_label(uint64_t id, const std::string& label) {
 }
 
 std::string SignatureIndex::label(uint64_t id) const {
+  if (filter_) return filter_->label(id);
   std::shared_lock<std::shared_mutex> lock(mutex_);
   const uint32_t slot = find_slot(id);
   if (slot == kVpNone) fail(ErrorCode::kInvalidArgument, "index: id " + std::to_string(id) + " is not present");
@@ -532,6 +602,7 @@ std::string SignatureIndex::label(uint64_t id) const {
 }
 
 std::vector<IndexHit> SignatureIndex::knn(const Signature& query, size_t k, IndexQueryStats* stats) const {
+  if (filter_) return refine_knn(query, k, stats);
   std::shared_lock<std::shared_mutex> lock(mutex_);
   Searcher s(*this, query);
   s.k = k;
@@ -544,6 +615,9 @@ std::vector<IndexHit> SignatureIndex::knn(const Signature& query, size_t k, Inde
 std::vector<IndexHit> SignatureIndex::range(const Signature& query, double radius, IndexQueryStats* stats) const {
   if (!(radius >= 0) || !std::isfinite(radius))
     fail(ErrorCode::kInvalidArgument, "index: range radius must be finite and non-negative");
+  if (filter_)
+    fail(ErrorCode::kInvalidArgument, std::string("index: a ") + signature_kind_name(options_.kind) +
+                                          " index is served by filter-and-refine and answers k-nearest queries only");
   std::shared_lock<std::shared_mutex> lock(mutex_);
   Searcher s(*this, query);
   s.k = 0;
@@ -554,6 +628,7 @@ std::vector<IndexHit> SignatureIndex::range(const Signature& query, double radiu
 // Every live entry evaluated: k > 0 keeps the k nearest, k == 0 those within radius.
 std::vector<IndexHit> SignatureIndex::brute_force(const Signature& query, size_t k, double radius,
                                                   IndexQueryStats* stats) const {
+  if (filter_) return refine_brute_force(query, k, radius);
   std::shared_lock<std::shared_mutex> lock(mutex_);
   Searcher s(*this, query);
   s.k = k;
@@ -574,6 +649,14 @@ std::vector<IndexHit> SignatureIndex::brute_force_range(const Signature& query, 
 
 IndexMemory SignatureIndex::memory() const {
   std::shared_lock<std::shared_mutex> lock(mutex_);
+  if (filter_) {
+    // The refine signatures counted as their saved form's bytes (what they hold, near enough).
+    IndexMemory m = filter_->memory();
+    for (const auto& entry : refined_) m.signature_bytes += serialized_signature_size(entry.second);
+    m.index_bytes +=
+        refined_.bucket_count() * sizeof(void*) + refined_.size() * (sizeof(Signature) + 2 * sizeof(void*));
+    return m;
+  }
   IndexMemory m;
   m.entries = live_count_;
   m.signature_bytes = vectors_ ? vectors_->value_bytes() : store_.feature_bytes();
@@ -590,12 +673,54 @@ bool SignatureIndex::uses_flann() const {
   return prefilter_ && prefilter_->uses_flann();
 }
 
+// Filter-and-refine: the refine_factor x k nearest by the filter kind, exactly, then re-ranked by
+// the kind's own distance.
+std::vector<IndexHit> SignatureIndex::refine_knn(const Signature& query, size_t k, IndexQueryStats* stats) const {
+  check_kind(query, "the query is");
+  const KindEntry& entry = *find_kind(options_.kind);
+  const Signature part = entry.filter_part(query);
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  const size_t wanted = k > std::numeric_limits<size_t>::max() / options_.refine_factor
+                            ? std::numeric_limits<size_t>::max()
+                            : k * options_.refine_factor;
+  std::vector<IndexHit> hits = filter_->knn(part, wanted, stats);
+  EmdSolver solver;
+  for (IndexHit& h : hits) h.distance = entry.distance(query, refined_.at(h.id), options_.distance, &solver);
+  if (stats) {
+    stats->refined = hits.size();
+    stats->exact_evaluations += hits.size();
+  }
+  std::sort(hits.begin(), hits.end(), hit_less);
+  if (hits.size() > k) hits.resize(k);
+  return hits;
+}
+
+// Every entry by the kind's own distance (what refine_knn approximates): the k nearest, or when k
+// is 0 those within radius.
+std::vector<IndexHit> SignatureIndex::refine_brute_force(const Signature& query, size_t k, double radius) const {
+  check_kind(query, "the query is");
+  const KindEntry& entry = *find_kind(options_.kind);
+  std::shared_lock<std::shared_mutex> lock(mutex_);
+  std::vector<IndexHit> hits;
+  hits.reserve(refined_.size());
+  EmdSolver solver;
+  for (const auto& [id, signature] : refined_) {
+    const double d = entry.distance(query, signature, options_.distance, &solver);
+    if (k > 0 || d <= radius) hits.push_back({id, d});
+  }
+  std::sort(hits.begin(), hits.end(), hit_less);
+  if (k > 0 && hits.size() > k) hits.resize(k);
+  return hits;
+}
+
 size_t SignatureIndex::tree_depth() const {
+  if (filter_) return filter_->tree_depth();
   std::shared_lock<std::shared_mutex> lock(mutex_);
   return tree_.depth();
 }
 
 std::vector<uint64_t> SignatureIndex::ids() const {
+  if (filter_) return filter_->ids();
   std::shared_lock<std::shared_mutex> lock(mutex_);
   std::vector<uint64_t> out;
   for (uint32_t s = 0; s < ids_.size(); ++s)

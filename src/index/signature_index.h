@@ -5,7 +5,15 @@
 // weighted-centroid bound (centroid_bound.h), the heat and D2 kinds' group sums
 // (vector_store.h). k-nearest and range queries return exactly what a brute-force scan returns
 // (same ids, same distances, ties broken by id). Kinds whose distance is not a metric (MLSD,
-// strings, MRG, fused) are refused: the tree's pruning would lose answers.
+// strings, MRG) are refused: the tree's pruning would lose answers.
+//
+// Filter-and-refine (the fused kind, IndexStorage::kRefine in kinds/kind_table.h): its distance is
+// not a metric, but each fused signature holds a heat signature, so the index keeps an exact heat
+// index of those (filter()) and the fused signatures beside it. A k-nearest query takes the
+// refine_factor x k heat-nearest entries and returns the k of them nearest by the fused distance.
+// That is not exact: an entry near by the fused distance but beyond the candidates is missed
+// (exact() is false; bench/bench_index --refine measures the recall against brute_force_knn, which
+// stays exact). Range queries are refused for such kinds.
 //
 // A BDLA query first takes the k entries with the smallest centroid bound (from the centroid
 // prefilter: FLANN's kd-tree when the library is built with it, else a scan of the packed codes)
@@ -27,6 +35,7 @@
 #include <memory>
 #include <shared_mutex>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace topomatch {
@@ -42,6 +51,9 @@ struct IndexOptions {
   // last build exceed the number built (the tree's balance has degraded).
   double max_dead_fraction = 0.25;
   bool use_flann = true;  // ignored when built without FLANN
+  // Filter-and-refine kinds (fused): candidates taken from the filter index per neighbour asked
+  // for, in [1, 1000]; ignored for the exact kinds.
+  uint32_t refine_factor = 10;
 };
 
 struct IndexHit {
@@ -56,6 +68,7 @@ struct IndexQueryStats {
   uint64_t nodes_visited = 0;
   uint64_t pruned_by_tree = 0;
   uint64_t pruned_by_lower_bound = 0;
+  uint64_t refined = 0;  // filter-and-refine: candidates re-ranked by the kind's own distance
 };
 
 struct IndexMemory {
@@ -114,6 +127,10 @@ class SignatureIndex {
 
   IndexMemory memory() const;
   SignatureKind kind() const { return options_.kind; }
+  // False for a filter-and-refine kind: knn may miss entries brute_force_knn finds.
+  bool exact() const { return !filter_; }
+  // The filter-and-refine kinds' exact index of the filter kind (heat for fused); null otherwise.
+  const SignatureIndex* filter() const { return filter_.get(); }
   // The vector kinds' layout (heat times, value counts); set by the first entry. Null for BDLA.
   const VectorStore* vectors() const { return vectors_.get(); }
   size_t tree_depth() const;
@@ -128,6 +145,9 @@ class SignatureIndex {
   friend struct IndexCodec;
   struct Searcher;
   std::vector<IndexHit> brute_force(const Signature& query, size_t k, double radius, IndexQueryStats* stats) const;
+  void check_kind(const Signature& s, const char* what) const;
+  std::vector<IndexHit> refine_knn(const Signature& query, size_t k, IndexQueryStats* stats) const;
+  std::vector<IndexHit> refine_brute_force(const Signature& query, size_t k, double radius) const;
   void append_entry(uint64_t id, uint32_t slot);
   void drop_slots_from(size_t slots_before, size_t live_count_before);
   void rebuild_locked(const Progress& progress);
@@ -150,8 +170,10 @@ class SignatureIndex {
   std::vector<std::string> labels_;       // per slot, empty unless set (sized lazily)
   VpTree tree_;
   size_t live_count_ = 0;
-  size_t built_count_ = 0;                        // entries in the tree at the last full build
-  std::unique_ptr<CentroidPrefilter> prefilter_;  // kBdla
+  size_t built_count_ = 0;                           // entries in the tree at the last full build
+  std::unique_ptr<CentroidPrefilter> prefilter_;     // kBdla
+  std::unique_ptr<SignatureIndex> filter_;           // kRefine: the filter kind's index, by the same ids
+  std::unordered_map<uint64_t, Signature> refined_;  // kRefine: each entry's own signature
   mutable std::shared_mutex mutex_;
 };
 

@@ -204,6 +204,8 @@ extern const KindEntry kBdlaKind{SignatureKind::kBdla,
                                  bdla_quantize,
                                  bdla_save,
                                  bdla_saved_size,
-                                 bdla_load};
+                                 bdla_load,
+                                 /*filter_kind=*/SignatureKind{0},
+                                 /*filter_part=*/nullptr};
 
 }  // namespace topomatch

@@ -85,6 +85,8 @@ extern const KindEntry kD2Kind{SignatureKind::kD2,
                                d2_quantize,
                                d2_save,
                                d2_saved_size,
-                               d2_load};
+                               d2_load,
+                               /*filter_kind=*/SignatureKind{0},
+                               /*filter_part=*/nullptr};
 
 }  // namespace topomatch

@@ -27,7 +27,8 @@ const KindEntry& heat() {
 // The parts run one after the other, so the peak is the largest part's.
 uint64_t fused_memory(const SurfaceMesh& mesh, const DescribeOptions& options) {
   uint64_t peak = 0;
-  for (const KindEntry* part : {&bdla(), &strings(), &heat()}) peak = std::max(peak, part->memory_estimate(mesh, options));
+  for (const KindEntry* part : {&bdla(), &strings(), &heat()})
+    peak = std::max(peak, part->memory_estimate(mesh, options));
   return peak;
 }
 
@@ -164,6 +165,15 @@ std::string fused_save(const Signature& s) {
   return finish_signature(w);
 }
 
+// The heat part, by which the index filters fused signatures (their fused distance is not a metric).
+Signature fused_filter_part(const Signature& s) {
+  if (s.kind != SignatureKind::kFused || s.heat.empty())
+    fail(ErrorCode::kInvalidArgument,
+         "a fused signature without a heat part (saved before format version 2) cannot be indexed: describe the "
+         "mesh again");
+  return heat_part(s);
+}
+
 Signature fused_load(ByteReader& r, const uint8_t* data, const SavedHeader& header) {
   const uint16_t version = header.version;
   if (header.bands != 0) fail(ErrorCode::kMalformed, "signature byte 12: a fused signature's band count is not 0");
@@ -224,7 +234,7 @@ extern const KindEntry kFusedKind{SignatureKind::kFused,
                                   /*correspondence=*/true,
                                   /*format_version=*/3,
                                   /*versions_read=*/(1u << 1) | (1u << 2) | (1u << 3),
-                                  IndexStorage::kNone,
+                                  IndexStorage::kRefine,
                                   fused_memory,
                                   fused_describe,
                                   fused_check_distance,
@@ -233,6 +243,8 @@ extern const KindEntry kFusedKind{SignatureKind::kFused,
                                   fused_quantize,
                                   fused_save,
                                   fused_saved_size,
-                                  fused_load};
+                                  fused_load,
+                                  SignatureKind::kHeat,
+                                  fused_filter_part};
 
 }  // namespace topomatch

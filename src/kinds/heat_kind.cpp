@@ -140,6 +140,8 @@ extern const KindEntry kHeatKind{SignatureKind::kHeat,
                                  heat_quantize,
                                  heat_save,
                                  heat_saved_size,
-                                 heat_load};
+                                 heat_load,
+                                 /*filter_kind=*/SignatureKind{0},
+                                 /*filter_part=*/nullptr};
 
 }  // namespace topomatch

@@ -27,6 +27,8 @@ enum class IndexStorage : uint8_t {
   kNone = 0,      // not indexable: the distance is not a metric
   kFeatures = 1,  // weighted feature sets under the EMD (index/signature_store.h)
   kVectors = 2,   // fixed-length values (index/vector_store.h)
+  kRefine = 3,    // not a metric, but holding a metric kind's signature (filter_part): served by
+                  // filter-and-refine, candidates from that kind re-ranked by this kind's distance
 };
 
 // What a kind's describe gets beside the mesh: the options, where the BDLA partition goes when the
@@ -83,6 +85,10 @@ struct KindEntry {
   std::string (*save)(const Signature& signature);
   size_t (*saved_size)(const Signature& signature);
   Signature (*load)(ByteReader& r, const uint8_t* data, const SavedHeader& header);
+  // IndexStorage::kRefine: the metric kind the index filters by, and the signature of that kind a
+  // signature of this one holds (Error(kInvalidArgument) when it holds none); else 0 and nullptr.
+  SignatureKind filter_kind;
+  Signature (*filter_part)(const Signature& signature);
 };
 
 // The library's default kind: of the kinds the index can hold exactly, the one with the best

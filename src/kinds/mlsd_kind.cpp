@@ -131,6 +131,8 @@ extern const KindEntry kMlsdKind{SignatureKind::kMlsd,
                                  mlsd_quantize,
                                  mlsd_save,
                                  mlsd_saved_size,
-                                 mlsd_load};
+                                 mlsd_load,
+                                 /*filter_kind=*/SignatureKind{0},
+                                 /*filter_part=*/nullptr};
 
 }  // namespace topomatch

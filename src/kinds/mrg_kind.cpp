@@ -192,6 +192,8 @@ extern const KindEntry kMrgKind{SignatureKind::kReeb,
                                 mrg_quantize,
                                 mrg_save,
                                 mrg_saved_size,
-                                mrg_load};
+                                mrg_load,
+                                /*filter_kind=*/SignatureKind{0},
+                                /*filter_part=*/nullptr};
 
 }  // namespace topomatch

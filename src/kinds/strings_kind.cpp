@@ -153,6 +153,8 @@ extern const KindEntry kStringsKind{SignatureKind::kStrings,
                                     strings_quantize,
                                     strings_save,
                                     strings_saved_size,
-                                    strings_load};
+                                    strings_load,
+                                    /*filter_kind=*/SignatureKind{0},
+                                    /*filter_part=*/nullptr};
 
 }  // namespace topomatch

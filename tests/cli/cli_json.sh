@@ -98,6 +98,14 @@ check "index add: a signature of another kind is refused" 2 "not out and err['st
   index add "$dir/heat.tmi" "$dir/h1.tms" --json
 check "index build --method mlsd: not a metric" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'not a metric' in err['error']" -- \
   index build "$dir/hand_1.off" -o "$dir/mlsd.tmi" --method mlsd --json
+check "index build --method fused: filter-and-refine" 0 "$no_err and d['kind'] == 'fused' and d['entries'] == 4" -- \
+  index build "$dir" -o "$dir/fused.tmi" --method fused --json
+check "index info: fused is not exact" 0 "$no_err and d['kind'] == 'fused' and d['exact'] is False" -- \
+  index info "$dir/fused.tmi" --json --verify
+check "query a fused library: the mesh itself first, not exact" 0 "$no_err and d['exact'] is False and d['hits'][0]['label'].endswith('hand_1.off') and d['hits'][0]['distance'] == 0" -- \
+  query "$dir/fused.tmi" "$dir/hand_1.off" -k 3 --json
+check "query --radius on a fused library: refused" 2 "not out and err['status'] == 'TM_ERROR_INVALID_ARGUMENT' and 'k-nearest' in err['error']" -- \
+  query "$dir/fused.tmi" "$dir/hand_1.off" --radius 1 --json
 check "query" 0 "$no_err and d['query'] == D + '/hand_1.off' and d['hits'][0]['label'] == D + '/h1.tms' and d['hits'][0]['distance'] < 1e-9" -- \
   query "$dir/lib.tmi" "$dir/hand_1.off" -k 3 --json
 check "demo MESH (as info)" 0 "$no_err and lines[0]['path'] == D + '/table_1.off'" -- \
