@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test, in order: a Release build with the whole GoogleTest suite; the installed package,
-# the Python and Rust bindings (scripts/test_bindings.sh); the public header compiled as C99; the
+# the Python and Rust bindings (scripts/test_bindings.sh); the source tree embedded in a host
+# project (scripts/test_embed.sh); pip install of the Python package (scripts/test_pip.sh); the public header compiled as C99; the
 # shared library's exported symbols; an AddressSanitizer + UndefinedBehaviorSanitizer build with
 # the whole suite again, FLANN's prefilter compiled in so that its tests run too; a ThreadSanitizer
 # build with every test that starts threads (their names say concurrent or thread, either case); a bounded libFuzzer run of every fuzz target plus the kept
@@ -9,7 +10,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/setup.sh
+bash scripts/setup.sh --tests
 
 if [ -x ../shared/data/unpack.sh ] || [ -f ../shared/data/unpack.sh ]; then
   sh ../shared/data/unpack.sh build/data >/dev/null
@@ -22,6 +23,10 @@ echo "== Release build"
 bash scripts/build.sh build/release -DCMAKE_BUILD_TYPE=Release
 (cd build/release && ctest --output-on-failure -j2)
 bash scripts/test_bindings.sh build/release
+echo "== Embedded by add_subdirectory"
+bash scripts/test_embed.sh build/embed
+echo "== pip install ./bindings/python in a fresh venv, imported from outside the repository"
+bash scripts/test_pip.sh build/pip
 
 echo "== Public header as C99"
 cc -std=c99 -pedantic -Wall -Wextra -Werror -Iinclude -c tests/c99/header_check.c -o build/release/header_check.o
