@@ -12,7 +12,7 @@ from ctypes import (POINTER, Structure, c_char_p, c_double, c_float, c_int32, c_
                     c_uint64, c_void_p, CFUNCTYPE)
 
 # The header this binding was written against (TOPOMATCH_VERSION_MAJOR/MINOR/PATCH).
-HEADER_VERSION = (0, 4, 0)
+HEADER_VERSION = (0, 5, 0)
 
 # ------------------------------------------------------------------------------------------------
 # Constants
@@ -69,8 +69,19 @@ TM_SIGNATURE_HEAT = 7
 TM_FEATURE_POINT = 0
 TM_FEATURE_RING = 1
 
-# tm_options_type: the type of a per-kind options struct chained from tm_describe_options.next
+# tm_options_type: the type of a per-kind options struct (a link) chained from
+# tm_describe_options.next (the *_DESCRIBE ones) or tm_distance_options.next (the *_DISTANCE ones)
 TM_OPTIONS_HEAT_DESCRIBE = 1
+TM_OPTIONS_BDLA_DESCRIBE = 2
+TM_OPTIONS_D2_DESCRIBE = 3
+TM_OPTIONS_MLSD_DESCRIBE = 4
+TM_OPTIONS_STRINGS_DESCRIBE = 5
+TM_OPTIONS_MRG_DESCRIBE = 6
+TM_OPTIONS_HEAT_DISTANCE = 7
+TM_OPTIONS_FUSED_DISTANCE = 8
+TM_OPTIONS_MLSD_DISTANCE = 9
+TM_OPTIONS_STRINGS_DISTANCE = 10
+TM_OPTIONS_MRG_DISTANCE = 11
 
 # ------------------------------------------------------------------------------------------------
 # Scalar typedefs (all int32_t in the header)
@@ -243,6 +254,64 @@ class tm_heat_describe_options(Structure):
     ]
 
 
+class tm_bdla_describe_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("seed_count", c_uint32),
+        ("distances", tm_geodesic_method),
+        ("normal_angle_threshold_deg", c_double),
+        ("min_final_fraction", c_double),
+    ]
+
+
+class tm_d2_describe_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("sample_pairs", c_uint32),
+        ("bins", c_uint32),
+        ("seed", c_uint64),
+    ]
+
+
+class tm_mlsd_describe_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("min_branch_fraction", c_double),
+        ("centre_samples", c_uint32),
+        ("noise_filter", c_int32),
+    ]
+
+
+class tm_strings_describe_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("sdf_rays", c_uint32),
+        ("exact_integral", c_int32),
+        ("cone_angle_deg", c_double),
+        ("base_vertices", c_uint32),
+        ("tip_radius_factor", c_double),
+        ("node_spacing_factor", c_double),
+    ]
+
+
+class tm_mrg_describe_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("resolution", c_uint32),
+        ("base_vertices", c_uint32),
+    ]
+
+
 class tm_distance_options(Structure):
     _fields_ = [
         ("struct_size", c_uint32),
@@ -257,6 +326,54 @@ class tm_distance_options(Structure):
         ("fused_strings_weight", c_double),
         ("fused_heat_exponent", c_double),
         ("heat_spectrum_weight", c_double),
+        ("next", c_void_p),  # 0.5.0: the chain of per-kind distance options (tm_heat_distance_options, ...)
+    ]
+
+
+class tm_heat_distance_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("spectrum_weight", c_double),
+    ]
+
+
+class tm_fused_distance_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("strings_weight", c_double),
+        ("heat_exponent", c_double),
+    ]
+
+
+class tm_mlsd_distance_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("w_t", c_double),
+        ("w_s", c_double),
+    ]
+
+
+class tm_strings_distance_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("alpha", c_double),
+    ]
+
+
+class tm_mrg_distance_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("weight", c_double),
     ]
 
 
@@ -343,6 +460,7 @@ class tm_capabilities_info(Structure):
         ("index_format_version", c_uint32),
         ("with_flann", c_int32),
         ("with_assimp", c_int32),
+        ("options_types", c_uint64),
     ]
 
 
@@ -406,6 +524,16 @@ FUNCTIONS = {
     "tm_describe_options_init": (tm_status, [POINTER(tm_describe_options), c_size_t]),
     "tm_heat_describe_options_init": (tm_status, [POINTER(tm_heat_describe_options), c_size_t]),
     "tm_distance_options_init": (tm_status, [POINTER(tm_distance_options), c_size_t]),
+    "tm_bdla_describe_options_init": (tm_status, [POINTER(tm_bdla_describe_options), c_size_t]),
+    "tm_d2_describe_options_init": (tm_status, [POINTER(tm_d2_describe_options), c_size_t]),
+    "tm_mlsd_describe_options_init": (tm_status, [POINTER(tm_mlsd_describe_options), c_size_t]),
+    "tm_strings_describe_options_init": (tm_status, [POINTER(tm_strings_describe_options), c_size_t]),
+    "tm_mrg_describe_options_init": (tm_status, [POINTER(tm_mrg_describe_options), c_size_t]),
+    "tm_heat_distance_options_init": (tm_status, [POINTER(tm_heat_distance_options), c_size_t]),
+    "tm_fused_distance_options_init": (tm_status, [POINTER(tm_fused_distance_options), c_size_t]),
+    "tm_mlsd_distance_options_init": (tm_status, [POINTER(tm_mlsd_distance_options), c_size_t]),
+    "tm_strings_distance_options_init": (tm_status, [POINTER(tm_strings_distance_options), c_size_t]),
+    "tm_mrg_distance_options_init": (tm_status, [POINTER(tm_mrg_distance_options), c_size_t]),
     "tm_signature_compute": (tm_status, [_ctx, _mesh, POINTER(tm_describe_options), POINTER(_sig)]),
     "tm_signature_destroy": (None, [_sig]),
     "tm_signature_distance": (tm_status, [_ctx, _sig, _sig, POINTER(tm_distance_options), POINTER(c_double)]),

@@ -59,10 +59,12 @@ SignatureKindInfo = namedtuple("SignatureKindInfo", [
     "kind", "name", "is_metric", "indexable", "has_features", "has_correspondence", "format_version",
     "format_versions_read"])
 Capabilities = namedtuple("Capabilities", [
-    "version", "kinds", "signature_format_version", "index_format_version", "with_flann", "with_assimp"])
+    "version", "kinds", "signature_format_version", "index_format_version", "with_flann", "with_assimp",
+    "options_types"])
 Capabilities.__doc__ = """What the loaded library has: version (major, minor, patch), kinds (name -> SignatureKindInfo,
 for every signature kind it has, format_versions_read a tuple), the newest saved signature and index
-format versions it reads, and whether it was built with FLANN and with Assimp."""
+format versions it reads, whether it was built with FLANN and with Assimp, and options_types, the
+tm_options_type values of the per-kind option links it reads (a tuple; 0.5.0)."""
 
 
 def _check_no_context(status):
@@ -94,7 +96,8 @@ def capabilities():
             kinds[info.name] = info
     v = c.version
     return Capabilities((v // 10000, v // 100 % 100, v % 100), kinds, int(c.signature_format_version),
-                        int(c.index_format_version), bool(c.with_flann), bool(c.with_assimp))
+                        int(c.index_format_version), bool(c.with_flann), bool(c.with_assimp),
+                        tuple(t for t in range(64) if c.options_types >> t & 1))
 
 
 _LOG_LEVELS = {"error": C.TM_LOG_ERROR, "warning": C.TM_LOG_WARNING, "info": C.TM_LOG_INFO,
@@ -310,16 +313,20 @@ class Context:
         h.check(lib().tm_signature_load(h.ptr, _path(path), byref(out)))
         return Signature(h, out)
 
-    def index(self, kind="heat", weights=None, leaf_size=None, num_threads=None, seed=None, progress=None):
+    def index(self, kind="heat", weights=None, leaf_size=None, num_threads=None, seed=None, progress=None,
+              **distance_options):
         """An empty metric index (exact k-nearest and range search) of signatures of one kind whose
-        distance is a metric: "heat" (the default), "bdla" or "d2". weights: the distance options
-        (as for Signature.distance), fixed for the index's life; num_threads: threads for
-        add_batch's build; progress: callable(fraction, stage) for add_batch, returning True to cancel."""
+        distance is a metric: "heat" (the default), "bdla" or "d2". weights and distance_options
+        (heat_spectrum_weight=...): the distance options as for Signature.distance, fixed for the
+        index's life; num_threads: threads for add_batch's build; progress: callable(fraction,
+        stage) for add_batch, returning True to cancel."""
         h = self._h()
         o = _defaults(C.tm_index_options, "tm_index_options_init")
         o.kind = _enum(kind, _KINDS, "signature kind")
-        distance = _distance_struct(weights) if weights is not None else None
-        if distance is not None:
+        keep = None
+        if weights is not None or distance_options:
+            distance, chain = _distance_struct(weights, **distance_options)
+            keep = (distance, chain)
             o.distance = ctypes.pointer(distance)  # borrowed by tm_index_create only
         for name, value in (("leaf_size", leaf_size), ("num_threads", num_threads), ("seed", seed)):
             if value is not None:
@@ -328,6 +335,7 @@ class Context:
         o.progress = prog.c_function
         out = POINTER(C.tm_index_s)()
         h.check(lib().tm_index_create(h.ptr, byref(o), byref(out)))
+        del keep
         return Index(h, out, prog)
 
     def load_index(self, path):
@@ -489,8 +497,23 @@ class Mesh(_Owned):
                          default 20; 0 keeps none
 
         Any heat_* option sends them all as a tm_heat_describe_options chained from
-        tm_describe_options.next (those not given keep the library's defaults). A value out of
-        range raises Error (TM_ERROR_INVALID_ARGUMENT) with the library's message."""
+        tm_describe_options.next (those not given keep the library's defaults). The other kinds'
+        parameters that only their links have (0.5.0), each sending its kind's link with that
+        kind's shared options given:
+
+        bdla_min_final_fraction      a segment region is cut only if the body keeps this share of
+                                     the area, [0, 1], default 0.3 (also the BDLA part of "fused")
+        bdla_distances               the features' distance fields: "dijkstra" (default), "heat"
+                                     or "fast_marching"
+        mlsd_min_branch_fraction     a branch shorter than this share of the sweep is dropped,
+                                     [0, 1), default 0.05
+        mlsd_centre_samples          bases of the sampled surface centre, [1, 65536], default 24
+        mlsd_noise_filter            the thesis's one-vertex noise rule, default True
+        strings_tip_radius_factor    tips are the maxima within this x sqrt(0.005 area), > 0,
+                                     default 3 (also the strings part of "fused")
+        strings_node_spacing_factor  a node every this x sqrt(0.005 area), > 0, default 0.75
+
+        A value out of range raises Error (TM_ERROR_INVALID_ARGUMENT) with the library's message."""
         o = _defaults(C.tm_describe_options, "tm_describe_options_init")
         progress = _Progress(options.pop("progress", None))
         chain = _describe_fields(o, kind, options)
@@ -501,31 +524,77 @@ class Mesh(_Owned):
         return Signature(self._ctx, out)
 
 
-# Keyword -> field of tm_heat_describe_options (heat_eigenpairs and heat_spectrum are also shared
-# fields of tm_describe_options; the link replaces those).
-_HEAT_OPTIONS = {"heat_eigenpairs": "eigenpairs", "heat_times": "times", "heat_min_time": "min_time",
-                 "heat_max_time": "max_time", "heat_quantiles": "quantiles", "heat_spectrum": "spectrum"}
+# The describe links (tm_X_describe_options chained from tm_describe_options.next): per link, its
+# struct, its init, keyword -> field, and the keywords that are also shared fields of
+# tm_describe_options (set there too: what the library would read from a caller without the link).
+_DESCRIBE_LINKS = (
+    (C.tm_heat_describe_options, "tm_heat_describe_options_init",
+     {"heat_eigenpairs": "eigenpairs", "heat_times": "times", "heat_min_time": "min_time",
+      "heat_max_time": "max_time", "heat_quantiles": "quantiles", "heat_spectrum": "spectrum"},
+     ("heat_eigenpairs", "heat_spectrum")),
+    (C.tm_bdla_describe_options, "tm_bdla_describe_options_init",
+     {"seed_count": "seed_count", "normal_angle_threshold_deg": "normal_angle_threshold_deg",
+      "bdla_min_final_fraction": "min_final_fraction", "bdla_distances": "distances"},
+     ("seed_count", "normal_angle_threshold_deg")),
+    (C.tm_mlsd_describe_options, "tm_mlsd_describe_options_init",
+     {"mlsd_min_branch_fraction": "min_branch_fraction", "mlsd_centre_samples": "centre_samples",
+      "mlsd_noise_filter": "noise_filter"}, ()),
+    (C.tm_strings_describe_options, "tm_strings_describe_options_init",
+     {"strings_sdf_rays": "sdf_rays", "strings_exact_integral": "exact_integral",
+      "strings_cone_angle_deg": "cone_angle_deg", "strings_base_vertices": "base_vertices",
+      "strings_tip_radius_factor": "tip_radius_factor", "strings_node_spacing_factor": "node_spacing_factor"},
+     ("strings_sdf_rays", "strings_exact_integral", "strings_cone_angle_deg", "strings_base_vertices")),
+)
+# Which keywords send a link: heat's every keyword (as since 0.4.0), the others' link-only ones
+# (their shared keywords alone keep using the shared fields, which give the same signature).
+_LINK_ONLY = {"bdla_min_final_fraction", "bdla_distances", "mlsd_min_branch_fraction", "mlsd_centre_samples",
+              "mlsd_noise_filter", "strings_tip_radius_factor", "strings_node_spacing_factor"}
+_HEAT_OPTIONS = _DESCRIBE_LINKS[0][2]
 _NOT_DESCRIBE_OPTIONS = ("struct_size", "kind", "progress", "progress_user_data", "next")
 
 
+def _link_value(keyword, value):
+    if keyword == "bdla_distances":
+        return _enum(value, _METHODS, "bdla_distances")
+    if keyword == "mlsd_noise_filter":
+        return 1 if value else 0
+    return value
+
+
+def _chain(o, links):
+    """Chains the link structs from o.next in order; returns them, for the caller to keep alive."""
+    nxt = None
+    for link in reversed(links):
+        link.next = nxt
+        nxt = ctypes.addressof(link)
+    o.next = nxt
+    return links
+
+
 def _describe_fields(o, kind, options):
-    """Sets kind and the keyword options on o; a heat_* keyword chains a tm_heat_describe_options
-    from o.next. Returns what o points to, which the caller keeps alive until its call returns."""
+    """Sets kind and the keyword options on o; a link's keyword chains that kind's link from
+    o.next. Returns what o points to, which the caller keeps alive until its call returns."""
     o.kind = _enum(kind, _KINDS, "signature kind")
-    heat = None
+    shared = dict(C.tm_describe_options._fields_)
+    known = set().union(*(fields for _, _, fields, _ in _DESCRIBE_LINKS))
     for k, v in options.items():
-        if k in _HEAT_OPTIONS:
-            if heat is None:
-                heat = _defaults(C.tm_heat_describe_options, "tm_heat_describe_options_init")
-            setattr(heat, _HEAT_OPTIONS[k], v)
-            if k in ("heat_eigenpairs", "heat_spectrum"):
-                setattr(o, k, v)  # what the library would read from a caller without the link
+        if k in known and k not in shared:
             continue
-        if k not in dict(C.tm_describe_options._fields_) or k in _NOT_DESCRIBE_OPTIONS:
+        if k not in shared or k in _NOT_DESCRIBE_OPTIONS:
             raise TypeError("unknown describe option %r" % k)
         setattr(o, k, v)
-    o.next = ctypes.addressof(heat) if heat is not None else None
-    return heat
+    links = []
+    for cls, init, fields, shared_keywords in _DESCRIBE_LINKS:
+        given = [k for k in fields if k in options]
+        if not any(k in _HEAT_OPTIONS or k in _LINK_ONLY for k in given):
+            continue
+        link = _defaults(cls, init)
+        for k in shared_keywords:  # the shared fields the link replaces, as o has them
+            setattr(link, fields[k], getattr(o, k))
+        for k in given:
+            setattr(link, fields[k], _link_value(k, options[k]))
+        links.append(link)
+    return _chain(o, links)
 
 
 class _Progress:
@@ -553,26 +622,59 @@ class _Progress:
             raise
 
 
-def _distance_options(weights):
-    return None if weights is None else byref(_distance_struct(weights))
+def _distance_options(weights, **links):
+    """The distance options as ctypes' byref (None for the defaults) and what it points to."""
+    if weights is None and not links:
+        return None, None
+    o, chain = _distance_struct(weights, **links)
+    return byref(o), (o, chain)
 
 
-def _distance_struct(weights):
+# The distance links (tm_X_distance_options chained from tm_distance_options.next): per link, its
+# struct, its init and keyword -> field; the keywords are also the shared fields' names.
+_DISTANCE_LINKS = (
+    (C.tm_heat_distance_options, "tm_heat_distance_options_init", {"heat_spectrum_weight": "spectrum_weight"}),
+    (C.tm_fused_distance_options, "tm_fused_distance_options_init",
+     {"fused_strings_weight": "strings_weight", "fused_heat_exponent": "heat_exponent"}),
+    (C.tm_mlsd_distance_options, "tm_mlsd_distance_options_init", {"mlsd_w_t": "w_t", "mlsd_w_s": "w_s"}),
+    (C.tm_strings_distance_options, "tm_strings_distance_options_init", {"strings_alpha": "alpha"}),
+    (C.tm_mrg_distance_options, "tm_mrg_distance_options_init", {"mrg_weight": "weight"}),
+)
+_DISTANCE_KEYWORDS = tuple(k for _, _, fields in _DISTANCE_LINKS for k in fields)
+
+
+def _distance_struct(weights, **links):
+    """tm_distance_options from weights (a tuple of the four BDLA weights, or a dict of shared
+    fields) and the per-kind keywords, each sending its kind's link (its other fields those of the
+    shared struct, so a link replaces nothing by a default); returns the struct and the links it
+    points to."""
     o = _defaults(C.tm_distance_options, "tm_distance_options_init")
     names = ("w_geodesic", "w_curvature", "w_area", "w_distance")
     if isinstance(weights, dict):
         for k, v in weights.items():
-            if k not in names + ("mlsd_w_t", "mlsd_w_s", "strings_alpha", "mrg_weight", "fused_strings_weight",
-                                 "fused_heat_exponent", "heat_spectrum_weight"):
+            if k not in names + _DISTANCE_KEYWORDS:
                 raise TypeError("unknown weight %r; one of %s" % (k, ", ".join(names)))
+            if k in links:
+                raise TypeError("%r given both in weights and as a keyword" % k)
             setattr(o, k, v)
-    else:
+    elif weights is not None:
         weights = tuple(weights)
         if len(weights) != 4:
             raise ValueError("weights are 4 numbers (geodesic, curvature, area, distance)")
         for k, v in zip(names, weights):
             setattr(o, k, v)
-    return o
+    for k in links:
+        if k not in _DISTANCE_KEYWORDS:
+            raise TypeError("unknown distance option %r; one of %s" % (k, ", ".join(_DISTANCE_KEYWORDS)))
+    chain = []
+    for cls, init, fields in _DISTANCE_LINKS:
+        if not any(k in links for k in fields):
+            continue
+        link = _defaults(cls, init)
+        for k, field in fields.items():
+            setattr(link, field, links[k] if k in links else getattr(o, k))
+        chain.append(link)
+    return o, _chain(o, chain)
 
 
 class Signature(_Owned):
@@ -596,23 +698,39 @@ class Signature(_Owned):
         self._call("tm_signature_get_kind", byref(k))
         return {v: n for n, v in _KINDS.items()}.get(k.value, k.value)
 
-    def distance(self, other, weights=None):
+    def distance(self, other, weights=None, **options):
         """The kind's distance (BDLA: EMD over the Eq. 5.18 ground distance). weights: the four BDLA
         weights as a tuple, or a dict of tm_distance_options fields (mlsd_w_t, mlsd_w_s,
-        strings_alpha, mrg_weight, fused_strings_weight, fused_heat_exponent, heat_spectrum_weight too)."""
+        strings_alpha, mrg_weight, fused_strings_weight, fused_heat_exponent, heat_spectrum_weight too).
+        options: the other kinds' parameters as keywords, each sending its kind's link (0.5.0)
+        chained from tm_distance_options.next:
+
+        heat_spectrum_weight  the heat kind's spectrum term weight, >= 0, default 0.008 (also the
+                              heat part of "fused")
+        fused_strings_weight  the fused kind's strings weight, >= 0, default 0.4
+        fused_heat_exponent   the fused kind's heat factor's power, >= 0, default 0.5
+        mlsd_w_t, mlsd_w_s    MLSD's Eq. 4.7 and 4.11 weights, [0, 1], default 0.5
+        strings_alpha         the strings kind's Eq. 4 slope, >= 0, default 0.2 (also "fused")
+        mrg_weight            MRG's area weight in sim, [0, 1], default 0.5
+
+        A value out of range raises Error (TM_ERROR_INVALID_ARGUMENT) naming the link and field."""
         d = c_double()
-        self._call("tm_signature_distance", self._other(other), _distance_options(weights), byref(d))
+        opts, keep = _distance_options(weights, **options)
+        self._call("tm_signature_distance", self._other(other), opts, byref(d))
+        del keep  # borrowed by the call only
         return d.value
 
-    def match(self, other, weights=None):
-        """Match(distance, flow): the EMD and the flow realising it, largest masses first."""
+    def match(self, other, weights=None, **options):
+        """Match(distance, flow): the EMD and the flow realising it, largest masses first. weights and
+        options as for distance."""
         b = self._other(other)
-        opts = _distance_options(weights)
+        opts, keep = _distance_options(weights, **options)
         count = c_size_t()
         d = c_double()
         self._call("tm_signature_match", b, opts, None, 0, byref(count), byref(d))
         buf = (C.tm_flow * max(count.value, 1))()
         self._call("tm_signature_match", b, opts, buf, count.value, byref(count), byref(d))
+        del keep
         flow = [Flow(getattr(f, "from"), f.to, f.mass, f.cost) for f in buf[:count.value]]
         return Match(d.value, flow)
 
