@@ -84,7 +84,7 @@ endif()
 
 # The index's centroid prefilter in FLANN's kd-tree (header-only use: FLANN's templates and lz4,
 # none of the HDF5/MPI that Debian's pkg-config line names). Off by default: bench_index measures it
-# against the built-in scan (README, "The metric index").
+# against the built-in scan (docs/BENCHMARKS.md, "FLANN as the BDLA index's prefilter").
 option(TOPOMATCH_WITH_FLANN "Keep the index's centroid prefilter in FLANN (libflann-dev)" OFF)
 if(TOPOMATCH_WITH_FLANN)
   find_path(FLANN_INCLUDE_DIR flann/flann.hpp REQUIRED)

@@ -26,7 +26,7 @@ python=/usr/bin/python3
 echo "== Rust crate"
 cargo=$(command -v cargo || true)
 [ -n "$cargo" ] || [ ! -x "$HOME/.cargo/bin/cargo" ] || cargo=$HOME/.cargo/bin/cargo
-[ -n "$cargo" ] || { echo "test_bindings: cargo not found (scripts/setup.sh installs Debian's)" >&2; exit 1; }
+[ -n "$cargo" ] || { echo "test_bindings: cargo not found (scripts/setup.sh --tests installs Debian's)" >&2; exit 1; }
 (cd "$root/bindings/rust" && TOPOMATCH_LIB_DIR="$build" CARGO_TARGET_DIR="$build/cargo" \
    "$cargo" test --offline --quiet)
 rm -f "$root/bindings/rust/Cargo.lock"  # written by cargo; not kept (its format depends on cargo's version)
