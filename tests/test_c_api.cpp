@@ -44,7 +44,7 @@ TEST(CApi, version_matches_header) {
   std::snprintf(expected, sizeof expected, "%d.%d.%d", TOPOMATCH_VERSION_MAJOR, TOPOMATCH_VERSION_MINOR,
                 TOPOMATCH_VERSION_PATCH);
   EXPECT_STREQ(tm_version_string(), expected);
-  EXPECT_EQ(TOPOMATCH_VERSION, 400);  // 0.4.0: tm_signature_vertex_region_count
+  EXPECT_EQ(TOPOMATCH_VERSION, 500);  // 0.5.0: per-kind option links
 }
 
 TEST(CApi, capabilities_describe_the_kinds_of_this_build) {
