@@ -856,6 +856,13 @@ typedef struct tm_index_options {
   /* 0.3.0: the kind every entry and query is; default TM_SIGNATURE_HEAT (tm_index_options_init).
    * A caller of an older layout (struct_size 48) gets TM_SIGNATURE_BDLA, what its index held. */
   tm_signature_kind kind;
+  /* 0.5.0. reserved_0: the 4 bytes 0.3.0 and 0.4.0 left as padding, never read (set 0).
+   * refine_factor: for a kind served by filter-and-refine (TM_SIGNATURE_FUSED, whose distance is
+   * not a metric): a k-nearest query re-ranks refine_factor x k candidates of its filter kind
+   * (heat) by its own distance, [1, 1000], default 10 (0 also means 10); ignored for the exact
+   * kinds. Such an index is not exact: tm_index_info.exact is 0 and tm_index_range is refused. */
+  uint32_t reserved_0;
+  uint32_t refine_factor;
 } tm_index_options;
 
 typedef struct tm_index_hit {
@@ -870,6 +877,7 @@ typedef struct tm_index_query_stats {
   uint64_t exact_evaluations;
   uint64_t lower_bounds;      /* centroid bounds computed */
   uint64_t nodes_visited;
+  uint64_t refined;           /* 0.5.0: filter-and-refine candidates re-ranked by the kind's own distance */
 } tm_index_query_stats;
 
 TM_API tm_status tm_index_options_init(tm_index_options* options, size_t struct_size) TM_NOEXCEPT;
@@ -899,6 +907,9 @@ typedef struct tm_index_info {
   uint32_t leaf_size;
   int32_t uses_flann;        /* the centroid prefilter is FLANN's kd-tree (1) or a scan (0) */
   tm_signature_kind kind;    /* 0.3.0: the kind of every entry */
+  uint32_t reserved_0;       /* 0.5.0: written 0 (0.3.0's and 0.4.0's padding) */
+  int32_t exact;             /* 0.5.0: 1 when queries equal a brute-force scan; 0 for filter-and-refine */
+  uint32_t refine_factor;    /* 0.5.0: the filter-and-refine factor (tm_index_options); 0 when exact */
 } tm_index_info;
 /* info->struct_size bytes at most are written (any size from the first release's on). */
 TM_API tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) TM_NOEXCEPT;

@@ -441,31 +441,37 @@ template <>
 struct Layouts<tm_index_options> {
   static constexpr size_t ends[] = {
       48,  // 0.2.0 (767ba85): progress_user_data
-      52,  // 0.3.0: kind
+      52,  // 0.3.0, 0.4.0: kind
+      60,  // 0.5.0: refine_factor
   };
 };
 static_assert(Layouts<tm_index_options>::ends[0] == TM_FIELD_END(tm_index_options, progress_user_data), "layout");
 static_assert(Layouts<tm_index_options>::ends[1] == TM_FIELD_END(tm_index_options, kind), "layout");
+static_assert(Layouts<tm_index_options>::ends[2] == TM_FIELD_END(tm_index_options, refine_factor), "layout");
 
 // tm_index_query_stats (written)
 template <>
 struct Layouts<tm_index_query_stats> {
   static constexpr size_t ends[] = {
-      40,  // 0.1.0 (43e79fd) .. 0.3.0: nodes_visited
+      40,  // 0.1.0 (43e79fd) .. 0.4.0: nodes_visited
+      48,  // 0.5.0: refined
   };
 };
 static_assert(Layouts<tm_index_query_stats>::ends[0] == TM_FIELD_END(tm_index_query_stats, nodes_visited), "layout");
+static_assert(Layouts<tm_index_query_stats>::ends[1] == TM_FIELD_END(tm_index_query_stats, refined), "layout");
 
 // tm_index_info (written). 0.1.0's embedded the distance options; 0.2.0 (767ba85) moved them out.
 template <>
 struct Layouts<tm_index_info> {
   static constexpr size_t ends[] = {
       48,  // 0.2.0 (767ba85): uses_flann
-      52,  // 0.3.0: kind
+      52,  // 0.3.0, 0.4.0: kind
+      64,  // 0.5.0: exact, refine_factor
   };
 };
 static_assert(Layouts<tm_index_info>::ends[0] == TM_FIELD_END(tm_index_info, uses_flann), "layout");
 static_assert(Layouts<tm_index_info>::ends[1] == TM_FIELD_END(tm_index_info, kind), "layout");
+static_assert(Layouts<tm_index_info>::ends[2] == TM_FIELD_END(tm_index_info, refine_factor), "layout");
 
 // tm_capabilities_info (written)
 template <>
@@ -967,6 +973,7 @@ tm_index_options index_defaults() {
   o.num_threads = 0;
   o.seed = d.seed;
   o.kind = static_cast<tm_signature_kind>(tp::kDefaultSignatureKind);
+  o.refine_factor = d.refine_factor;
   return o;
 }
 
@@ -2078,6 +2085,7 @@ void fill_stats(const tp::IndexQueryStats& s, tm_index_query_stats* out) {
   o.exact_evaluations = s.exact_evaluations;
   o.lower_bounds = s.lower_bounds;
   o.nodes_visited = s.nodes_visited;
+  o.refined = s.refined;
   write_result(out, o);
 }
 
@@ -2243,6 +2251,9 @@ tm_status tm_index_create(tm_context* context, const tm_index_options* options, 
   io.distance = distance;
   TM_REQUIRE(context, o.leaf_size >= 1 && o.leaf_size <= 4096, "leaf_size must be in [1, 4096]");
   TM_REQUIRE(context, o.num_threads <= 256, "num_threads must be at most 256");
+  if (o.refine_factor == 0) o.refine_factor = tp::IndexOptions{}.refine_factor;
+  TM_REQUIRE(context, o.refine_factor <= 1000, "refine_factor must be in [1, 1000] (0: the default, 10)");
+  io.refine_factor = o.refine_factor;
   io.leaf_size = o.leaf_size;
   io.num_threads = o.num_threads;
   io.seed = o.seed;
@@ -2347,6 +2358,8 @@ tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index
   out.leaf_size = o.leaf_size;
   out.uses_flann = index->index.uses_flann() ? 1 : 0;
   out.kind = static_cast<tm_signature_kind>(o.kind);
+  out.exact = index->index.exact() ? 1 : 0;
+  out.refine_factor = index->index.exact() ? 0 : o.refine_factor;
   write_result(info, out);
   return TM_OK;
   TM_CATCH(context)

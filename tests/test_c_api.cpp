@@ -491,7 +491,7 @@ TEST(CApiSizedInit, every_init_writes_at_most_struct_size_bytes) {
       {tm_distance_options_init, offsetof(tm_distance_options, mlsd_w_t), "tm_distance_options"});
   check_init<tm_batch_options>({tm_batch_options_init, sizeof(tm_batch_options), "tm_batch_options"});
   check_init<tm_index_options>({tm_index_options_init, offsetof(tm_index_options, kind), "tm_index_options",
-                                offsetof(tm_index_options, kind) + sizeof(tm_signature_kind)});
+                                offsetof(tm_index_options, refine_factor) + sizeof(uint32_t)});
 }
 
 TEST(CApiSizedInit, message_is_per_thread) {

@@ -347,3 +347,59 @@ TEST(CApiLayouts, every_link_has_its_released_layout) {
   EXPECT_EQ(big.get()->struct_size, sizeof(tm_mlsd_distance_options));
   for (size_t i = sizeof(tm_mlsd_distance_options); i < sizeof big.buf; ++i) ASSERT_EQ(big.buf[i], kCanary) << i;
 }
+
+namespace {
+
+// 0.5.0's index structs: tm_index_options gains refine_factor after the 4 bytes of padding 0.3.0
+// and 0.4.0 left (never read, so an old host's garbage there changes nothing); tm_index_info gains
+// exact and refine_factor, tm_index_query_stats refined.
+TEST(CApiLayouts, index_structs_of_every_release) {
+  EXPECT_EQ(sizeof(tm_index_options), 64u);
+  EXPECT_EQ(offsetof(tm_index_options, refine_factor), 56u);
+  EXPECT_EQ(sizeof(tm_index_info), 64u);
+  EXPECT_EQ(offsetof(tm_index_info, exact), 56u);
+  EXPECT_EQ(sizeof(tm_index_query_stats), 48u);
+  Context c;
+  for (const Layout& l : {Layout{48, 48}, Layout{52, 56}, Layout{60, 64}}) {
+    SCOPED_TRACE(l.size);
+    OldStruct<tm_index_options> io;
+    init_old(io, tm_index_options_init, l, kCanary);  // the bytes past the layout: 0xab
+    if (l.end >= 52) io.get()->kind = TM_SIGNATURE_FUSED;
+    tm_index* index = nullptr;
+    ASSERT_EQ(tm_index_create(c.ctx, io.get(), &index), TM_OK) << tm_context_last_error(c.ctx);
+    tm_index_info info;
+    info.struct_size = sizeof info;
+    ASSERT_EQ(tm_index_get_info(c.ctx, index, &info), TM_OK);
+    EXPECT_EQ(info.kind, l.end >= 52 ? TM_SIGNATURE_FUSED : TM_SIGNATURE_BDLA);  // 0.2.0's layout: BDLA
+    EXPECT_EQ(info.exact, l.end >= 52 ? 0 : 1);
+    EXPECT_EQ(info.refine_factor, l.end >= 52 ? 10u : 0u);  // the default, whatever an old host's padding held
+    tm_index_destroy(index);
+  }
+  tm_index_options o;
+  ASSERT_EQ(tm_index_options_init(&o, sizeof o), TM_OK);
+  EXPECT_EQ(o.refine_factor, 10u);
+  o.kind = TM_SIGNATURE_FUSED;
+  o.refine_factor = 3;
+  tm_index* index = nullptr;
+  ASSERT_EQ(tm_index_create(c.ctx, &o, &index), TM_OK);
+  tm_index_info info;
+  info.struct_size = sizeof info;
+  ASSERT_EQ(tm_index_get_info(c.ctx, index, &info), TM_OK);
+  EXPECT_EQ(info.refine_factor, 3u);
+  tm_index_destroy(index);
+  o.refine_factor = 1001;
+  EXPECT_EQ(tm_index_create(c.ctx, &o, &index), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(tm_context_last_error(c.ctx)).find("refine_factor"), std::string::npos);
+  // 0.4.0's tm_index_info (56 bytes): nothing past its kind is written.
+  OldStruct<tm_index_info> ii;
+  std::memset(ii.buf, kCanary, sizeof ii.buf);
+  ii.get()->struct_size = 56;
+  o.refine_factor = 0;  // 0: the default
+  ASSERT_EQ(tm_index_create(c.ctx, &o, &index), TM_OK);
+  ASSERT_EQ(tm_index_get_info(c.ctx, index, ii.get()), TM_OK);
+  EXPECT_EQ(ii.get()->kind, TM_SIGNATURE_FUSED);
+  for (size_t i = 52; i < sizeof ii.buf; ++i) ASSERT_EQ(ii.buf[i], kCanary) << "byte " << i;
+  tm_index_destroy(index);
+}
+
+}  // namespace

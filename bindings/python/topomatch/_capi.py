@@ -407,6 +407,8 @@ class tm_index_options(Structure):
         ("progress", tm_progress_fn),
         ("progress_user_data", c_void_p),
         ("kind", tm_signature_kind),
+        ("reserved_0", c_uint32),
+        ("refine_factor", c_uint32),
     ]
 
 
@@ -429,6 +431,9 @@ class tm_index_info(Structure):
         ("leaf_size", c_uint32),
         ("uses_flann", c_int32),
         ("kind", tm_signature_kind),
+        ("reserved_0", c_uint32),
+        ("exact", c_int32),
+        ("refine_factor", c_uint32),
     ]
 
 
@@ -446,6 +451,7 @@ class tm_index_query_stats(Structure):
         ("exact_evaluations", c_uint64),
         ("lower_bounds", c_uint64),
         ("nodes_visited", c_uint64),
+        ("refined", c_uint64),
     ]
 
 

@@ -776,7 +776,7 @@ class Signature(_Owned):
 
 
 Hit = namedtuple("Hit", ["id", "distance"])
-QueryStats = namedtuple("QueryStats", ["entries", "exact_evaluations", "lower_bounds", "nodes_visited"])
+QueryStats = namedtuple("QueryStats", ["entries", "exact_evaluations", "lower_bounds", "nodes_visited", "refined"])
 
 
 def _id(value):
@@ -859,8 +859,9 @@ class Index(_Owned):
 
     def info(self):
         """What the index holds and costs: a dict of kind, entries, tree_depth, signature_bytes,
-        index_bytes (beyond the signatures), leaf_size, uses_flann, the four BDLA weights and the
-        heat kind's spectrum weight."""
+        index_bytes (beyond the signatures), leaf_size, uses_flann, the four BDLA weights, the
+        heat kind's spectrum weight, exact (False for the fused kind's filter-and-refine) and
+        refine_factor (0 when exact)."""
         i = C.tm_index_info()
         i.struct_size = ctypes.sizeof(i)
         self._call("tm_index_get_info", byref(i))
@@ -870,7 +871,8 @@ class Index(_Owned):
                 "tree_depth": i.tree_depth, "signature_bytes": i.signature_bytes,
                 "index_bytes": i.index_bytes, "leaf_size": i.leaf_size, "uses_flann": bool(i.uses_flann),
                 "weights": (d.w_geodesic, d.w_curvature, d.w_area, d.w_distance),
-                "heat_spectrum_weight": d.heat_spectrum_weight}
+                "heat_spectrum_weight": d.heat_spectrum_weight, "exact": bool(i.exact),
+                "refine_factor": i.refine_factor}
 
     def verify(self):
         """Recomputes every distance the tree stores from the signatures; raises TopomatchError
@@ -899,7 +901,7 @@ class Index(_Owned):
         hits = [Hit(h.id, h.distance) for h in buf[:count]]
         if not with_stats:
             return hits
-        return hits, QueryStats(st.entries, st.exact_evaluations, st.lower_bounds, st.nodes_visited)
+        return hits, QueryStats(st.entries, st.exact_evaluations, st.lower_bounds, st.nodes_visited, st.refined)
 
     def knn(self, query, k, stats=False):
         """The k nearest entries as Hit(id, distance), nearest first (ties by id); with stats=True

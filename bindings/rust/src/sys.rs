@@ -423,6 +423,9 @@ pub struct tm_index_info {
     pub leaf_size: u32,
     pub uses_flann: i32,
     pub kind: tm_signature_kind,
+    pub reserved_0: u32,
+    pub exact: i32,
+    pub refine_factor: u32,
 }
 
 #[repr(C)]
@@ -436,6 +439,8 @@ pub struct tm_index_options {
     pub progress: Option<unsafe extern "C" fn(*mut c_void, f64, *const c_char) -> i32>,
     pub progress_user_data: *mut c_void,
     pub kind: tm_signature_kind,
+    pub reserved_0: u32,
+    pub refine_factor: u32,
 }
 
 #[repr(C)]
@@ -453,6 +458,7 @@ pub struct tm_index_query_stats {
     pub exact_evaluations: u64,
     pub lower_bounds: u64,
     pub nodes_visited: u64,
+    pub refined: u64,
 }
 
 extern "C" {
