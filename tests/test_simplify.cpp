@@ -116,6 +116,14 @@ double smallest_face_shape(const SurfaceMesh& m) {
   return worst;
 }
 
+// Two faces on the same three vertices: a closed component flattened to a doubled triangle.
+bool has_doubled_face(const SurfaceMesh& m) {
+  std::vector<std::array<uint32_t, 3>> sorted = m.triangles();
+  for (auto& t : sorted) std::sort(t.begin(), t.end());
+  std::sort(sorted.begin(), sorted.end());
+  return std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
+}
+
 // Ericson, Real-Time Collision Detection, Sec. 5.1.5: the point of triangle abc closest to p.
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
@@ -231,6 +239,7 @@ Deviation expect_good_proxy(const SurfaceMesh& original, const SimplifyResult& r
   EXPECT_NEAR(proxy_area / area, 1.0, 0.02);
   const double shape = smallest_face_shape(r.mesh);
   EXPECT_GE(shape, std::min(1e-3, smallest_face_shape(original))) << "a degenerate face";
+  EXPECT_FALSE(has_doubled_face(r.mesh));
   // The maps: every proxy vertex stands at or next to an original vertex merged into it.
   EXPECT_EQ(r.original_vertex.size(), n);
   EXPECT_EQ(r.proxy_vertex.size(), original.n_vertices());
@@ -463,6 +472,7 @@ TEST(Simplify, low_budgets_keep_every_component_valid) {
       EXPECT_EQ(r.mesh.n_vertices(), target);
     }
     EXPECT_GT(smallest_face_shape(r.mesh), 1e-3 * 0.999);
+    EXPECT_FALSE(has_doubled_face(r.mesh));
   }
   // A closed component stops at a tetrahedron: the icosphere alone ends at 4 vertices.
   const SimplifyResult ico = simplify_mesh(make_mesh(icosphere(2)), budget(4));
