@@ -352,13 +352,15 @@ int cmd_generate(tm_context* ctx, int argc, char** argv) {
   "              default 60)\n"                                                                       \
   "  --heat-times K, --heat-min-time T, --heat-max-time T  heat and fused: K diffusion times\n"       \
   "              log-spaced in [T_min, T_max] for the unit-area mesh (defaults 7, 10^-2.2, 10^0.2)\n" \
-  "  --heat-quantiles Q  heat and fused: area-weighted quantiles per time (1..64, default 10)\n"
+  "  --heat-quantiles Q  heat and fused: area-weighted quantiles per time (1..64, default 10)\n"       \
+  "  --proxy N   describe a mesh of more than N vertices through a proxy of at most N (quadric\n"     \
+  "              edge collapse, topology kept); default 0: the mesh itself\n"
 
 const char* kDescribeUsage =
     "usage: topomatch describe MESH... -o OUT [--method heat|bdla|d2|mlsd|strings|mrg|fused] [--seeds N]\n"
     "                          [--exact-integral] [--mrg-resolution R] [--spectrum N] [--eigenpairs N]\n"
     "                          [--heat-times K] [--heat-min-time T] [--heat-max-time T]\n"
-    "                          [--heat-quantiles Q] [--json]\n"
+    "                          [--heat-quantiles Q] [--proxy N] [--json]\n"
     "  One mesh: OUT is the signature file. Several: OUT is a folder that receives one\n"
     "  <name>.tms per mesh. A progress bar is shown on a terminal.\n"
     "  --method M  heat (the default: the kind that does best held out, docs/HELD_OUT.md);\n"
@@ -403,6 +405,7 @@ const char* kEvalUsage =
     "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
     "                      [--mrg-resolution R] [--spectrum N] [--spectrum-weight W] [--eigenpairs N]\n"
     "                      [--heat-times K] [--heat-min-time T] [--heat-max-time T] [--heat-quantiles Q]\n"
+    "                      [--proxy N]\n"
     "  Reads DATASET_DIR/labels.csv (a header, then a line per model: its columns named file or\n"
     "  path, and class; other columns ignored), describes every model, ranks every model\n"
     "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
@@ -523,6 +526,8 @@ int cmd_describe(tm_context* ctx, int argc, char** argv) {
       if (!parse_u32(argv[++i], o.mrg_resolution)) return bad_number(a, argv[i], kDescribeUsage);
     } else if (a == "--spectrum" && i + 1 < argc) {
       if (!parse_u32(argv[++i], o.heat_spectrum)) return bad_number(a, argv[i], kDescribeUsage);
+    } else if (a == "--proxy" && i + 1 < argc) {
+      if (!parse_u32(argv[++i], o.proxy_vertices)) return bad_number(a, argv[i], kDescribeUsage);
     } else if (a == "--method" && i + 1 < argc) {
       method = argv[++i];
       if (!cli::parse_method(method, &o.kind))
@@ -919,6 +924,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
       if (!parse_u32(argv[++i], describe.mrg_resolution)) return bad_number(a, argv[i], kEvalUsage);
     } else if (a == "--spectrum" && value) {
       if (!parse_u32(argv[++i], describe.heat_spectrum)) return bad_number(a, argv[i], kEvalUsage);
+    } else if (a == "--proxy" && value) {
+      if (!parse_u32(argv[++i], describe.proxy_vertices)) return bad_number(a, argv[i], kEvalUsage);
     } else if (!a.empty() && a[0] == '-') {
       return usage_error("unknown option " + a, kEvalUsage);
     } else {

@@ -300,6 +300,7 @@ struct Layouts<tm_describe_options> {
       108,  // 0.2.0 (061ace3): mrg_base_vertices (sizeof 112)
       116,  // 0.2.0 (c93ea58) .. 0.3.0: heat_spectrum (sizeof 120)
       128,  // 0.4.0: next
+      132,  // 0.5.0: proxy_vertices (sizeof 136)
   };
 };
 static_assert(Layouts<tm_describe_options>::ends[0] == TM_FIELD_END(tm_describe_options, normal_angle_threshold_deg),
@@ -310,6 +311,7 @@ static_assert(Layouts<tm_describe_options>::ends[2] == TM_FIELD_END(tm_describe_
 static_assert(Layouts<tm_describe_options>::ends[3] == TM_FIELD_END(tm_describe_options, mrg_base_vertices), "layout");
 static_assert(Layouts<tm_describe_options>::ends[4] == TM_FIELD_END(tm_describe_options, heat_spectrum), "layout");
 static_assert(Layouts<tm_describe_options>::ends[5] == TM_FIELD_END(tm_describe_options, next), "layout");
+static_assert(Layouts<tm_describe_options>::ends[6] == TM_FIELD_END(tm_describe_options, proxy_vertices), "layout");
 
 // tm_heat_describe_options (a link chained from tm_describe_options.next)
 template <>
@@ -1828,6 +1830,8 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   d.max_vertices = o.max_vertices;
   d.max_faces = o.max_faces;
   d.max_memory_bytes = o.max_memory_bytes;
+  TM_REQUIRE(context, o.proxy_vertices == 0 || o.proxy_vertices >= 4, "proxy_vertices must be 0 or at least 4");
+  d.proxy_vertices = o.proxy_vertices;
   if (o.progress) {
     const tm_progress_fn fn = o.progress;
     void* user = o.progress_user_data;

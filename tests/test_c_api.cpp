@@ -484,7 +484,8 @@ TEST(CApiSizedInit, every_init_writes_at_most_struct_size_bytes) {
   check_init<tm_mesh_view>({tm_mesh_view_init, sizeof(tm_mesh_view), "tm_mesh_view"});
   check_init<tm_creature_options>({tm_creature_options_init, sizeof(tm_creature_options), "tm_creature_options"});
   check_init<tm_describe_options>(
-      {tm_describe_options_init, offsetof(tm_describe_options, d2_sample_pairs), "tm_describe_options"});
+      {tm_describe_options_init, offsetof(tm_describe_options, d2_sample_pairs), "tm_describe_options",
+       offsetof(tm_describe_options, proxy_vertices) + sizeof(uint32_t)});
   check_init<tm_heat_describe_options>(
       {tm_heat_describe_options_init, sizeof(tm_heat_describe_options), "tm_heat_describe_options"});
   check_init<tm_distance_options>(

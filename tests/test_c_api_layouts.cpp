@@ -28,7 +28,8 @@ struct Layout {
   size_t size;
 };
 
-const std::vector<Layout> kDescribeLayouts = {{24, 24}, {80, 80}, {100, 104}, {108, 112}, {116, 120}, {128, 128}};
+const std::vector<Layout> kDescribeLayouts = {{24, 24},   {80, 80},   {100, 104}, {108, 112},
+                                              {116, 120}, {128, 128}, {132, 136}};  // 0.5.0: proxy_vertices
 const std::vector<Layout> kDistanceLayouts = {{40, 40}, {56, 56}, {64, 64}, {72, 72},
                                               {80, 80}, {88, 88}, {96, 96}, {104, 104}};  // 0.5.0: next
 const std::vector<Layout> kMeshOptionsLayouts = {{56, 56}, {64, 64}};
@@ -72,7 +73,7 @@ std::vector<unsigned char> bytes_of(tm_context* ctx, const tm_signature* s) {
 
 // The layouts the library holds are the header's: the newest ends at the last field.
 TEST(CApiLayouts, newest_layouts_end_at_the_headers_last_field) {
-  EXPECT_EQ(kDescribeLayouts.back().end, offsetof(tm_describe_options, next) + sizeof(void*));
+  EXPECT_EQ(kDescribeLayouts.back().end, offsetof(tm_describe_options, proxy_vertices) + sizeof(uint32_t));
   EXPECT_EQ(kDescribeLayouts.back().size, sizeof(tm_describe_options));
   EXPECT_EQ(kDistanceLayouts.back().end, sizeof(tm_distance_options));
   EXPECT_EQ(kDistanceLayouts.back().end, offsetof(tm_distance_options, next) + sizeof(void*));

@@ -39,11 +39,40 @@ uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions
   return describe_kind(options).memory_estimate(mesh, options);
 }
 
+namespace {
+
+// The proxy's vertex ids in a signature and a partition, as the original mesh's.
+void to_original_vertices(const SimplifyResult& proxy, Signature& s, BdlaResult* regions) {
+  const std::vector<uint32_t>& original = proxy.original_vertex;
+  for (BdlaFeature& f : s.features) f.vertex = original.at(f.vertex);
+  for (MlsdPoint& p : s.points) p.vertex = original.at(p.vertex);
+  for (TopologicalString& t : s.strings) t.tip = original.at(t.tip);
+  if (!regions) return;
+  for (uint32_t& v : regions->seeds) v = original.at(v);
+  if (regions->region_of_vertex.empty()) return;
+  std::vector<uint32_t> of_original(proxy.proxy_vertex.size());
+  for (size_t v = 0; v < of_original.size(); ++v) of_original[v] = regions->region_of_vertex.at(proxy.proxy_vertex[v]);
+  regions->region_of_vertex = std::move(of_original);
+}
+
+}  // namespace
+
 Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options, BdlaResult* regions_out) {
   const KindEntry& kind = describe_kind(options);
   check_describe_limits(mesh, options, kind);
   if (regions_out) *regions_out = BdlaResult{};
-  return kind.describe(mesh, DescribeContext{options, regions_out});
+  if (options.proxy_vertices == 0 || mesh.n_vertices() <= options.proxy_vertices)
+    return kind.describe(mesh, DescribeContext{options, regions_out});
+  if (options.proxy_vertices < 4) fail(ErrorCode::kInvalidArgument, "describe: proxy_vertices must be 0 or at least 4");
+  DescribeContext context{options, regions_out};
+  context.stage(0.0, "proxy");
+  SimplifyOptions simplify;
+  simplify.target_vertices = options.proxy_vertices;
+  if (options.progress) simplify.check = [&context] { context.stage(0.0, "proxy"); };
+  const SimplifyResult proxy = simplify_mesh(mesh, simplify);
+  Signature s = kind.describe(proxy.mesh, context);
+  to_original_vertices(proxy, s, regions_out);
+  return s;
 }
 
 }  // namespace topomatch

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "mesh/simplify.h"
 #include "mesh/surface_mesh.h"
 #include "signature/bdla_features.h"
 #include "signature/d2_distribution.h"
@@ -31,18 +32,26 @@ inline BdlaOptions default_describe_topology() {
 
 struct DescribeOptions {
   BdlaOptions topology = default_describe_topology();  // Sec. 5.2: seeds, noise filter
-  BdlaFeatureOptions features;  // Sec. 5.3: distances, histograms
-  SignatureKind kind = SignatureKind::kBdla;  // which method; the other kinds' options below
-  D2Options d2;                 // kD2: Osada 2001
-  MlsdFeatureOptions mlsd;      // kMlsd: thesis chapter 4
-  TopologicalStringOptions strings;  // kStrings: Hong & Kim (seed 001); strings.check is describe's
-  MrgFeatureOptions mrg;        // kReeb: Hilaga 2001
-  HeatKernelOptions heat;       // kHeat: Sun et al. 2009 heat kernel signature
+  BdlaFeatureOptions features;                         // Sec. 5.3: distances, histograms
+  SignatureKind kind = SignatureKind::kBdla;           // which method; the other kinds' options below
+  D2Options d2;                                        // kD2: Osada 2001
+  MlsdFeatureOptions mlsd;                             // kMlsd: thesis chapter 4
+  TopologicalStringOptions strings;                    // kStrings: Hong & Kim (seed 001); strings.check is describe's
+  MrgFeatureOptions mrg;                               // kReeb: Hilaga 2001
+  HeatKernelOptions heat;                              // kHeat: Sun et al. 2009 heat kernel signature
   // Resource limits, checked before anything is computed (kLimitExceeded); 0 means none.
   // max_memory_bytes bounds the estimated peak, describe_memory_estimate().
   uint64_t max_vertices = 0;
   uint64_t max_faces = 0;
   uint64_t max_memory_bytes = 0;
+  // Multiresolution describe: a mesh of more than proxy_vertices vertices is described through a
+  // proxy of at most that many (mesh/simplify.h: quadric edge collapse, topology kept), so the
+  // cost stops growing with the mesh; 0 describes the mesh itself. The limits above apply to the
+  // mesh as given. With a proxy, the features' vertex ids (BDLA, MLSD, strings) and regions_out's
+  // seeds and region_of_vertex are the mesh's (each proxy vertex stands for the original vertex
+  // nearest to it; each original vertex takes its proxy vertex's region), positions are the
+  // proxy's, and regions_out's diagrams, clusters and regions are the proxy's.
+  uint32_t proxy_vertices = 0;
   // Called with the fraction done and the stage about to run ("topology", "features", ...) at
   // every stage of describe_mesh; returning false stops it with Error(kCancelled). Unset: never.
   std::function<bool(double fraction, const char* stage)> progress;
@@ -63,9 +72,10 @@ uint64_t describe_memory_estimate(const SurfaceMesh& mesh, const DescribeOptions
 // kBdla (thesis chapter 5): Bi-Directional LSD Analysis, then per-point and per-ring features.
 // When regions_out is given it receives the partition the features came from (for
 // visualisation); for the other kinds it is reset to an empty BdlaResult. kD2: d2_signature;
-// kMlsd: mlsd_signature; kStrings: strings_signature; kReeb: mrg_signature; kHeat: heat_kernel_signature; kFused: the kBdla
-// signature (regions_out as for kBdla) with the kStrings signature's strings and the kHeat
-// signature's descriptor, each part equal to what its own kind gives. Throws Error(kInvalidArgument) for an unknown kind.
-Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options = {}, BdlaResult* regions_out = nullptr);
+// kMlsd: mlsd_signature; kStrings: strings_signature; kReeb: mrg_signature; kHeat: heat_kernel_signature; kFused: the
+// kBdla signature (regions_out as for kBdla) with the kStrings signature's strings and the kHeat signature's
+// descriptor, each part equal to what its own kind gives. Throws Error(kInvalidArgument) for an unknown kind.
+Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options = {},
+                        BdlaResult* regions_out = nullptr);
 
 }  // namespace topomatch

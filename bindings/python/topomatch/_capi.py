@@ -229,6 +229,7 @@ class tm_describe_options(Structure):
         ("heat_eigenpairs", c_uint32),
         ("heat_spectrum", c_uint32),
         ("next", c_void_p),  # 0.4.0: the chain of per-kind options (tm_heat_describe_options, ...)
+        ("proxy_vertices", c_uint32),
     ]
 
 

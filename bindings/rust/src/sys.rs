@@ -207,6 +207,7 @@ pub struct tm_describe_options {
     pub heat_eigenpairs: u32,
     pub heat_spectrum: u32,
     pub next: *const c_void,
+    pub proxy_vertices: u32,
 }
 
 #[repr(C)]
