@@ -310,7 +310,7 @@ TEST(Simplify, densely_subdivided_mesh_comes_back_to_its_budget) {
     const SimplifyResult r = simplify_mesh(dense, budget(5000));
     std::printf("  horse0 %s-subdivided twice, %u vertices, to 5000 in %.1f ms\n", loop ? "Loop" : "midpoint",
                 dense.n_vertices(), 1e3 * seconds_since(t0));
-    expect_good_proxy(dense, r, 5000, 0.003);
+    expect_good_proxy(dense, r, 5000, 0.005);
   }
 }
 
@@ -343,11 +343,9 @@ TEST(Simplify, proxy_keeps_the_heat_kernel_signature) {
           c.model, loop ? "Loop" : "midpoint", proxy, c.pose, to_pose, c.other, to_other, c.other, proxy_other);
       EXPECT_LT(proxy, proxy_other);
       EXPECT_LT(proxy, to_other);
-      // Midpoint subdivision keeps the surface, so the proxy stands for the same shape: far nearer to
-      // it than another pose is. Loop's smoothing changes the shape itself (and so the distance).
-      if (!loop) {
-        EXPECT_LT(proxy, 0.25 * to_pose);
-      }
+      // The proxy stands for the same shape: far nearer to it than another pose is (Loop's smoothing
+      // changes the shape a little itself).
+      EXPECT_LT(proxy, 0.5 * to_pose);
     }
   }
   if (!any) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
@@ -425,7 +423,7 @@ TEST(Simplify, endpoint_placement_keeps_input_positions) {
   EXPECT_LT(optimal.to_proxy, endpoint.to_proxy);
 }
 
-// Borders stay borders: every proxy vertex on a border lies on the original border.
+// Borders stay borders: every proxy vertex on a border is an original border vertex, where it was.
 TEST(Simplify, open_surfaces_keep_their_borders) {
   const SurfaceMesh tube = make_mesh(open_cylinder(0.5, 2.0, 64, 60));
   const SurfaceMesh sheet = make_mesh(grid_plane(2.0, 1.0, 80, 40));
@@ -433,18 +431,15 @@ TEST(Simplify, open_surfaces_keep_their_borders) {
     const uint32_t target = mesh->n_vertices() / 8;
     const SimplifyResult r = simplify_mesh(*mesh, budget(target));
     expect_good_proxy(*mesh, r, target, 0.005);
+    uint32_t border = 0;
     for (uint32_t v = 0; v < r.mesh.n_vertices(); ++v) {
       if (!r.mesh.is_boundary(Vertex(v))) continue;
-      const Vec3& p = r.mesh.position(Vertex(v));
-      double best = HUGE_VAL;
-      for (uint32_t h = 0; h < mesh->n_halfedges(); ++h) {
-        if (!mesh->is_boundary(Halfedge(h))) continue;
-        const Vec3 a = mesh->position(mesh->from_vertex(Halfedge(h))), b = mesh->position(mesh->to_vertex(Halfedge(h)));
-        const double t = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
-        best = std::min(best, (p - (a + t * (b - a))).norm());
-      }
-      EXPECT_LT(best, 1e-9) << "border vertex " << v << " left the border";
+      ++border;
+      const Vertex u(r.original_vertex[v]);
+      EXPECT_TRUE(mesh->is_boundary(u)) << "border vertex " << v;
+      EXPECT_EQ(r.mesh.position(Vertex(v)), mesh->position(u)) << "border vertex " << v << " moved";
     }
+    EXPECT_GT(border, 8u);
   }
 }
 

@@ -24,6 +24,10 @@ constexpr double kNearEdge = 0.5;
 constexpr double kMinFaceShape = 1e-3;
 // A face's normal may turn by less than 90 degrees in one collapse (cosine above this).
 constexpr double kMinNormalCosine = 0.0;
+// The queue orders collapses by Q(p) + kLengthWeight w |e|^2: among collapses of about equal error
+// (below some 3% of the edge's length) the shorter edge goes first, so that the proxy's triangles
+// stay near isotropic, which the cotangent Laplacian, and so the heat kernel, needs.
+constexpr double kLengthWeight = 1e-3;
 // Boundary constraint planes weigh this much per squared edge length (face planes weigh their area).
 constexpr double kBoundaryWeight = 2.0;
 // How often the check callback runs, in queue entries taken.
@@ -77,8 +81,9 @@ struct Quadric {
 struct Plan {
   uint32_t h = kNone;
   Vec3 p = Vec3::Zero();
-  double cost = 0;  // Q(p) of the merged quadric
-  double w = 0;     // its face area
+  double cost = 0;      // Q(p) of the merged quadric
+  double w = 0;         // its face area
+  double priority = 0;  // the queue's order: cost + kLengthWeight w |e|^2
 };
 
 // A radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990) of distinct 64-bit keys: bucket i > 0 holds
@@ -139,10 +144,7 @@ class Simplifier {
       vx_[v].out = mesh.halfedge(Vertex(v)).idx;
       vx_[v].border = mesh.is_boundary(Vertex(v)) && !mesh.is_isolated(Vertex(v));
     }
-    face_halfedge_.resize(nf);
-    for (uint32_t f = 0; f < nf; ++f) face_halfedge_[f] = mesh.halfedge(Face(f)).idx;
-    face_dead_.assign(nf, 0);
-    edge_.assign(nh / 2, EdgeSlot());
+    edge_.assign(nh / 2, 0);
 
     // Per-vertex quadrics: each face's plane weighted by its area, and along each boundary edge the
     // plane through the edge perpendicular to its face (Garland & Heckbert, Sec. 6.1).
@@ -189,16 +191,16 @@ class Simplifier {
       while (alive > target && !heap_.empty()) {
         const uint64_t top = heap_.pop();
         const uint32_t e = static_cast<uint32_t>(top), key = static_cast<uint32_t>(top >> 32);
-        EdgeSlot& slot = edge_[e];
-        if (slot.state & kDead) continue;
+        uint32_t& slot = edge_[e];
+        if (slot == kDead) continue;
         if (++taken % kCheckInterval == 0 && options_.check) options_.check();
-        // Lazy invalidation: an entry whose edge's cost has grown since (merged quadrics only grow)
-        // goes back in at the new cost; an edge has one entry at a time.
-        if (key < slot.key) {
-          heap_.push(entry(slot.key, e));
+        // Lazy invalidation: an entry whose edge's priority has grown since (merged quadrics only
+        // grow) goes back in at the new one; an edge has one entry at a time.
+        if (key < (slot & kKey)) {
+          heap_.push(entry(slot & kKey, e));
           continue;
         }
-        slot.state = 0;
+        slot &= kKey;
         const Plan plan = plan_collapse(e);
         const double error = plan.w > 0 ? std::sqrt(plan.cost / plan.w) : 0;
         if (limit > 0 && error > limit) continue;
@@ -241,9 +243,15 @@ class Simplifier {
       if (d < nearest[i]) nearest[i] = d, r.original_vertex[i] = u;
     }
     std::vector<std::array<uint32_t, 3>> triangles;
-    for (uint32_t f = 0; f < face_dead_.size(); ++f) {
-      if (face_dead_[f]) continue;
-      const uint32_t h = face_halfedge_[f];
+    // A face lives while a live edge borders it; its triangle starts at its first such halfedge.
+    std::vector<uint32_t> face_halfedge(in_.n_faces(), kNone);
+    for (uint32_t h = 0; h < he_.size(); ++h) {
+      const uint32_t f = he_[h].face;
+      if (edge_[h >> 1] != kDead && f != kNone && face_halfedge[f] == kNone) face_halfedge[f] = h;
+    }
+    for (uint32_t f = 0; f < face_halfedge.size(); ++f) {
+      const uint32_t h = face_halfedge[f];
+      if (h == kNone) continue;
       triangles.push_back({index[from(h)], index[he_[h].to], index[he_[he_[h].next].to]});
     }
     try {
@@ -263,17 +271,15 @@ class Simplifier {
   // What a visit to a neighbour reads (position, fan, mark) first, in one cache line; the quadric after.
   struct alignas(64) VertexRecord {
     Vec3 pos = Vec3::Zero();
-    uint32_t out = kNone;     // an outgoing halfedge, the border one if v is on a border
+    uint32_t out = kNone;     // an outgoing halfedge (the fan is circled from it)
     uint32_t mark = 0;        // for the link condition's shared neighbours
     uint32_t parent = kNone;  // the vertex it was merged into; kNone while alive
     bool border = false;
     Quadric q;
   };
-  struct EdgeSlot {
-    uint32_t key = 0;    // the queue key of its current cost (key_of)
-    uint32_t state = 0;  // kDead, kQueued
-  };
-  static constexpr uint32_t kDead = 1, kQueued = 2;
+  // An edge's slot: the key of its current cost (key_of, a float's bits, sign clear) and kQueued
+  // while it has an entry in the queue, or kDead.
+  static constexpr uint32_t kQueued = 0x80000000u, kKey = 0x7fffffffu, kDead = 0xffffffffu;
 
   uint32_t from(uint32_t h) const { return he_[h ^ 1u].to; }
   bool boundary_halfedge(uint32_t h) const { return he_[h].face == kNone; }
@@ -292,22 +298,23 @@ class Simplifier {
     } while (h != start);
   }
 
-  // The queue's order: the cost over diagonal^4 as a float (so that any mesh's scale fits), whose
-  // bits order like the value for costs >= 0, then the edge's index on a tie.
+  // The queue key: the priority over diagonal^4 as a float (so that any mesh's scale fits), whose
+  // bits order like the value (which is >= 0), then the edge's index on a tie.
   uint32_t key_of(const Plan& plan) const {
-    const float key = static_cast<float>(plan.cost * key_scale_);
+    const float key = static_cast<float>(plan.priority * key_scale_);
     uint32_t bits;
     std::memcpy(&bits, &key, sizeof bits);
-    return bits;
+    return bits & kKey;
   }
   static uint64_t entry(uint32_t key, uint32_t e) { return static_cast<uint64_t>(key) << 32 | e; }
 
   void fill_queue() {
     heap_.clear();
     for (uint32_t e = 0; e < edge_.size(); ++e) {
-      if (edge_[e].state & kDead) continue;
-      edge_[e] = {key_of(plan_collapse(e)), kQueued};
-      heap_.push(entry(edge_[e].key, e));
+      if (edge_[e] == kDead) continue;
+      const uint32_t key = key_of(plan_collapse(e));
+      edge_[e] = key | kQueued;
+      heap_.push(entry(key, e));
     }
   }
 
@@ -316,12 +323,9 @@ class Simplifier {
   void requeue_around(uint32_t v) {
     for_each_outgoing(v, [&](uint32_t h) {
       const uint32_t e = h >> 1;
-      EdgeSlot& slot = edge_[e];
-      slot.key = key_of(plan_collapse(e));
-      if (!(slot.state & kQueued)) {
-        heap_.push(entry(slot.key, e));
-        slot.state = kQueued;
-      }
+      const uint32_t key = key_of(plan_collapse(e));
+      if (!(edge_[e] & kQueued)) heap_.push(entry(key, e));
+      edge_[e] = key | kQueued;
     });
   }
 
@@ -334,20 +338,21 @@ class Simplifier {
     Plan plan;
     plan.w = q.w;
     const Vec3 pa = va.pos - centre_, pb = vb.pos - centre_;
-    if (va.border != vb.border || !options_.optimal_placement) {
-      // Onto the border vertex, or the cheaper endpoint.
+    if (va.border || vb.border || !options_.optimal_placement) {
+      // Onto the border vertex, or the cheaper endpoint: a border keeps its own vertices.
       const double ca = q.eval(pa), cb = q.eval(pb);
       const bool keep_a = va.border != vb.border ? va.border : ca < cb;
       plan.h = keep_a ? h ^ 1u : h;
       plan.p = keep_a ? va.pos : vb.pos;
       plan.cost = keep_a ? ca : cb;
+      plan.priority = plan.cost + kLengthWeight * q.w * (pb - pa).squaredNorm();
       return plan;
     }
     const Vec3 d = pb - pa;
     Vec3 best;
     double cost = -1;
-    // The quadric's own optimum, where it is well defined and near the edge (not along a border).
-    if (!va.border && q.optimum(best)) {
+    // The quadric's own optimum, where it is well defined and near the edge.
+    if (q.optimum(best)) {
       const double s = std::clamp((best - pa).dot(d) / d.squaredNorm(), 0.0, 1.0);
       if ((best - (pa + s * d)).squaredNorm() <= kNearEdge * kNearEdge * d.squaredNorm()) cost = q.eval(best);
     }
@@ -366,6 +371,7 @@ class Simplifier {
     // An endpoint keeps its position to the bit, so that the proxy reuses the input's.
     plan.p = best == pa ? va.pos : best == pb ? vb.pos : Vec3(best + centre_);
     plan.cost = cost;
+    plan.priority = cost + kLengthWeight * q.w * d.squaredNorm();
     return plan;
   }
 
@@ -433,48 +439,29 @@ class Simplifier {
     return ok;
   }
 
-  void adjust_outgoing(uint32_t v) {
-    const uint32_t start = vx_[v].out;
-    uint32_t h = start;
-    do {
-      if (boundary_halfedge(h)) {
-        vx_[v].out = h;
-        return;
-      }
-      h = ccw(h);
-    } while (h != start);
-  }
-
   // pmp's remove_edge_helper: from(h) merges into to(h); the faces on either side become 2-gons.
   void remove_edge(uint32_t h) {
     const uint32_t o = h ^ 1u, hn = he_[h].next, hp = he_[h].prev, on = he_[o].next, op = he_[o].prev;
-    const uint32_t fh = he_[h].face, fo = he_[o].face, vh = he_[h].to, vo = he_[o].to;
+    const uint32_t vh = he_[h].to, vo = he_[o].to;
     for_each_outgoing(vo, [&](uint32_t g) { he_[g ^ 1u].to = vh; });
     link(hp, hn);
     link(op, on);
-    if (fh != kNone) face_halfedge_[fh] = hn;
-    if (fo != kNone) face_halfedge_[fo] = on;
     if (vx_[vh].out == o) vx_[vh].out = hn;
-    if (vx_[vh].border) adjust_outgoing(vh);
     vx_[vo].out = kNone;
     vx_[vo].parent = vh;
-    edge_[h >> 1].state = kDead;
+    edge_[h >> 1] = kDead;
   }
 
   // pmp's remove_loop_helper: the 2-gon h, next(h) goes; next(h) takes the place of opposite(h).
   void remove_loop(uint32_t h0) {
     const uint32_t h1 = he_[h0].next, o0 = h0 ^ 1u, o1 = h1 ^ 1u;
-    const uint32_t v0 = he_[h0].to, v1 = he_[h1].to, fh = he_[h0].face, fo = he_[o0].face;
+    const uint32_t v0 = he_[h0].to, v1 = he_[h1].to, fo = he_[o0].face;
     link(h1, he_[o0].next);
     link(he_[o0].prev, h1);
     he_[h1].face = fo;
     vx_[v0].out = h1;
-    if (vx_[v0].border) adjust_outgoing(v0);
     vx_[v1].out = o1;
-    if (vx_[v1].border) adjust_outgoing(v1);
-    if (fo != kNone && face_halfedge_[fo] == o0) face_halfedge_[fo] = h1;
-    if (fh != kNone) face_dead_[fh] = 1;
-    edge_[h0 >> 1].state = kDead;
+    edge_[h0 >> 1] = kDead;
   }
 
   void collapse(const Plan& plan) {
@@ -497,9 +484,7 @@ class Simplifier {
   double key_scale_;
   std::vector<HalfedgeRecord> he_;
   std::vector<VertexRecord> vx_;
-  std::vector<uint32_t> face_halfedge_;
-  std::vector<uint8_t> face_dead_;
-  std::vector<EdgeSlot> edge_;
+  std::vector<uint32_t> edge_;
   uint32_t tick_ = 0;
   RadixHeap heap_;
   uint32_t collapses_ = 0;

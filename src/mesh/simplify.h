@@ -2,9 +2,11 @@
 // using quadric error metrics"): a proxy of a dense mesh with a bounded number of vertices, for the
 // descriptors that need only its shape. Each vertex carries the area-weighted quadric of its faces'
 // planes (plus perpendicular planes along boundary edges, so that borders stay where they are);
-// edges are collapsed cheapest first from a priority queue with lazy invalidation, each to the
+// edges are collapsed cheapest first from a priority queue with lazy invalidation (with a small
+// edge-length term, so that the proxy's triangles stay well shaped for the Laplacian), each to the
 // quadric's optimum when its system is well conditioned and the optimum lies near the edge, else to
-// the best point on the edge (an endpoint when one of the two is on a border and the other not).
+// the best point on the edge; an edge touching a border goes onto a border endpoint, so that the
+// proxy's borders are made of the input's border vertices.
 // A collapse is refused when it would change the topology (the link condition of Dey et al. 1999,
 // no pinched border, no closed component below a tetrahedron) or fold or flatten a face, so the
 // proxy has the input's components, boundary loops and genus. Deterministic: the same mesh and
