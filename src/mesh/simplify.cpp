@@ -86,11 +86,11 @@ struct Plan {
   double priority = 0;  // the queue's order: cost + kLengthWeight w |e|^2
 };
 
-// A radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990) of distinct 64-bit keys: bucket i > 0 holds
-// the keys whose highest bit differing from the last key taken is bit i - 1, so a push is an append
-// and a key moves only to lower buckets, at most 64 times, in sequential passes; a binary heap of a
-// million entries instead misses the cache at every level of every pop. Keys must not be pushed
-// below the last one taken; such a key (a collapse that became cheaper) is due at once, in bucket 0.
+// A radix heap (Ahuja, Mehlhorn, Orlin & Tarjan 1990) of 32-bit keys with a 32-bit value each:
+// bucket i > 0 holds the keys whose highest bit differing from the last key taken is bit i - 1, so
+// a push is an append and a key moves only to lower buckets, in sequential passes (a binary heap
+// of a million entries misses the cache at every level of every pop). Equal keys come out last
+// pushed first; a key pushed below the last one taken (a collapse that became cheaper) is due at once.
 class RadixHeap {
  public:
   bool empty() const { return size_ == 0; }
@@ -98,30 +98,44 @@ class RadixHeap {
     for (auto& b : buckets_) b.clear();
     size_ = 0;
     last_ = 0;
+    nonempty_ = 0;
   }
-  void push(uint64_t x) {
-    buckets_[x <= last_ ? 0 : bucket(x)].push_back(x);
+  void push(uint32_t key, uint32_t value) {
+    const unsigned b = key <= last_ ? 0 : bucket(key);
+    buckets_[b].push_back(static_cast<uint64_t>(key) << 32 | value);
+    nonempty_ |= 1ull << b;
     ++size_;
   }
+  // (key << 32 | value) of a smallest key.
   uint64_t pop() {
     if (buckets_[0].empty()) {
-      size_t i = 1;
-      while (buckets_[i].empty()) ++i;
+      const unsigned i = static_cast<unsigned>(__builtin_ctzll(nonempty_));
       std::vector<uint64_t>& from = buckets_[i];
-      last_ = *std::min_element(from.begin(), from.end());
-      for (uint64_t x : from) buckets_[bucket(x)].push_back(x);
+      uint64_t least = from[0];
+      for (uint64_t x : from) least = std::min(least, x);
+      last_ = static_cast<uint32_t>(least >> 32);
+      for (uint64_t x : from) {
+        const unsigned b = bucket(static_cast<uint32_t>(x >> 32));
+        buckets_[b].push_back(x);
+        nonempty_ |= 1ull << b;
+      }
       from.clear();
+      nonempty_ &= ~(1ull << i);
     }
     const uint64_t x = buckets_[0].back();
     buckets_[0].pop_back();
+    if (buckets_[0].empty()) nonempty_ &= ~1ull;
     --size_;
     return x;
   }
 
  private:
-  size_t bucket(uint64_t x) const { return x == last_ ? 0 : 64 - static_cast<size_t>(__builtin_clzll(x ^ last_)); }
-  std::vector<uint64_t> buckets_[65];
-  uint64_t last_ = 0;
+  unsigned bucket(uint32_t key) const {
+    return key == last_ ? 0 : 32 - static_cast<unsigned>(__builtin_clz(key ^ last_));
+  }
+  std::vector<uint64_t> buckets_[33];
+  uint64_t nonempty_ = 0;  // bit i: bucket i holds a key
+  uint32_t last_ = 0;
   size_t size_ = 0;
 };
 
@@ -197,7 +211,7 @@ class Simplifier {
         // Lazy invalidation: an entry whose edge's priority has grown since (merged quadrics only
         // grow) goes back in at the new one; an edge has one entry at a time.
         if (key < (slot & kKey)) {
-          heap_.push(entry(slot & kKey, e));
+          heap_.push(slot & kKey, e);
           continue;
         }
         slot &= kKey;
@@ -268,11 +282,10 @@ class Simplifier {
   struct HalfedgeRecord {
     uint32_t to, next, prev, face;
   };
-  // What a visit to a neighbour reads (position, fan, mark) first, in one cache line; the quadric after.
+  // What a visit to a neighbour reads (position, fan) first, in one cache line; the quadric after.
   struct alignas(64) VertexRecord {
     Vec3 pos = Vec3::Zero();
     uint32_t out = kNone;     // an outgoing halfedge (the fan is circled from it)
-    uint32_t mark = 0;        // for the link condition's shared neighbours
     uint32_t parent = kNone;  // the vertex it was merged into; kNone while alive
     bool border = false;
     Quadric q;
@@ -299,14 +312,14 @@ class Simplifier {
   }
 
   // The queue key: the priority over diagonal^4 as a float (so that any mesh's scale fits), whose
-  // bits order like the value (which is >= 0), then the edge's index on a tie.
+  // bits order like the value (which is >= 0), rounded down to 7 bits of mantissa: priorities within
+  // 1% tie (and come out last pushed first), and a key moves through at most 15 radix buckets.
   uint32_t key_of(const Plan& plan) const {
     const float key = static_cast<float>(plan.priority * key_scale_);
     uint32_t bits;
     std::memcpy(&bits, &key, sizeof bits);
-    return bits & kKey;
+    return bits & kKey & ~0xffffu;
   }
-  static uint64_t entry(uint32_t key, uint32_t e) { return static_cast<uint64_t>(key) << 32 | e; }
 
   void fill_queue() {
     heap_.clear();
@@ -314,7 +327,7 @@ class Simplifier {
       if (edge_[e] == kDead) continue;
       const uint32_t key = key_of(plan_collapse(e));
       edge_[e] = key | kQueued;
-      heap_.push(entry(key, e));
+      heap_.push(key, e);
     }
   }
 
@@ -324,7 +337,7 @@ class Simplifier {
     for_each_outgoing(v, [&](uint32_t h) {
       const uint32_t e = h >> 1;
       const uint32_t key = key_of(plan_collapse(e));
-      if (!(edge_[e] & kQueued)) heap_.push(entry(key, e));
+      if (!(edge_[e] & kQueued)) heap_.push(key, e);
       edge_[e] = key | kQueued;
     });
   }
@@ -406,16 +419,15 @@ class Simplifier {
     if (left == right) return false;
     const bool border0 = vx_[v0].border, border1 = vx_[v1].border;
     if (border0 && border1 && !boundary_halfedge(h) && !boundary_halfedge(o)) return false;
-    ++tick_;
-    uint32_t valence0 = 0, valence1 = 0;
-    for_each_outgoing(v0, [&](uint32_t g) {
-      vx_[he_[g].to].mark = tick_;
-      ++valence0;
-    });
+    // v0's neighbours in a list rather than marks on their records, which would dirty their lines.
+    ring_.clear();
+    for_each_outgoing(v0, [&](uint32_t g) { ring_.push_back(he_[g].to); });
+    const uint32_t valence0 = static_cast<uint32_t>(ring_.size());
+    uint32_t valence1 = 0;
     bool shared = false;
     for_each_outgoing(v1, [&](uint32_t g) {
       const uint32_t w = he_[g].to;
-      if (vx_[w].mark == tick_ && w != left && w != right) shared = true;
+      if (w != left && w != right && std::find(ring_.begin(), ring_.end(), w) != ring_.end()) shared = true;
       ++valence1;
     });
     if (shared) return false;
@@ -423,16 +435,23 @@ class Simplifier {
     // tetrahedron (the edge's link is then a proper part of both links' intersection, which also
     // holds the edge between them): it would flatten to a doubled triangle.
     if (!border0 && !border1 && valence0 == 3 && valence1 == 3) return false;
-    // No face around either endpoint folds over or degenerates.
+    // No face around either endpoint folds over or degenerates. The face of outgoing g is
+    // (v, to(g), to(ccw(g))), so a fan is read without its rim.
     const uint32_t f_left = he_[h].face, f_right = he_[o].face;
     bool ok = true;
     const auto check_fan = [&](uint32_t v) {
       const Vec3& x = vx_[v].pos;
-      for_each_outgoing(v, [&](uint32_t g) {
-        const uint32_t f = he_[g].face;
-        if (!ok || f == kNone || f == f_left || f == f_right) return;
-        if (!face_stays(x, vx_[he_[g].to].pos, vx_[he_[he_[g].next].to].pos, plan.p)) ok = false;
-      });
+      const uint32_t start = vx_[v].out;
+      uint32_t g = start;
+      do {
+        const uint32_t next = ccw(g), f = he_[g].face;
+        if (f != kNone && f != f_left && f != f_right &&
+            !face_stays(x, vx_[he_[g].to].pos, vx_[he_[next].to].pos, plan.p)) {
+          ok = false;
+          return;
+        }
+        g = next;
+      } while (g != start);
     };
     if (plan.p != vx_[v0].pos) check_fan(v0);
     if (ok && plan.p != vx_[v1].pos) check_fan(v1);
@@ -485,7 +504,7 @@ class Simplifier {
   std::vector<HalfedgeRecord> he_;
   std::vector<VertexRecord> vx_;
   std::vector<uint32_t> edge_;
-  uint32_t tick_ = 0;
+  std::vector<uint32_t> ring_;  // scratch: a vertex's neighbours
   RadixHeap heap_;
   uint32_t collapses_ = 0;
   double max_error_ = 0;
