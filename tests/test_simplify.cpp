@@ -469,6 +469,19 @@ TEST(Simplify, low_budgets_keep_every_component_valid) {
     EXPECT_GT(smallest_face_shape(r.mesh), 1e-3 * 0.999);
     EXPECT_FALSE(has_doubled_face(r.mesh));
   }
+  // An isolated vertex stays, counts toward the budget and maps to itself.
+  {
+    std::vector<Vec3> p = make_mesh(icosphere(2)).positions();
+    p.push_back(Vec3(5, 5, 5));
+    const SurfaceMesh with_point = SurfaceMesh::from_triangles(p, make_mesh(icosphere(2)).triangles());
+    const SimplifyResult r = simplify_mesh(with_point, budget(50));
+    EXPECT_EQ(r.mesh.n_vertices(), 50u);
+    const uint32_t last = r.mesh.n_vertices() - 1;
+    EXPECT_TRUE(r.mesh.is_isolated(Vertex(last)));
+    EXPECT_EQ(r.mesh.position(Vertex(last)), Vec3(5, 5, 5));
+    EXPECT_EQ(r.original_vertex[last], with_point.n_vertices() - 1);
+    EXPECT_EQ(r.proxy_vertex.back(), last);
+  }
   // A closed component stops at a tetrahedron: the icosphere alone ends at 4 vertices.
   const SimplifyResult ico = simplify_mesh(make_mesh(icosphere(2)), budget(4));
   EXPECT_EQ(ico.mesh.n_vertices(), 4u);

@@ -32,6 +32,9 @@ constexpr double kLengthWeight = 1e-3;
 constexpr double kBoundaryWeight = 2.0;
 // How often the check callback runs, in queue entries taken.
 constexpr uint32_t kCheckInterval = 4096;
+// Passes over every live edge at most (a pass after the first has found nothing on the real meshes
+// tested; the bound keeps the time O(n log n) whatever the mesh).
+constexpr int kMaxPasses = 4;
 
 // Q(x) = x^T A x + 2 b^T x + c for positions x relative to the mesh's centre (Garland & Heckbert,
 // Sec. 5: the sum of w (n.x + d)^2 over the planes n.x + d = 0 it was built from), and w the face
@@ -199,7 +202,8 @@ class Simplifier {
     uint32_t taken = 0;
     // A refused collapse leaves the queue; it comes back when an endpoint's neighbourhood changes, or
     // in the next pass, which starts over from every live edge while the last one made progress.
-    for (bool progress = true; alive > target && progress;) {
+    bool progress = true;
+    for (int pass = 0; pass < kMaxPasses && alive > target && progress; ++pass) {
       fill_queue();
       progress = false;
       while (alive > target && !heap_.empty()) {
