@@ -31,7 +31,8 @@ struct SimplifyOptions {
   // false places every collapse at one of the edge's endpoints, so that each proxy vertex stands
   // exactly at an original vertex (a subset of the input's positions), at some cost in accuracy.
   bool optimal_placement = true;
-  // Called before the work starts and every few thousand collapses; it may throw to stop.
+  // Called before the work starts and every 4096 candidate collapses taken from the queue; it may
+  // throw to stop (what it throws comes out of simplify_mesh).
   std::function<void()> check;
 };
 
