@@ -48,26 +48,10 @@ fi
 for x in "$tool" "$tune_weights"; do [ -x "$x" ] || { log "$x not found (build it first)"; exit 2; }; done
 start=$(date +%s)
 
-# The generated creatures: pose seed 7000 + 100 x class + pose, limb length 0.8 .. 1.2 (by pose),
-# 0.1 mean edge lengths of normal noise, 40 grid cells (2k to 14k vertices).
+# The generated creatures (scripts/generated_set.sh).
 gen="$out/generated"
-if [ ! -f "$gen/.done" ]; then
-  log "generating creatures"
-  rm -rf "$gen"
-  mkdir -p "$gen/meshes"
-  scales=(0.8 0.9 1.0 1.1 1.2)
-  c=0
-  echo "file,class" > "$gen/labels.csv"
-  for creature in biped quadruped hand octopus snake table; do
-    for p in 0 1 2 3 4 5 6 7 8 9; do
-      "$tool" generate "$creature" -o "$gen/meshes/${creature}_$p.off" --seed $((7000 + 100 * c + p)) \
-        --resolution 40 --noise 0.1 --limb-scale "${scales[p % 5]}" >/dev/null
-      echo "meshes/${creature}_$p.off,$creature" >> "$gen/labels.csv"
-    done
-    c=$((c + 1))
-  done
-  touch "$gen/.done"
-fi
+source "$root/scripts/generated_set.sh"
+generated_set "$tool" "$gen"
 
 for set in tosca5k shrec07-watertight generated; do
   dir="$data/$set"

@@ -26,24 +26,9 @@ if [ ! -f "$data/tosca5k/labels.csv" ] || [ ! -f "$data/shrec07-watertight/label
 fi
 for x in "$tool" "$tune_weights"; do [ -x "$x" ] || { log "$x not found (build it first)"; exit 2; }; done
 
-# The generated creatures exactly as scripts/held_out.sh writes them.
-if [ ! -f "$gen/.done" ]; then
-  log "generating creatures"
-  rm -rf "$gen"
-  mkdir -p "$gen/meshes"
-  scales=(0.8 0.9 1.0 1.1 1.2)
-  c=0
-  echo "file,class" > "$gen/labels.csv"
-  for creature in biped quadruped hand octopus snake table; do
-    for p in 0 1 2 3 4 5 6 7 8 9; do
-      "$tool" generate "$creature" -o "$gen/meshes/${creature}_$p.off" --seed $((7000 + 100 * c + p)) \
-        --resolution 40 --noise 0.1 --limb-scale "${scales[p % 5]}" >/dev/null
-      echo "meshes/${creature}_$p.off,$creature" >> "$gen/labels.csv"
-    done
-    c=$((c + 1))
-  done
-  touch "$gen/.done"
-fi
+# The generated creatures exactly as scripts/held_out.sh writes them (scripts/generated_set.sh).
+source "$root/scripts/generated_set.sh"
+generated_set "$tool" "$gen"
 
 dir_of() { case $1 in generated) echo "$gen" ;; *) echo "$data/$1" ;; esac; }
 # score SET SEEDS FINAL: the tune_weights line of one setting on one set, cached in $out.
