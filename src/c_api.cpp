@@ -1892,12 +1892,12 @@ tm_status tm_signature_feature_count(tm_context* context, const tm_signature* si
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature && out_count, "NULL argument");
+  TM_TRY
   const tp::Signature& s = signature->signature;
-  *out_count = s.kind == tp::SignatureKind::kMlsd      ? s.points.size()
-               : s.kind == tp::SignatureKind::kStrings ? s.strings.size()
-               : s.kind == tp::SignatureKind::kReeb    ? (s.reeb.levels.empty() ? 0 : s.reeb.levels.back().nodes.size())
-                                                       : s.features.size();
+  const auto read = tp::kind_entry(s.kind()).read_features;
+  *out_count = read ? read(s).size() : 0;
   return TM_OK;
+  TM_CATCH(context)
 }
 
 tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature,
@@ -1905,7 +1905,7 @@ tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signatu
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature && out_kind, "NULL argument");
-  *out_kind = static_cast<tm_signature_kind>(signature->signature.kind);
+  *out_kind = static_cast<tm_signature_kind>(signature->signature.kind());
   return TM_OK;
 }
 
@@ -1914,56 +1914,10 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   if (!context) return TM_ERROR_INVALID_ARGUMENT;
   context->clear_error();
   TM_REQUIRE(context, signature, "signature is NULL");
-  const auto& strings = signature->signature.strings;
-  if (signature->signature.kind == tp::SignatureKind::kStrings) {
-    TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-    if (capacity < strings.size())
-      return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu strings", strings.size());
-    for (size_t i = 0; i < strings.size(); ++i) {
-      tm_feature& o = out[i];
-      o.kind = TM_FEATURE_POINT;
-      o.vertex = strings[i].tip;
-      o.region = static_cast<uint32_t>(strings[i].sdf.size());
-      for (int k = 0; k < 3; ++k) o.position[k] = strings[i].position[k];
-      o.weight = 1.0 / static_cast<double>(strings.size());
-      o.geodesic_sum = strings[i].geodesic_sum;
-    }
-    return TM_OK;
-  }
-  if (signature->signature.kind == tp::SignatureKind::kReeb) {
-    const tp::ReebGraph& g = signature->signature.reeb;
-    const size_t n = g.levels.empty() ? 0 : g.levels.back().nodes.size();
-    TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-    if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu finest nodes", n);
-    for (size_t i = 0; i < n; ++i) {
-      const tp::ReebNode& node = g.levels.back().nodes[i];
-      tm_feature& o = out[i];
-      o.kind = TM_FEATURE_POINT;
-      o.vertex = UINT32_MAX;
-      o.region = node.interval;
-      for (int k = 0; k < 3; ++k) o.position[k] = node.position[k];
-      o.weight = node.area;
-      o.geodesic_sum = 0.5 * (node.mu_min + node.mu_max);
-    }
-    return TM_OK;
-  }
-  const auto& points = signature->signature.points;
-  if (signature->signature.kind == tp::SignatureKind::kMlsd) {
-    TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-    if (capacity < points.size())
-      return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu points", points.size());
-    for (size_t i = 0; i < points.size(); ++i) {
-      tm_feature& o = out[i];
-      o.kind = TM_FEATURE_POINT;
-      o.vertex = points[i].vertex;
-      o.region = points[i].type == tp::MlsdPointType::kSaddle ? 1u : 0u;
-      for (int k = 0; k < 3; ++k) o.position[k] = points[i].position[k];
-      o.weight = 1.0 / static_cast<double>(points.size());
-      o.geodesic_sum = points[i].geodesic_sum;
-    }
-    return TM_OK;
-  }
-  const auto& f = signature->signature.features;
+  TM_TRY
+  const tp::Signature& s = signature->signature;
+  const auto read = tp::kind_entry(s.kind()).read_features;
+  const std::vector<tp::FeatureRecord> f = read ? read(s) : std::vector<tp::FeatureRecord>{};
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   if (capacity < f.size())
     return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu features", f.size());
@@ -1977,6 +1931,7 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
     o.geodesic_sum = f[i].geodesic_sum;
   }
   return TM_OK;
+  TM_CATCH(context)
 }
 
 tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,

@@ -214,7 +214,7 @@ struct IndexCodec {
       const uint32_t length = r.u32();
       if (length > r.remaining() - 4) corrupt("entry at byte " + std::to_string(at) + " runs past the file");
       Signature s = deserialize_signature(r.take(length), length);
-      if (s.kind != o.kind) corrupt("entry " + std::to_string(id) + " is of another kind");
+      if (s.kind() != o.kind) corrupt("entry " + std::to_string(id) + " is of another kind");
       if (!ix.filter_->contains(id)) corrupt("entry " + std::to_string(id) + " is not in the filter index");
       if (!ix.refined_.emplace(id, std::move(s)).second) corrupt("repeated id " + std::to_string(id));
     }

@@ -95,9 +95,9 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
 
   // The query is validated and packed once; its vectors and its centroid code both come from that.
   Searcher(const SignatureIndex& ix, const Signature& q) : index(ix) {
-    if (q.kind != ix.options_.kind)
+    if (q.kind() != ix.options_.kind)
       fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(ix.options_.kind) +
-                                            " signatures; the query is " + signature_kind_name(q.kind) +
+                                            " signatures; the query is " + signature_kind_name(q.kind()) +
                                             ": describe it with the index's kind");
     if (ix.vectors_) {
       vquery = ix.vectors_->pack(q);
@@ -306,9 +306,9 @@ bool SignatureIndex::contains(uint64_t id) const {
 }
 
 void SignatureIndex::check_kind(const Signature& s, const char* what) const {
-  if (s.kind != options_.kind)
+  if (s.kind() != options_.kind)
     fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(options_.kind) +
-                                          " signatures; " + what + " " + signature_kind_name(s.kind));
+                                          " signatures; " + what + " " + signature_kind_name(s.kind()));
 }
 
 void SignatureIndex::add(uint64_t id, const Signature& signature) {

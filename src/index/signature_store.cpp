@@ -61,8 +61,10 @@ bool u16_from_unit(double x, uint16_t& q) {
   return unit_table()[q] == x;
 }
 
-uint32_t SignatureStore::add(const Signature& s) {
-  if (s.kind != SignatureKind::kBdla) fail(ErrorCode::kInvalidArgument, "index: signature kind is not BDLA");
+uint32_t SignatureStore::add(const Signature& signature) {
+  const BdlaSignature* b = signature.find<BdlaSignature>();
+  if (!b) fail(ErrorCode::kInvalidArgument, "index: signature kind is not BDLA");
+  const BdlaSignature& s = *b;
   if (s.features.empty()) fail(ErrorCode::kInvalidArgument, "index: signature has no features");
   if (s.features.size() > 65536) fail(ErrorCode::kLimitExceeded, "index: signature has more than 65536 features");
   std::vector<PackedFeature> packed;

@@ -81,34 +81,36 @@ void VectorStore::set_layout(const VectorLayout& layout) {
 }
 
 VectorQuery VectorStore::pack(const Signature& s) const {
-  if (s.kind != layout_.kind)
+  if (s.kind() != layout_.kind)
     fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(layout_.kind) +
-                                          " signatures; this one is " + signature_kind_name(s.kind));
+                                          " signatures; this one is " + signature_kind_name(s.kind()));
   VectorLayout l;
-  l.kind = s.kind;
+  l.kind = s.kind();
   VectorQuery q;
-  if (s.kind == SignatureKind::kHeat) {
-    if (s.heat_times.empty() || s.heat.empty() || s.heat.size() % s.heat_times.size() != 0)
+  if (const HeatSignature* heat = s.find<HeatSignature>()) {
+    const HeatSignature& h = *heat;
+    if (h.times.empty() || h.quantiles.empty() || h.quantiles.size() % h.times.size() != 0)
       fail(ErrorCode::kInvalidArgument, "index: heat signature has no descriptor");
-    l.floats = static_cast<uint32_t>(s.heat.size());
-    l.doubles = static_cast<uint32_t>(s.heat_spectrum.size());
-    l.heat_times = s.heat_times;
-    q.f.resize(s.heat.size());
-    for (size_t i = 0; i < s.heat.size(); ++i) {
-      q.f[i] = static_cast<float>(s.heat[i]);
-      if (!std::isfinite(s.heat[i]) || static_cast<double>(q.f[i]) != s.heat[i])
+    l.floats = static_cast<uint32_t>(h.quantiles.size());
+    l.doubles = static_cast<uint32_t>(h.spectrum.size());
+    l.heat_times = h.times;
+    q.f.resize(h.quantiles.size());
+    for (size_t i = 0; i < h.quantiles.size(); ++i) {
+      q.f[i] = static_cast<float>(h.quantiles[i]);
+      if (!std::isfinite(h.quantiles[i]) || static_cast<double>(q.f[i]) != h.quantiles[i])
         fail(ErrorCode::kInvalidArgument, "index: heat signature values must be finite and rounded to float");
     }
-    q.d = s.heat_spectrum;
+    q.d = h.spectrum;
   } else {
-    if (s.histogram.empty()) fail(ErrorCode::kInvalidArgument, "index: D2 signature has no histogram");
-    l.doubles = static_cast<uint32_t>(s.histogram.size());
-    q.d = s.histogram;
+    const D2Signature& d2 = s.as<D2Signature>();
+    if (d2.histogram.empty()) fail(ErrorCode::kInvalidArgument, "index: D2 signature has no histogram");
+    l.doubles = static_cast<uint32_t>(d2.histogram.size());
+    q.d = d2.histogram;
   }
   for (double x : q.d)
     if (!std::isfinite(x)) fail(ErrorCode::kInvalidArgument, "index: signature has a non-finite value");
   if (has_layout_ && !(l == layout_)) {
-    const bool heat = s.kind == SignatureKind::kHeat;
+    const bool heat = s.kind() == SignatureKind::kHeat;
     const bool old_form = heat && (l.doubles == 0) != (layout_.doubles == 0);
     fail(ErrorCode::kInvalidArgument,
          old_form ? std::string("index: one heat descriptor has a spectrum and one has none (saved before format "
@@ -134,10 +136,10 @@ uint32_t VectorStore::add(const Signature& s) {
   const VectorQuery q = pack(s);
   if (!has_layout_) {
     VectorLayout l;
-    l.kind = s.kind;
+    l.kind = s.kind();
     l.floats = static_cast<uint32_t>(q.f.size());
     l.doubles = static_cast<uint32_t>(q.d.size());
-    if (s.kind == SignatureKind::kHeat) l.heat_times = s.heat_times;
+    if (const HeatSignature* h = s.find<HeatSignature>()) l.heat_times = h->times;
     layout_ = l;
     has_layout_ = true;
   }

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -22,7 +23,7 @@ uint64_t bdla_memory(const SurfaceMesh& mesh, const DescribeOptions& options) {
          (kDescribeBytesPerVertex + options.topology.seed_count * kDescribeBytesPerVertexPerSeed);
 }
 
-void bdla_quantize(Signature& s) {
+void quantize_features(BdlaSignature& s) {
   double total = 0;
   for (BdlaFeature& f : s.features) {
     for (double& p : f.position) p = to_float_precision(p);
@@ -34,6 +35,10 @@ void bdla_quantize(Signature& s) {
   // Renormalise only when off by more than rounding, so that a second call changes nothing.
   if (total > 0 && std::abs(total - 1.0) > 1e-12)
     for (BdlaFeature& f : s.features) f.weight /= total;
+}
+
+void bdla_quantize(Signature& s) {
+  quantize_features(s.as<BdlaSignature>());
 }
 
 Signature bdla_describe(const SurfaceMesh& mesh, const DescribeContext& context) {
@@ -58,29 +63,29 @@ Signature bdla_describe(const SurfaceMesh& mesh, const DescribeContext& context)
   }
   context.stage(0.7, "features");
   features.check = context.within(0.7, 0.99, "features");
-  Signature s = bdla_signature(mesh, regions, features);
+  BdlaSignature s = bdla_signature(mesh, regions, features);
   context.stage(0.99, "quantize");
-  bdla_quantize(s);
+  quantize_features(s);
   context.stage(1.0, "done");
   if (context.regions) *context.regions = std::move(regions);
-  return s;
+  return Signature(std::move(s));
 }
 
 void bdla_check_distance(const DistanceOptions& options) {
   check_ground_distance_options(options.bdla);
 }
 
-void masses(const Signature& s, std::vector<double>& out) {
+void masses(const BdlaSignature& s, std::vector<double>& out) {
   out.resize(s.features.size());
   for (size_t i = 0; i < s.features.size(); ++i) out[i] = s.features[i].weight;
 }
 
-void check_features(const Signature& a, const Signature& b) {
+void check_features(const BdlaSignature& a, const BdlaSignature& b) {
   if (a.features.empty() || b.features.empty()) fail(ErrorCode::kInvalidArgument, "a signature has no features");
 }
 
-// Reads only the features, so the fused kind uses it for its BDLA part.
-double bdla_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver* solver) {
+double bdla_distance(const Signature& sa, const Signature& sb, const DistanceOptions& options, EmdSolver* solver) {
+  const BdlaSignature &a = sa.as<BdlaSignature>(), &b = sb.as<BdlaSignature>();
   check_features(a, b);
   const std::vector<double> cost = ground_distance_matrix(a, b, options.bdla);
   std::vector<double> wa, wb;
@@ -91,7 +96,8 @@ double bdla_distance(const Signature& a, const Signature& b, const DistanceOptio
                 : earth_movers_distance(wa.data(), n, wb.data(), m, cost.data()).distance;
 }
 
-SignatureMatch bdla_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
+SignatureMatch bdla_match(const Signature& sa, const Signature& sb, const DistanceOptions& options) {
+  const BdlaSignature &a = sa.as<BdlaSignature>(), &b = sb.as<BdlaSignature>();
   check_features(a, b);
   const std::vector<double> cost = ground_distance_matrix(a, b, options.bdla);
   std::vector<double> wa, wb;
@@ -112,20 +118,22 @@ SignatureMatch bdla_match(const Signature& a, const Signature& b, const Distance
   return match;
 }
 
-void check_count(const Signature& s) {
+void check_count(const BdlaSignature& s) {
   if (s.features.size() > kMaxSignatureFeatures)
     fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " features");
 }
 
-size_t bdla_saved_size(const Signature& s) {
+size_t bdla_saved_size(const Signature& signature) {
+  const BdlaSignature& s = signature.as<BdlaSignature>();
   check_count(s);
   return framed_signature_size(s.features.size() * kSignatureFeatureBytes);
 }
 
-std::string bdla_save(const Signature& s) {
+std::string bdla_save(const Signature& signature) {
+  const BdlaSignature& s = signature.as<BdlaSignature>();
   check_count(s);
   ByteWriter w;
-  w.reserve(bdla_saved_size(s));
+  w.reserve(bdla_saved_size(signature));
   write_signature_header(w, SignatureKind::kBdla, {1, kHistogramBands, static_cast<uint32_t>(s.features.size())});
   for (const BdlaFeature& f : s.features) {
     w.u8(static_cast<uint8_t>(f.kind));
@@ -151,8 +159,7 @@ Signature bdla_load(ByteReader& r, const uint8_t* data, const SavedHeader& heade
   if (n > kMaxSignatureFeatures)
     fail(ErrorCode::kLimitExceeded, "signature byte 16: declares " + std::to_string(n) + " features");
   check_signature_body(r, data, static_cast<uint64_t>(n) * kSignatureFeatureBytes);
-  Signature s;
-  s.kind = SignatureKind::kBdla;
+  BdlaSignature s;
   s.features.resize(n);
   double total = 0;
   for (uint32_t i = 0; i < n; ++i) {
@@ -182,7 +189,18 @@ Signature bdla_load(ByteReader& r, const uint8_t* data, const SavedHeader& heade
   }
   if (std::abs(total - 1.0) > 1e-9)
     fail(ErrorCode::kMalformed, "signature weights sum to " + std::to_string(total) + ", not 1");
-  return s;
+  return Signature(std::move(s));
+}
+
+std::vector<FeatureRecord> bdla_read_features(const Signature& signature) {
+  std::vector<FeatureRecord> out;
+  for (const BdlaFeature& f : signature.as<BdlaSignature>().features)
+    out.push_back({f.kind, f.vertex, f.region, f.position, f.weight, f.geodesic_sum});
+  return out;
+}
+
+void bdla_map_vertices(Signature& signature, const std::vector<uint32_t>& to) {
+  for (BdlaFeature& f : signature.as<BdlaSignature>().features) f.vertex = to.at(f.vertex);
 }
 
 }  // namespace
@@ -206,6 +224,8 @@ extern const KindEntry kBdlaKind{SignatureKind::kBdla,
                                  bdla_saved_size,
                                  bdla_load,
                                  /*filter_kind=*/SignatureKind{0},
-                                 /*filter_part=*/nullptr};
+                                 /*filter_part=*/nullptr,
+                                 bdla_read_features,
+                                 bdla_map_vertices};
 
 }  // namespace topomatch

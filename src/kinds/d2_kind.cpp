@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -22,21 +23,24 @@ Signature d2_describe(const SurfaceMesh& mesh, const DescribeContext& context) {
                                [&](const std::function<void()>&) { return d2_signature(mesh, context.options.d2); });
 }
 
-double d2_kind_distance(const Signature& a, const Signature& b, const DistanceOptions&, EmdSolver*) {
+double d2_kind_distance(const Signature& sa, const Signature& sb, const DistanceOptions&, EmdSolver*) {
+  const D2Signature &a = sa.as<D2Signature>(), &b = sb.as<D2Signature>();
   return d2_distance(a.histogram, b.histogram);
 }
 
-void check_d2(const Signature& s) {
+void check_d2(const D2Signature& s) {
   if (s.histogram.empty() || s.histogram.size() > kMaxD2Bins)
     fail(ErrorCode::kInvalidArgument, "D2 signature has " + std::to_string(s.histogram.size()) + " bins");
 }
 
-size_t d2_saved_size(const Signature& s) {
+size_t d2_saved_size(const Signature& signature) {
+  const D2Signature& s = signature.as<D2Signature>();
   check_d2(s);
   return framed_signature_size(8 * s.histogram.size());
 }
 
-std::string d2_save(const Signature& s) {
+std::string d2_save(const Signature& signature) {
+  const D2Signature& s = signature.as<D2Signature>();
   check_d2(s);
   ByteWriter w;
   write_signature_header(w, SignatureKind::kD2, {1, static_cast<uint32_t>(s.histogram.size()), 1});
@@ -50,8 +54,7 @@ Signature d2_load(ByteReader& r, const uint8_t* data, const SavedHeader& header)
     fail(ErrorCode::kMalformed, "signature byte 12: D2 bin count " + std::to_string(bins) + " outside [1, 4096]");
   if (header.count != 1) fail(ErrorCode::kMalformed, "signature byte 16: a D2 signature holds one histogram");
   check_signature_body(r, data, static_cast<uint64_t>(bins) * 8);
-  Signature s;
-  s.kind = SignatureKind::kD2;
+  D2Signature s;
   s.histogram.resize(bins);
   double total = 0;
   for (double& x : s.histogram) {
@@ -63,7 +66,7 @@ Signature d2_load(ByteReader& r, const uint8_t* data, const SavedHeader& header)
   }
   if (std::abs(total - 1.0) > 1e-9)
     fail(ErrorCode::kMalformed, "D2 histogram sums to " + std::to_string(total) + ", not 1");
-  return s;
+  return Signature(std::move(s));
 }
 
 }  // namespace
@@ -87,6 +90,8 @@ extern const KindEntry kD2Kind{SignatureKind::kD2,
                                d2_saved_size,
                                d2_load,
                                /*filter_kind=*/SignatureKind{0},
-                               /*filter_part=*/nullptr};
+                               /*filter_part=*/nullptr,
+                               /*read_features=*/nullptr,
+                               /*map_vertices=*/nullptr};
 
 }  // namespace topomatch

@@ -44,9 +44,7 @@ namespace {
 // The proxy's vertex ids in a signature and a partition, as the original mesh's.
 void to_original_vertices(const SimplifyResult& proxy, Signature& s, BdlaResult* regions) {
   const std::vector<uint32_t>& original = proxy.original_vertex;
-  for (BdlaFeature& f : s.features) f.vertex = original.at(f.vertex);
-  for (MlsdPoint& p : s.points) p.vertex = original.at(p.vertex);
-  for (TopologicalString& t : s.strings) t.tip = original.at(t.tip);
+  if (const auto map = kind_entry(s.kind()).map_vertices) map(s, original);
   if (!regions) return;
   for (uint32_t& v : regions->seeds) v = original.at(v);
   if (regions->region_of_vertex.empty()) return;

@@ -3,6 +3,7 @@
 // by (EMD + strings_weight * string distance) * heat distance ^ heat_exponent (signature_distance.h;
 // not a metric, because the string distance is not).
 #include "core/error.h"
+#include "kinds/fused_kind.h"
 #include "kinds/kind_table.h"
 #include "kinds/signature_io.h"
 
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -32,10 +34,11 @@ uint64_t fused_memory(const SurfaceMesh& mesh, const DescribeOptions& options) {
   return peak;
 }
 
-void fused_quantize(Signature& s) {
-  bdla().quantize(s);
-  strings().quantize(s);
-  heat().quantize(s);
+void fused_quantize(Signature& signature) {
+  FusedSignature& s = signature.as<FusedSignature>();
+  bdla().quantize(s.bdla);
+  strings().quantize(s.strings);
+  heat().quantize(s.heat);
 }
 
 Signature fused_describe(const SurfaceMesh& mesh, const DescribeContext& context) {
@@ -53,16 +56,13 @@ Signature fused_describe(const SurfaceMesh& mesh, const DescribeContext& context
   DescribeOptions part = options;
   part.max_vertices = part.max_faces = part.max_memory_bytes = 0;  // checked for the whole
   part.progress = part_progress(0.0, 0.15, false);
-  Signature s = bdla().describe(mesh, DescribeContext{part, context.regions});
+  FusedSignature s;
+  s.bdla = bdla().describe(mesh, DescribeContext{part, context.regions});
   part.progress = part_progress(0.15, 0.45, false);
-  s.strings = strings().describe(mesh, DescribeContext{part, nullptr}).strings;
+  s.strings = strings().describe(mesh, DescribeContext{part, nullptr});
   part.progress = part_progress(0.45, 1.0, true);
-  Signature h = heat().describe(mesh, DescribeContext{part, nullptr});
-  s.heat_times = std::move(h.heat_times);
-  s.heat = std::move(h.heat);
-  s.heat_spectrum = std::move(h.heat_spectrum);
-  s.kind = SignatureKind::kFused;
-  return s;
+  s.heat = heat().describe(mesh, DescribeContext{part, nullptr});
+  return Signature(std::move(s));
 }
 
 }  // namespace
@@ -80,70 +80,52 @@ void fused_check_distance(const DistanceOptions& options) {
   check_fused_distance_options(options.fused);
 }
 
-double strings_term(const Signature& a, const Signature& b, const DistanceOptions& options) {
+double strings_term(const FusedSignature& a, const FusedSignature& b, const DistanceOptions& options) {
   check_fused_distance_options(options.fused);
-  return options.fused.strings_weight * strings().distance(a, b, options, nullptr);
+  return options.fused.strings_weight * strings().distance(a.strings, b.strings, options, nullptr);
 }
 
 // heat distance ^ heat_exponent; 1 for two signatures without heat parts (format version 1).
-double heat_factor(const Signature& a, const Signature& b, const DistanceOptions& options) {
-  const bool ha = !a.heat.empty(), hb = !b.heat.empty();
+double heat_factor(const FusedSignature& a, const FusedSignature& b, const DistanceOptions& options) {
+  const bool ha = !a.heat_part().quantiles.empty(), hb = !b.heat_part().quantiles.empty();
   if (!ha && !hb) return 1;
   if (ha != hb)
     fail(ErrorCode::kInvalidArgument,
          "cannot compare a fused signature with a heat part and one without (saved before format version 2): "
          "describe the older mesh again");
   if (options.fused.heat_exponent == 0) return 1;
-  return std::pow(heat().distance(a, b, options, nullptr), options.fused.heat_exponent);
+  return std::pow(heat().distance(a.heat, b.heat, options, nullptr), options.fused.heat_exponent);
 }
 
-double fused_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver* solver) {
+double fused_distance(const Signature& sa, const Signature& sb, const DistanceOptions& options, EmdSolver* solver) {
+  const FusedSignature &a = sa.as<FusedSignature>(), &b = sb.as<FusedSignature>();
   const double s = strings_term(a, b, options);
   const double h = heat_factor(a, b, options);
-  return (bdla().distance(a, b, options, solver) + s) * h;
+  return (bdla().distance(a.bdla, b.bdla, options, solver) + s) * h;
 }
 
 // The BDLA part's flow and costs, with the fused distance.
-SignatureMatch fused_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
-  SignatureMatch match = bdla().match(a, b, options);
+SignatureMatch fused_match(const Signature& sa, const Signature& sb, const DistanceOptions& options) {
+  const FusedSignature &a = sa.as<FusedSignature>(), &b = sb.as<FusedSignature>();
+  SignatureMatch match = bdla().match(a.bdla, b.bdla, options);
   match.distance = (match.distance + strings_term(a, b, options)) * heat_factor(a, b, options);
   return match;
 }
 
 // A fused signature has a heat part when it has heat values or times.
-bool has_heat(const Signature& s) {
-  if (s.heat.empty() && s.heat_times.empty() && !s.heat_spectrum.empty())
+bool has_heat(const FusedSignature& s) {
+  const HeatSignature& h = s.heat_part();
+  if (h.quantiles.empty() && h.times.empty() && !h.spectrum.empty())
     fail(ErrorCode::kInvalidArgument, "fused signature has a heat spectrum but no heat descriptor");
-  return !s.heat.empty() || !s.heat_times.empty();
-}
-
-// The parts as signatures of their own kinds.
-Signature bdla_part(const Signature& s) {
-  Signature p;
-  p.kind = SignatureKind::kBdla;
-  p.features = s.features;
-  return p;
-}
-Signature strings_part(const Signature& s) {
-  Signature p;
-  p.kind = SignatureKind::kStrings;
-  p.strings = s.strings;
-  return p;
-}
-Signature heat_part(const Signature& s) {
-  Signature p;
-  p.kind = SignatureKind::kHeat;
-  p.heat_times = s.heat_times;
-  p.heat = s.heat;
-  p.heat_spectrum = s.heat_spectrum;
-  return p;
+  return !h.quantiles.empty() || !h.times.empty();
 }
 
 // Each part behind its u32 length, checked in the order fused_save makes them.
-size_t fused_saved_size(const Signature& s) {
-  size_t payload = 4 + bdla().saved_size(bdla_part(s));
-  payload += 4 + strings().saved_size(strings_part(s));
-  if (has_heat(s)) payload += 4 + heat().saved_size(heat_part(s));
+size_t fused_saved_size(const Signature& signature) {
+  const FusedSignature& s = signature.as<FusedSignature>();
+  size_t payload = 4 + bdla().saved_size(s.bdla);
+  payload += 4 + strings().saved_size(s.strings);
+  if (has_heat(s)) payload += 4 + heat().saved_size(s.heat);
   return framed_signature_size(payload);
 }
 
@@ -152,10 +134,11 @@ size_t fused_saved_size(const Signature& s) {
 // holds the BDLA and strings parts; version 2 adds the heat part (a reader of version 1 refuses it
 // with kVersionMismatch rather than misreading it); version 3 is version 2 with a heat part of
 // version 3 (with its spectrum). Without heat, version 1 is written.
-std::string fused_save(const Signature& s) {
-  std::vector<std::string> parts = {bdla().save(bdla_part(s)), strings().save(strings_part(s))};
-  if (has_heat(s)) parts.push_back(heat().save(heat_part(s)));
-  const uint16_t version = parts.size() < 3 ? 1 : s.heat_spectrum.empty() ? 2 : 3;
+std::string fused_save(const Signature& signature) {
+  const FusedSignature& s = signature.as<FusedSignature>();
+  std::vector<std::string> parts = {bdla().save(s.bdla), strings().save(s.strings)};
+  if (has_heat(s)) parts.push_back(heat().save(s.heat));
+  const uint16_t version = parts.size() < 3 ? 1 : s.heat_part().spectrum.empty() ? 2 : 3;
   ByteWriter w;
   write_signature_header(w, SignatureKind::kFused, {version, 0, static_cast<uint32_t>(parts.size())});
   for (const std::string& part : parts) {
@@ -166,12 +149,13 @@ std::string fused_save(const Signature& s) {
 }
 
 // The heat part, by which the index filters fused signatures (their fused distance is not a metric).
-Signature fused_filter_part(const Signature& s) {
-  if (s.kind != SignatureKind::kFused || s.heat.empty())
+Signature fused_filter_part(const Signature& signature) {
+  const FusedSignature* s = signature.find<FusedSignature>();
+  if (!s || s->heat_part().quantiles.empty())
     fail(ErrorCode::kInvalidArgument,
          "a fused signature without a heat part (saved before format version 2) cannot be indexed: describe the "
          "mesh again");
-  return heat_part(s);
+  return s->heat;
 }
 
 Signature fused_load(ByteReader& r, const uint8_t* data, const SavedHeader& header) {
@@ -183,8 +167,7 @@ Signature fused_load(ByteReader& r, const uint8_t* data, const SavedHeader& head
                                     std::to_string(parts) + " parts, not " + std::to_string(header.count));
   r.need(4);
   check_signature_body(r, data, r.remaining() - 4);  // the whole payload, whatever the parts' lengths say
-  Signature s;
-  s.kind = SignatureKind::kFused;
+  FusedSignature s;
   const SignatureKind kinds[3] = {SignatureKind::kBdla, SignatureKind::kStrings, SignatureKind::kHeat};
   for (uint32_t p = 0; p < parts; ++p) {
     const SignatureKind kind = kinds[p];
@@ -204,24 +187,33 @@ Signature fused_load(ByteReader& r, const uint8_t* data, const SavedHeader& head
                                       std::to_string(static_cast<uint32_t>(kind)));
     Signature part = deserialize_signature(bytes, length);
     if (kind == SignatureKind::kBdla) {
-      s.features = std::move(part.features);
+      s.bdla = std::move(part);
     } else if (kind == SignatureKind::kStrings) {
-      s.strings = std::move(part.strings);
+      s.strings = std::move(part);
     } else {
       // The outer version names the heat part's: 2 without a spectrum, 3 with one, so that the
       // signature saves back to the same bytes.
-      if (part.heat_spectrum.empty() != (version == 2))
+      if (part.as<HeatSignature>().spectrum.empty() != (version == 2))
         fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at + 4) + ": a version " +
                                         std::to_string(version) + " fused signature's heat part must be of version " +
                                         (version == 2 ? "1" : "3"));
-      s.heat_times = std::move(part.heat_times);
-      s.heat = std::move(part.heat);
-      s.heat_spectrum = std::move(part.heat_spectrum);
+      s.heat = std::move(part);
     }
   }
   if (r.remaining() != 4)
     fail(ErrorCode::kMalformed, "signature has " + std::to_string(r.remaining() - 4) + " bytes after its parts");
-  return s;
+  return Signature(std::move(s));
+}
+
+// The BDLA part's features.
+std::vector<FeatureRecord> fused_read_features(const Signature& signature) {
+  return bdla().read_features(signature.as<FusedSignature>().bdla);
+}
+
+void fused_map_vertices(Signature& signature, const std::vector<uint32_t>& to) {
+  FusedSignature& s = signature.as<FusedSignature>();
+  bdla().map_vertices(s.bdla, to);
+  strings().map_vertices(s.strings, to);
 }
 
 }  // namespace
@@ -245,6 +237,8 @@ extern const KindEntry kFusedKind{SignatureKind::kFused,
                                   fused_saved_size,
                                   fused_load,
                                   SignatureKind::kHeat,
-                                  fused_filter_part};
+                                  fused_filter_part,
+                                  fused_read_features,
+                                  fused_map_vertices};
 
 }  // namespace topomatch

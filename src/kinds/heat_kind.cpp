@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -17,8 +18,9 @@ uint64_t heat_memory(const SurfaceMesh& mesh, const DescribeOptions& options) {
   return heat_kernel_memory_estimate(mesh.n_vertices(), options.heat);
 }
 
-void heat_quantize(Signature& s) {
-  for (double& x : s.heat) x = to_float_precision(x);
+void heat_quantize(Signature& signature) {
+  HeatSignature& s = signature.as<HeatSignature>();
+  for (double& x : s.quantiles) x = to_float_precision(x);
 }
 
 Signature heat_describe(const SurfaceMesh& mesh, const DescribeContext& context) {
@@ -31,18 +33,18 @@ void heat_check_distance(const DistanceOptions& options) {
   check_heat_distance_options(options.heat);
 }
 
-// Reads only the heat fields, so the fused kind uses it for its heat part.
-double heat_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver*) {
+double heat_distance(const Signature& sa, const Signature& sb, const DistanceOptions& options, EmdSolver*) {
+  const HeatSignature &a = sa.as<HeatSignature>(), &b = sb.as<HeatSignature>();
   return heat_kernel_distance(a, b, options.heat);
 }
 
-void check_heat(const Signature& s) {
-  const size_t times = s.heat_times.size();
-  if (times == 0 || times > kMaxHeatTimes || s.heat.empty() || s.heat.size() % times != 0 ||
-      s.heat.size() / times > kMaxHeatQuantiles)
+void check_heat(const HeatSignature& s) {
+  const size_t times = s.times.size();
+  if (times == 0 || times > kMaxHeatTimes || s.quantiles.empty() || s.quantiles.size() % times != 0 ||
+      s.quantiles.size() / times > kMaxHeatQuantiles)
     fail(ErrorCode::kInvalidArgument,
-         "heat signature has " + std::to_string(times) + " times and " + std::to_string(s.heat.size()) + " values");
-  const std::vector<double>& spectrum = s.heat_spectrum;
+         "heat signature has " + std::to_string(times) + " times and " + std::to_string(s.quantiles.size()) + " values");
+  const std::vector<double>& spectrum = s.spectrum;
   if (spectrum.size() > kMaxHeatSpectrum)
     fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(spectrum.size()) + " eigenvalues");
   for (size_t i = 0; i < spectrum.size(); ++i)
@@ -50,25 +52,27 @@ void check_heat(const Signature& s) {
       fail(ErrorCode::kInvalidArgument, "heat signature's eigenvalues must be finite, non-negative, ascending");
 }
 
-size_t heat_saved_size(const Signature& s) {
+size_t heat_saved_size(const Signature& signature) {
+  const HeatSignature& s = signature.as<HeatSignature>();
   check_heat(s);
-  const size_t version3 = s.heat_spectrum.empty() ? 0 : 4 + 8 * s.heat_spectrum.size();
-  return framed_signature_size(version3 + 8 * s.heat_times.size() + 4 * s.heat.size());
+  const size_t version3 = s.spectrum.empty() ? 0 : 4 + 8 * s.spectrum.size();
+  return framed_signature_size(version3 + 8 * s.times.size() + 4 * s.quantiles.size());
 }
 
-std::string heat_save(const Signature& s) {
+std::string heat_save(const Signature& signature) {
+  const HeatSignature& s = signature.as<HeatSignature>();
   check_heat(s);
-  const size_t times = s.heat_times.size();
+  const size_t times = s.times.size();
   // Version 3 adds the spectrum; without one, version 1 is written, which older readers read.
-  const bool spectrum = !s.heat_spectrum.empty();
+  const bool spectrum = !s.spectrum.empty();
   ByteWriter w;
   write_signature_header(
       w, SignatureKind::kHeat,
-      {static_cast<uint16_t>(spectrum ? 3 : 1), static_cast<uint32_t>(s.heat.size() / times), static_cast<uint32_t>(times)});
-  if (spectrum) w.u32(static_cast<uint32_t>(s.heat_spectrum.size()));
-  for (double t : s.heat_times) w.f64(t);
-  for (double x : s.heat) w.f32(static_cast<float>(x));
-  for (double x : s.heat_spectrum) w.f64(x);
+      {static_cast<uint16_t>(spectrum ? 3 : 1), static_cast<uint32_t>(s.quantiles.size() / times), static_cast<uint32_t>(times)});
+  if (spectrum) w.u32(static_cast<uint32_t>(s.spectrum.size()));
+  for (double t : s.times) w.f64(t);
+  for (double x : s.quantiles) w.f32(static_cast<float>(x));
+  for (double x : s.spectrum) w.f64(x);
   return finish_signature(w);
 }
 
@@ -91,34 +95,33 @@ Signature heat_load(ByteReader& r, const uint8_t* data, const SavedHeader& heade
                        (header.version >= 3 ? 4 + static_cast<uint64_t>(eigenvalues) * 8 : 0) +
                            static_cast<uint64_t>(times) * 8 + static_cast<uint64_t>(times) * quantiles * 4);
   if (header.version >= 3) r.u32();
-  Signature s;
-  s.kind = SignatureKind::kHeat;
-  s.heat_times.resize(times);
+  HeatSignature s;
+  s.times.resize(times);
   for (size_t i = 0; i < times; ++i) {
     const size_t at = r.offset();
     const double t = r.f64();
-    if (!std::isfinite(t) || !(t > 0) || (i > 0 && !(t > s.heat_times[i - 1])))
+    if (!std::isfinite(t) || !(t > 0) || (i > 0 && !(t > s.times[i - 1])))
       fail(ErrorCode::kMalformed,
            "signature byte " + std::to_string(at) + ": heat times must be finite, positive, ascending");
-    s.heat_times[i] = t;
+    s.times[i] = t;
   }
-  s.heat.resize(static_cast<size_t>(times) * quantiles);
-  for (double& x : s.heat) {
+  s.quantiles.resize(static_cast<size_t>(times) * quantiles);
+  for (double& x : s.quantiles) {
     const size_t at = r.offset();
     x = r.f32();
     if (!std::isfinite(x))
       fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": non-finite heat value");
   }
-  s.heat_spectrum.resize(eigenvalues);
+  s.spectrum.resize(eigenvalues);
   for (size_t i = 0; i < eigenvalues; ++i) {
     const size_t at = r.offset();
     const double x = r.f64();
-    if (!std::isfinite(x) || !(x >= 0) || (i > 0 && x < s.heat_spectrum[i - 1]))
+    if (!std::isfinite(x) || !(x >= 0) || (i > 0 && x < s.spectrum[i - 1]))
       fail(ErrorCode::kMalformed,
            "signature byte " + std::to_string(at) + ": heat eigenvalues must be finite, non-negative, ascending");
-    s.heat_spectrum[i] = x;
+    s.spectrum[i] = x;
   }
-  return s;
+  return Signature(std::move(s));
 }
 
 }  // namespace
@@ -142,6 +145,8 @@ extern const KindEntry kHeatKind{SignatureKind::kHeat,
                                  heat_saved_size,
                                  heat_load,
                                  /*filter_kind=*/SignatureKind{0},
-                                 /*filter_part=*/nullptr};
+                                 /*filter_part=*/nullptr,
+                                 /*read_features=*/nullptr,
+                                 /*map_vertices=*/nullptr};
 
 }  // namespace topomatch

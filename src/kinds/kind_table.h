@@ -15,10 +15,12 @@
 #include "mesh/surface_mesh.h"
 #include "signature/signature.h"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace topomatch {
 
@@ -50,12 +52,22 @@ template <typename Compute>
 Signature describe_in_one_stage(const DescribeContext& context, const char* name, void (*quantize)(Signature&),
                                 const Compute& compute) {
   context.stage(0.0, name);
-  Signature s = compute(context.within(0.0, 0.95, name));
+  Signature s(compute(context.within(0.0, 0.95, name)));
   context.stage(0.95, "quantize");
   quantize(s);
   context.stage(1.0, "done");
   return s;
 }
+
+// One feature of a signature as the C ABI's read-back and export-features show it, whatever its kind.
+struct FeatureRecord {
+  FeatureKind kind = FeatureKind::kPoint;
+  uint32_t vertex = UINT32_MAX;  // the feature's vertex; UINT32_MAX when it has none (an MRG node)
+  uint32_t region = 0;  // BDLA: its region; strings: the node count; MLSD: 1 for a saddle; MRG: the node's interval
+  std::array<double, 3> position{};  // mesh coordinates
+  double weight = 0;                 // BDLA, MRG: its share of the area; strings, MLSD: 1 / count
+  double geodesic_sum = 0;           // normalised integral geodesic; MRG: the node's mean mu
+};
 
 struct KindEntry {
   SignatureKind kind;
@@ -89,6 +101,11 @@ struct KindEntry {
   // signature of this one holds (Error(kInvalidArgument) when it holds none); else 0 and nullptr.
   SignatureKind filter_kind;
   Signature (*filter_part)(const Signature& signature);
+  // The features the signature lists (features is true), else nullptr.
+  std::vector<FeatureRecord> (*read_features)(const Signature& signature);
+  // Replaces each vertex id v the signature names by to.at(v) (a proxy's ids as the original
+  // mesh's); nullptr when the kind names no vertex.
+  void (*map_vertices)(Signature& signature, const std::vector<uint32_t>& to);
 };
 
 // The library's default kind: of the kinds the index can hold exactly, the one with the best

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -17,7 +18,8 @@ uint64_t mlsd_memory(const SurfaceMesh& mesh, const DescribeOptions&) {
   return static_cast<uint64_t>(mesh.n_vertices()) * (kDescribeBytesPerVertex + 2 * kDescribeBytesPerVertexPerSeed);
 }
 
-void mlsd_quantize(Signature& s) {
+void mlsd_quantize(Signature& signature) {
+  MlsdSignature& s = signature.as<MlsdSignature>();
   for (MlsdPoint& p : s.points) {
     for (double& x : p.position) x = to_float_precision(x);
     for (double& x : p.curvature) x = dequantize_unit(quantize_unit(x));
@@ -35,12 +37,14 @@ void mlsd_check_distance(const DistanceOptions& options) {
   check_mlsd_distance_options(options.mlsd);
 }
 
-double mlsd_kind_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver*) {
+double mlsd_kind_distance(const Signature& sa, const Signature& sb, const DistanceOptions& options, EmdSolver*) {
+  const MlsdSignature &a = sa.as<MlsdSignature>(), &b = sb.as<MlsdSignature>();
   return mlsd_distance(a, b, options.mlsd);
 }
 
 // One flow entry per matched pair of points, maxima pairs first (signature_distance.h).
-SignatureMatch mlsd_kind_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
+SignatureMatch mlsd_kind_match(const Signature& sa, const Signature& sb, const DistanceOptions& options) {
+  const MlsdSignature &a = sa.as<MlsdSignature>(), &b = sb.as<MlsdSignature>();
   const MlsdMatch m = mlsd_match(a, b, options.mlsd);
   SignatureMatch match;
   match.distance = m.distance;
@@ -51,18 +55,20 @@ SignatureMatch mlsd_kind_match(const Signature& a, const Signature& b, const Dis
   return match;
 }
 
-void check_mlsd(const Signature& s) {
+void check_mlsd(const MlsdSignature& s) {
   if (s.points.empty()) fail(ErrorCode::kInvalidArgument, "MLSD signature has no points");
   if (s.points.size() > kMaxSignatureFeatures)
     fail(ErrorCode::kLimitExceeded, "signature has more than " + std::to_string(kMaxSignatureFeatures) + " points");
 }
 
-size_t mlsd_saved_size(const Signature& s) {
+size_t mlsd_saved_size(const Signature& signature) {
+  const MlsdSignature& s = signature.as<MlsdSignature>();
   check_mlsd(s);
   return framed_signature_size(s.points.size() * kSignatureMlsdPointBytes);
 }
 
-std::string mlsd_save(const Signature& s) {
+std::string mlsd_save(const Signature& signature) {
+  const MlsdSignature& s = signature.as<MlsdSignature>();
   check_mlsd(s);
   ByteWriter w;
   write_signature_header(w, SignatureKind::kMlsd, {1, kHistogramBands, static_cast<uint32_t>(s.points.size())});
@@ -87,8 +93,7 @@ Signature mlsd_load(ByteReader& r, const uint8_t* data, const SavedHeader& heade
   if (n > kMaxSignatureFeatures)
     fail(ErrorCode::kLimitExceeded, "signature byte 16: declares " + std::to_string(n) + " points");
   check_signature_body(r, data, static_cast<uint64_t>(n) * kSignatureMlsdPointBytes);
-  Signature s;
-  s.kind = SignatureKind::kMlsd;
+  MlsdSignature s;
   s.points.resize(n);
   for (MlsdPoint& p : s.points) {
     const size_t at = r.offset();
@@ -109,7 +114,20 @@ Signature mlsd_load(ByteReader& r, const uint8_t* data, const SavedHeader& heade
       fail(ErrorCode::kMalformed, "signature byte " + std::to_string(at) + ": geodesic sum outside [0, 1]");
     for (double& x : p.curvature) x = dequantize_unit(r.u16());
   }
-  return s;
+  return Signature(std::move(s));
+}
+
+std::vector<FeatureRecord> mlsd_read_features(const Signature& signature) {
+  const std::vector<MlsdPoint>& points = signature.as<MlsdSignature>().points;
+  std::vector<FeatureRecord> out;
+  for (const MlsdPoint& p : points)
+    out.push_back({FeatureKind::kPoint, p.vertex, p.type == MlsdPointType::kSaddle ? 1u : 0u, p.position,
+                   1.0 / static_cast<double>(points.size()), p.geodesic_sum});
+  return out;
+}
+
+void mlsd_map_vertices(Signature& signature, const std::vector<uint32_t>& to) {
+  for (MlsdPoint& p : signature.as<MlsdSignature>().points) p.vertex = to.at(p.vertex);
 }
 
 }  // namespace
@@ -133,6 +151,8 @@ extern const KindEntry kMlsdKind{SignatureKind::kMlsd,
                                  mlsd_saved_size,
                                  mlsd_load,
                                  /*filter_kind=*/SignatureKind{0},
-                                 /*filter_part=*/nullptr};
+                                 /*filter_part=*/nullptr,
+                                 mlsd_read_features,
+                                 mlsd_map_vertices};
 
 }  // namespace topomatch

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -25,7 +26,8 @@ uint64_t mrg_memory(const SurfaceMesh& mesh, const DescribeOptions& options) {
 // residual goes to the largest node), so the rebuilt levels' shares are exact binary fractions and
 // the saved f64 reproduces them bit for bit; mu extents and positions become floats. The coarser
 // levels are then rebuilt from the rounded finest level, as the loader does.
-void mrg_quantize(Signature& s) {
+void mrg_quantize(Signature& signature) {
+  MrgSignature& s = signature.as<MrgSignature>();
   if (s.reeb.levels.empty()) return;
   std::vector<ReebFinestNode> finest = reeb_finest_nodes(s.reeb);
   constexpr double kUnit = 4294967296.0;  // 2^32
@@ -61,13 +63,15 @@ void mrg_check_distance(const DistanceOptions& options) {
   check_reeb_distance_options(options.reeb);
 }
 
-double mrg_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver*) {
+double mrg_distance(const Signature& sa, const Signature& sb, const DistanceOptions& options, EmdSolver*) {
+  const MrgSignature &a = sa.as<MrgSignature>(), &b = sb.as<MrgSignature>();
   return reeb_distance(a.reeb, b.reeb, options.reeb);
 }
 
 // One flow entry per matched pair of finest-level nodes of the a-led matching, largest masses
 // first (signature_distance.h).
-SignatureMatch mrg_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
+SignatureMatch mrg_match(const Signature& sa, const Signature& sb, const DistanceOptions& options) {
+  const MrgSignature &a = sa.as<MrgSignature>(), &b = sb.as<MrgSignature>();
   const ReebDistanceOptions& reeb = options.reeb;
   const ReebMatch m = reeb_match(a.reeb, b.reeb, reeb);
   SignatureMatch match;
@@ -104,13 +108,15 @@ void check_reeb(const ReebGraph& g) {
     fail(ErrorCode::kLimitExceeded, "MRG signature has more than " + std::to_string(kMaxSignatureFeatures) + " nodes");
 }
 
-size_t mrg_saved_size(const Signature& s) {
+size_t mrg_saved_size(const Signature& signature) {
+  const MrgSignature& s = signature.as<MrgSignature>();
   check_reeb(s.reeb);
   const ReebLevel& finest = s.reeb.levels.back();
   return framed_signature_size(4 + finest.nodes.size() * kSignatureReebNodeBytes + 8 * finest.edges.size());
 }
 
-std::string mrg_save(const Signature& s) {
+std::string mrg_save(const Signature& signature) {
+  const MrgSignature& s = signature.as<MrgSignature>();
   const ReebGraph& g = s.reeb;
   check_reeb(g);
   const ReebLevel& finest = g.levels.back();
@@ -167,10 +173,20 @@ Signature mrg_load(ByteReader& r, const uint8_t* data, const SavedHeader& header
     if (edges[i].first >= edges[i].second || (i > 0 && !(edges[i - 1] < edges[i])))
       fail(ErrorCode::kMalformed, "MRG signature edge " + std::to_string(i) + " is out of order");
   }
-  Signature s;
-  s.kind = SignatureKind::kReeb;
+  MrgSignature s;
   s.reeb = reeb_graph_from_finest(resolution, std::move(nodes), edges);  // kMalformed on an inconsistent graph
-  return s;
+  return Signature(std::move(s));
+}
+
+// The finest level's nodes.
+std::vector<FeatureRecord> mrg_read_features(const Signature& signature) {
+  const ReebGraph& g = signature.as<MrgSignature>().reeb;
+  std::vector<FeatureRecord> out;
+  if (g.levels.empty()) return out;
+  for (const ReebNode& node : g.levels.back().nodes)
+    out.push_back({FeatureKind::kPoint, UINT32_MAX, node.interval, node.position, node.area,
+                   0.5 * (node.mu_min + node.mu_max)});
+  return out;
 }
 
 }  // namespace
@@ -194,6 +210,8 @@ extern const KindEntry kMrgKind{SignatureKind::kReeb,
                                 mrg_saved_size,
                                 mrg_load,
                                 /*filter_kind=*/SignatureKind{0},
-                                /*filter_part=*/nullptr};
+                                /*filter_part=*/nullptr,
+                                mrg_read_features,
+                                /*map_vertices=*/nullptr};
 
 }  // namespace topomatch

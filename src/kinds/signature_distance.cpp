@@ -14,10 +14,10 @@ std::string with_article(SignatureKind kind) {
 }
 
 const KindEntry& same_kind(const Signature& a, const Signature& b) {
-  if (a.kind != b.kind)
-    fail(ErrorCode::kInvalidArgument, std::string("cannot compare ") + with_article(a.kind) + " signature with " +
-                                          with_article(b.kind) + " signature");
-  return kind_entry(a.kind);
+  if (a.kind() != b.kind())
+    fail(ErrorCode::kInvalidArgument, std::string("cannot compare ") + with_article(a.kind()) + " signature with " +
+                                          with_article(b.kind()) + " signature");
+  return kind_entry(a.kind());
 }
 
 }  // namespace
@@ -41,7 +41,7 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
 SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
   const KindEntry& kind = same_kind(a, b);
   if (!kind.match)
-    fail(ErrorCode::kInvalidArgument, with_article(a.kind) + " signature has no correspondence to match (only a distance)");
+    fail(ErrorCode::kInvalidArgument, with_article(a.kind()) + " signature has no correspondence to match (only a distance)");
   return kind.match(a, b, options);
 }
 

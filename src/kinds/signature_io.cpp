@@ -9,15 +9,15 @@
 namespace topomatch {
 
 void quantize_signature(Signature& s) {
-  kind_entry(s.kind).quantize(s);
+  kind_entry(s.kind()).quantize(s);
 }
 
 std::string serialize_signature(const Signature& s) {
-  return kind_entry(s.kind).save(s);
+  return kind_entry(s.kind()).save(s);
 }
 
 size_t serialized_signature_size(const Signature& s) {
-  return kind_entry(s.kind).saved_size(s);
+  return kind_entry(s.kind()).saved_size(s);
 }
 
 Signature deserialize_signature(const uint8_t* data, size_t size) {

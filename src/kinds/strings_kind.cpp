@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -37,7 +38,8 @@ uint64_t strings_memory(const SurfaceMesh& mesh, const DescribeOptions& options)
                : static_cast<uint64_t>(options.strings.base_vertices) * kDescribeBytesPerVertexPerBase));
 }
 
-void strings_quantize(Signature& s) {
+void strings_quantize(Signature& signature) {
+  StringsSignature& s = signature.as<StringsSignature>();
   for (TopologicalString& t : s.strings) {
     for (double& x : t.position) x = to_float_precision(x);
     for (double& x : t.sdf) x = to_float_precision(x);
@@ -57,12 +59,14 @@ void strings_check_distance(const DistanceOptions& options) {
   check_string_distance_options(options.strings);
 }
 
-double strings_kind_distance(const Signature& a, const Signature& b, const DistanceOptions& options, EmdSolver*) {
+double strings_kind_distance(const Signature& sa, const Signature& sb, const DistanceOptions& options, EmdSolver*) {
+  const StringsSignature &a = sa.as<StringsSignature>(), &b = sb.as<StringsSignature>();
   return string_distance(a, b, options.strings);
 }
 
 // One flow entry per assigned pair of real strings, mass 1 / max(m, n) (signature_distance.h).
-SignatureMatch strings_kind_match(const Signature& a, const Signature& b, const DistanceOptions& options) {
+SignatureMatch strings_kind_match(const Signature& sa, const Signature& sb, const DistanceOptions& options) {
+  const StringsSignature &a = sa.as<StringsSignature>(), &b = sb.as<StringsSignature>();
   const StringMatch m = string_match(a, b, options.strings);
   SignatureMatch match;
   match.distance = m.distance;
@@ -73,12 +77,14 @@ SignatureMatch strings_kind_match(const Signature& a, const Signature& b, const 
   return match;
 }
 
-size_t strings_saved_size(const Signature& s) {
+size_t strings_saved_size(const Signature& signature) {
+  const StringsSignature& s = signature.as<StringsSignature>();
   const uint32_t nodes = check_saved_strings(s.strings);
   return framed_signature_size(s.strings.size() * kSignatureStringBytes + 4 * size_t(nodes));
 }
 
-std::string strings_save(const Signature& s) {
+std::string strings_save(const Signature& signature) {
+  const StringsSignature& s = signature.as<StringsSignature>();
   const uint32_t nodes = check_saved_strings(s.strings);
   ByteWriter w;
   write_signature_header(w, SignatureKind::kStrings, {1, nodes, static_cast<uint32_t>(s.strings.size())});
@@ -101,8 +107,7 @@ Signature strings_load(ByteReader& r, const uint8_t* data, const SavedHeader& he
     fail(ErrorCode::kLimitExceeded, "signature byte 12: declares " + std::to_string(nodes) + " string nodes");
   if (nodes < m) fail(ErrorCode::kMalformed, "signature byte 12: fewer nodes than strings");
   check_signature_body(r, data, static_cast<uint64_t>(m) * kSignatureStringBytes + static_cast<uint64_t>(nodes) * 4);
-  Signature s;
-  s.kind = SignatureKind::kStrings;
+  StringsSignature s;
   s.strings.resize(m);
   uint32_t left = nodes;
   for (TopologicalString& t : s.strings) {
@@ -131,7 +136,20 @@ Signature strings_load(ByteReader& r, const uint8_t* data, const SavedHeader& he
   }
   // The body size matched m strings and `nodes` nodes, so the counts add up exactly here.
   if (left != 0) fail(ErrorCode::kMalformed, "signature: the string node counts do not add up to byte 12's total");
-  return s;
+  return Signature(std::move(s));
+}
+
+std::vector<FeatureRecord> strings_read_features(const Signature& signature) {
+  const std::vector<TopologicalString>& strings = signature.as<StringsSignature>().strings;
+  std::vector<FeatureRecord> out;
+  for (const TopologicalString& t : strings)
+    out.push_back({FeatureKind::kPoint, t.tip, static_cast<uint32_t>(t.sdf.size()), t.position,
+                   1.0 / static_cast<double>(strings.size()), t.geodesic_sum});
+  return out;
+}
+
+void strings_map_vertices(Signature& signature, const std::vector<uint32_t>& to) {
+  for (TopologicalString& t : signature.as<StringsSignature>().strings) t.tip = to.at(t.tip);
 }
 
 }  // namespace
@@ -155,6 +173,8 @@ extern const KindEntry kStringsKind{SignatureKind::kStrings,
                                     strings_saved_size,
                                     strings_load,
                                     /*filter_kind=*/SignatureKind{0},
-                                    /*filter_part=*/nullptr};
+                                    /*filter_part=*/nullptr,
+                                    strings_read_features,
+                                    strings_map_vertices};
 
 }  // namespace topomatch

@@ -72,12 +72,9 @@ double ground_distance(const BdlaFeature& a, const BdlaFeature& b, const GroundD
   return ground_distance(feature_vector(a), feature_vector(b), options);
 }
 
-std::vector<double> ground_distance_matrix(const Signature& a, const Signature& b,
+std::vector<double> ground_distance_matrix(const BdlaSignature& a, const BdlaSignature& b,
                                            const GroundDistanceOptions& options) {
   check_ground_distance_options(options);
-  const auto has_features = [](SignatureKind k) { return k == SignatureKind::kBdla || k == SignatureKind::kFused; };
-  if (!has_features(a.kind) || !has_features(b.kind))
-    fail(ErrorCode::kInvalidArgument, "ground distance: signatures must be of the BDLA (or fused) kind");
   std::vector<FeatureVector> xa, xb;
   xa.reserve(a.features.size());
   xb.reserve(b.features.size());
@@ -116,7 +113,7 @@ void ground_distance_matrix(const FeatureVector* a, size_t n, const FeatureVecto
   }
 }
 
-FeatureVector weighted_centroid(const Signature& signature) {
+FeatureVector weighted_centroid(const BdlaSignature& signature) {
   FeatureVector c{};
   double total = 0;
   for (const BdlaFeature& f : signature.features) {

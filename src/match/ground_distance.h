@@ -12,7 +12,7 @@
 // (Rubner, Tomasi, Guibas 2000, Sec. 4.3.1), which the index uses to prune.
 #pragma once
 
-#include "signature/signature.h"
+#include "signature/bdla_features.h"
 
 #include <array>
 #include <cstddef>
@@ -53,7 +53,7 @@ double ground_distance(const BdlaFeature& a, const BdlaFeature& b, const GroundD
 // The a.features.size() x b.features.size() cost matrix for the EMD, row-major:
 // cost[i * m + j] = d(a.features[i], b.features[j]). Throws Error(kInvalidArgument) on bad
 // options, a signature that is not of kind kBdla or kFused, or a non-finite feature value.
-std::vector<double> ground_distance_matrix(const Signature& a, const Signature& b,
+std::vector<double> ground_distance_matrix(const BdlaSignature& a, const BdlaSignature& b,
                                            const GroundDistanceOptions& options = {});
 
 // The same matrix from feature vectors (the index keeps its signatures packed and unpacks them into
@@ -66,6 +66,6 @@ void ground_distance_matrix(const FeatureVector* a, size_t n, const FeatureVecto
 // sum_i weight_i x_i / sum_i weight_i over the features' vectors (Rubner 2000's centroid);
 // all zeros for a signature without weight. Throws Error(kInvalidArgument) on a non-finite or
 // negative weight or value.
-FeatureVector weighted_centroid(const Signature& signature);
+FeatureVector weighted_centroid(const BdlaSignature& signature);
 
 }  // namespace topomatch

@@ -9,14 +9,12 @@
 namespace topomatch {
 namespace {
 
-void check_signature(const Signature& s) {
-  if (s.kind != SignatureKind::kMlsd)
-    fail(ErrorCode::kInvalidArgument, "MLSD distance: a signature is not of kind MLSD");
+void check_signature(const MlsdSignature& s) {
   if (s.points.empty()) fail(ErrorCode::kInvalidArgument, "MLSD distance: a signature has no points");
 }
 
 // Eq. 4.8-4.10 on the points of one type; appends the matched pairs with their share.
-double set_similarity(const Signature& a, const Signature& b, MlsdPointType type, double w_t, double weight,
+double set_similarity(const MlsdSignature& a, const MlsdSignature& b, MlsdPointType type, double w_t, double weight,
                       std::vector<MlsdPointPair>& pairs) {
   std::vector<uint32_t> ia, ib;
   for (uint32_t i = 0; i < a.points.size(); ++i)
@@ -42,7 +40,7 @@ double set_similarity(const Signature& a, const Signature& b, MlsdPointType type
 
 // A total order on signatures, so that (a, b) and (b, a) run the same arithmetic and the distance
 // is symmetric to the last bit.
-bool precedes(const Signature& a, const Signature& b) {
+bool precedes(const MlsdSignature& a, const MlsdSignature& b) {
   if (a.points.size() != b.points.size()) return a.points.size() < b.points.size();
   for (size_t i = 0; i < a.points.size(); ++i) {
     const MlsdPoint &p = a.points[i], &q = b.points[i];
@@ -71,7 +69,7 @@ double mlsd_point_distance(const MlsdPoint& a, const MlsdPoint& b, double w_t) {
   return dist;
 }
 
-MlsdMatch mlsd_match(const Signature& a, const Signature& b, const MlsdDistanceOptions& options) {
+MlsdMatch mlsd_match(const MlsdSignature& a, const MlsdSignature& b, const MlsdDistanceOptions& options) {
   check_mlsd_distance_options(options);
   check_signature(a);
   check_signature(b);
@@ -91,7 +89,7 @@ MlsdMatch mlsd_match(const Signature& a, const Signature& b, const MlsdDistanceO
   return m;
 }
 
-double mlsd_distance(const Signature& a, const Signature& b, const MlsdDistanceOptions& options) {
+double mlsd_distance(const MlsdSignature& a, const MlsdSignature& b, const MlsdDistanceOptions& options) {
   return mlsd_match(a, b, options).distance;
 }
 

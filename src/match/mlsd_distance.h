@@ -13,7 +13,7 @@
 // n2 changes from pair to pair the triangle inequality is not guaranteed.
 #pragma once
 
-#include "signature/signature.h"
+#include "signature/mlsd_features.h"
 
 #include <cstdint>
 #include <vector>
@@ -47,7 +47,7 @@ double mlsd_point_distance(const MlsdPoint& a, const MlsdPoint& b, double w_t);
 
 // Throws Error(kInvalidArgument) when a signature is not of kind kMlsd, has no points, or holds
 // a non-finite value, or for bad options.
-MlsdMatch mlsd_match(const Signature& a, const Signature& b, const MlsdDistanceOptions& options = {});
-double mlsd_distance(const Signature& a, const Signature& b, const MlsdDistanceOptions& options = {});
+MlsdMatch mlsd_match(const MlsdSignature& a, const MlsdSignature& b, const MlsdDistanceOptions& options = {});
+double mlsd_distance(const MlsdSignature& a, const MlsdSignature& b, const MlsdDistanceOptions& options = {});
 
 }  // namespace topomatch

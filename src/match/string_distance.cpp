@@ -9,14 +9,12 @@
 namespace topomatch {
 namespace {
 
-void check_signature(const Signature& s) {
-  if (s.kind != SignatureKind::kStrings && s.kind != SignatureKind::kFused)
-    fail(ErrorCode::kInvalidArgument, "strings distance: a signature is not of kind strings (or fused)");
+void check_signature(const StringsSignature& s) {
   if (s.strings.empty()) fail(ErrorCode::kInvalidArgument, "strings distance: a signature has no strings");
 }
 
 // A total order on signatures, so that (a, b) and (b, a) run the same arithmetic.
-bool precedes(const Signature& a, const Signature& b) {
+bool precedes(const StringsSignature& a, const StringsSignature& b) {
   if (a.strings.size() != b.strings.size()) return a.strings.size() < b.strings.size();
   for (size_t i = 0; i < a.strings.size(); ++i)
     if (a.strings[i].sdf != b.strings[i].sdf) return a.strings[i].sdf < b.strings[i].sdf;
@@ -48,7 +46,7 @@ double string_dissimilarity(const std::vector<double>& p_in, const std::vector<d
   return dis;
 }
 
-StringMatch string_match(const Signature& a, const Signature& b, const StringDistanceOptions& options) {
+StringMatch string_match(const StringsSignature& a, const StringsSignature& b, const StringDistanceOptions& options) {
   check_string_distance_options(options);
   check_signature(a);
   check_signature(b);
@@ -94,7 +92,7 @@ StringMatch string_match(const Signature& a, const Signature& b, const StringDis
   return out;
 }
 
-double string_distance(const Signature& a, const Signature& b, const StringDistanceOptions& options) {
+double string_distance(const StringsSignature& a, const StringsSignature& b, const StringDistanceOptions& options) {
   return string_match(a, b, options).distance;
 }
 

@@ -19,7 +19,7 @@
 // >= 0; not a metric (the padding depends on the pair).
 #pragma once
 
-#include "signature/signature.h"
+#include "signature/topological_strings.h"
 
 #include <cstdint>
 #include <vector>
@@ -51,7 +51,7 @@ struct StringMatch {
 
 // Throws Error(kInvalidArgument) when a signature is not of kind kStrings, has no strings, holds
 // an empty string or a non-finite value, or for bad options.
-StringMatch string_match(const Signature& a, const Signature& b, const StringDistanceOptions& options = {});
-double string_distance(const Signature& a, const Signature& b, const StringDistanceOptions& options = {});
+StringMatch string_match(const StringsSignature& a, const StringsSignature& b, const StringDistanceOptions& options = {});
+double string_distance(const StringsSignature& a, const StringsSignature& b, const StringDistanceOptions& options = {});
 
 }  // namespace topomatch

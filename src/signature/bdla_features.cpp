@@ -214,7 +214,7 @@ struct PendingFeature {
 
 }  // namespace
 
-Signature bdla_signature(const SurfaceMesh& mesh, const BdlaResult& bdla, const BdlaFeatureOptions& options) {
+BdlaSignature bdla_signature(const SurfaceMesh& mesh, const BdlaResult& bdla, const BdlaFeatureOptions& options) {
   if (mesh.n_vertices() == 0 || mesh.n_faces() == 0) fail(ErrorCode::kEmptyMesh, "bdla features: empty mesh");
   if (!(options.min_component_fraction >= 0 && options.min_component_fraction < 1))
     fail(ErrorCode::kInvalidArgument, "bdla features: min_component_fraction must be in [0, 1)");
@@ -346,8 +346,7 @@ Signature bdla_signature(const SurfaceMesh& mesh, const BdlaResult& bdla, const 
   const double g_min = geodesic_sum(field({centre.centre}), data.area);
 
   Scratch scratch;
-  Signature signature;
-  signature.kind = SignatureKind::kBdla;
+  BdlaSignature signature;
   signature.features.reserve(pending.size());
   double total_weight = 0;
   double g_max = g_min;

@@ -63,6 +63,12 @@ struct BdlaFeatureOptions {
   std::function<void()> check;
 };
 
+// The BDLA kind's payload: the weighted topological points and rings of one mesh, total weight 1.
+struct BdlaSignature {
+  static constexpr SignatureKind kKind = SignatureKind::kBdla;
+  std::vector<BdlaFeature> features;
+};
+
 // One BdlaFeature per protrusion tip (kPoint, banded from the tip) and per non-empty ring of a
 // protrusion or segment region (kRing, banded from the whole ring), in region order, the point of
 // a region before its ring. Weights are the effective areas (see bdla_features.cpp for our
@@ -74,7 +80,7 @@ struct BdlaFeatureOptions {
 // BdlaResult does not fit the mesh (vertex, tip or parent out of range, final region not last),
 // Error(kInvalidMesh) if the heat method's factorisation fails, Error(kInvalidArgument) for an
 // option out of range (known_centre included).
-Signature bdla_signature(const SurfaceMesh& mesh, const BdlaResult& regions,
-                         const BdlaFeatureOptions& options = {});
+BdlaSignature bdla_signature(const SurfaceMesh& mesh, const BdlaResult& regions,
+                             const BdlaFeatureOptions& options = {});
 
 }  // namespace topomatch

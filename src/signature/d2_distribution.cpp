@@ -96,9 +96,8 @@ std::vector<double> d2_histogram(const SurfaceMesh& mesh, const D2Options& optio
   return hist;
 }
 
-Signature d2_signature(const SurfaceMesh& mesh, const D2Options& options) {
-  Signature s;
-  s.kind = SignatureKind::kD2;
+D2Signature d2_signature(const SurfaceMesh& mesh, const D2Options& options) {
+  D2Signature s;
   s.histogram = d2_histogram(mesh, options);
   return s;
 }

@@ -37,8 +37,14 @@ struct D2Options {
 // Pairs beyond max_ratio times the mean are left out before normalising (as np.histogram's range).
 std::vector<double> d2_histogram(const SurfaceMesh& mesh, const D2Options& options = {});
 
-// Signature{kind = kD2, histogram}.
-Signature d2_signature(const SurfaceMesh& mesh, const D2Options& options = {});
+// The D2 kind's payload: the probability per distance bin, summing to 1.
+struct D2Signature {
+  static constexpr SignatureKind kKind = SignatureKind::kD2;
+  std::vector<double> histogram;
+};
+
+// The D2 signature: d2_histogram.
+D2Signature d2_signature(const SurfaceMesh& mesh, const D2Options& options = {});
 
 // L1 distance between two probability histograms of the same length, in [0, 2]: a metric.
 // Throws Error(kInvalidArgument) for different lengths, an empty histogram or a non-finite value.

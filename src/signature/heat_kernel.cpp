@@ -41,7 +41,7 @@ void check_heat_distance_options(const HeatDistanceOptions& o) {
     fail(ErrorCode::kInvalidArgument, "heat kernel distance: spectrum_weight must be finite and non-negative");
 }
 
-Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions& options) {
+HeatSignature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions& options) {
   const std::vector<double> times = heat_kernel_times(options);
   LaplaceSpectrumOptions so;
   so.count = options.eigenpairs;
@@ -54,10 +54,9 @@ Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions
     if (spectrum.mass[v] > 0) used.push_back(static_cast<uint32_t>(v));
   const Eigen::MatrixXd squares = spectrum.vectors.cwiseAbs2();
 
-  Signature s;
-  s.kind = SignatureKind::kHeat;
-  s.heat_times = times;
-  s.heat.reserve(static_cast<size_t>(options.times) * options.quantiles);
+  HeatSignature s;
+  s.times = times;
+  s.quantiles.reserve(static_cast<size_t>(options.times) * options.quantiles);
   std::vector<double> value(used.size());
   std::vector<uint32_t> order(used.size());
   Eigen::VectorXd decay(k);
@@ -87,36 +86,36 @@ Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions
         x = value[order[j - 1]] + f * (value[order[j]] - value[order[j - 1]]);
       }
       // HKS >= phi_0^2 > 0 (the constant mode of each component); the log, rounded to float as saved.
-      s.heat.push_back(static_cast<double>(static_cast<float>(std::log(std::max(x, 1e-300)))));
+      s.quantiles.push_back(static_cast<double>(static_cast<float>(std::log(std::max(x, 1e-300)))));
     }
   }
   // lambda_1 .. lambda_n; a mesh with fewer pairs repeats its largest (k >= 1: a mesh with area has a vertex).
-  s.heat_spectrum.resize(options.spectrum);
+  s.spectrum.resize(options.spectrum);
   for (uint32_t i = 0; i < options.spectrum; ++i)
-    s.heat_spectrum[i] = spectrum.values[std::min<size_t>(i + 1, spectrum.values.size() - 1)];
+    s.spectrum[i] = spectrum.values[std::min<size_t>(i + 1, spectrum.values.size() - 1)];
   return s;
 }
 
-double heat_kernel_distance(const Signature& a, const Signature& b, const HeatDistanceOptions& options) {
+double heat_kernel_distance(const HeatSignature& a, const HeatSignature& b, const HeatDistanceOptions& options) {
   check_heat_distance_options(options);
-  if (a.heat_times.empty() || a.heat.empty() || a.heat.size() % a.heat_times.size() != 0)
+  if (a.times.empty() || a.quantiles.empty() || a.quantiles.size() % a.times.size() != 0)
     fail(ErrorCode::kInvalidArgument, "heat kernel distance: a signature has no descriptor");
-  if (a.heat_times != b.heat_times || a.heat.size() != b.heat.size())
+  if (a.times != b.times || a.quantiles.size() != b.quantiles.size())
     fail(ErrorCode::kInvalidArgument, "heat kernel distance: the signatures have different times or quantile counts");
-  for (size_t i = 0; i < a.heat.size(); ++i)
-    if (!std::isfinite(std::abs(a.heat[i] - b.heat[i])))
+  for (size_t i = 0; i < a.quantiles.size(); ++i)
+    if (!std::isfinite(std::abs(a.quantiles[i] - b.quantiles[i])))
       fail(ErrorCode::kInvalidArgument, "heat kernel distance: a value is not finite");
-  if (a.heat_spectrum.size() != b.heat_spectrum.size())
+  if (a.spectrum.size() != b.spectrum.size())
     fail(ErrorCode::kInvalidArgument,
-         a.heat_spectrum.empty() || b.heat_spectrum.empty()
+         a.spectrum.empty() || b.spectrum.empty()
              ? "heat kernel distance: one descriptor has a spectrum and one has none (saved before format version 3): "
                "describe the older mesh again"
              : "heat kernel distance: the signatures have spectra of different sizes");
-  for (size_t i = 0; i < a.heat_spectrum.size(); ++i)
-    if (!std::isfinite((a.heat_spectrum[i] - b.heat_spectrum[i]) / static_cast<double>(i + 1)))
+  for (size_t i = 0; i < a.spectrum.size(); ++i)
+    if (!std::isfinite((a.spectrum[i] - b.spectrum[i]) / static_cast<double>(i + 1)))
       fail(ErrorCode::kInvalidArgument, "heat kernel distance: an eigenvalue is not finite");
-  return heat_kernel_distance_values(a.heat.data(), b.heat.data(), a.heat.size(), a.heat_spectrum.data(),
-                                     b.heat_spectrum.data(), a.heat_spectrum.size(), options.spectrum_weight);
+  return heat_kernel_distance_values(a.quantiles.data(), b.quantiles.data(), a.quantiles.size(), a.spectrum.data(),
+                                     b.spectrum.data(), a.spectrum.size(), options.spectrum_weight);
 }
 
 uint64_t heat_kernel_memory_estimate(uint64_t n, const HeatKernelOptions& options) {

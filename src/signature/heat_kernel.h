@@ -61,17 +61,24 @@ std::vector<double> heat_kernel_times(const HeatKernelOptions& options);
 // max_time < min_time, max_time > min_time with one time), and laplace_spectrum's errors.
 void check_heat_kernel_options(const HeatKernelOptions& options);
 
-// Signature{kind = kHeat, heat_times, heat (times x quantiles log HKS, time-major), heat_spectrum
-// (lambda_1 .. lambda_spectrum)}, the HKS values rounded to float as the saved form keeps them.
+// The heat kind's payload.
+struct HeatSignature {
+  static constexpr SignatureKind kKind = SignatureKind::kHeat;
+  std::vector<double> times;      // the diffusion times, ascending (unit-area mesh)
+  std::vector<double> quantiles;  // log HKS quantiles, times.size() x quantiles, time-major
+  std::vector<double> spectrum;   // lambda_1 .. lambda_n of the unit-area mesh (empty in format version 1)
+};
+
+// The heat signature of the mesh, the HKS quantiles rounded to float as the saved form keeps them.
 // A mesh with fewer eigenpairs than spectrum + 1 (under 21 vertices by default) repeats its
 // largest eigenvalue to fill the spectrum, so that every descriptor of the options is comparable.
-Signature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions& options = {});
+HeatSignature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOptions& options = {});
 
 // Mean absolute difference of the quantiles plus spectrum_weight times the L2 distance of
 // lambda_i / i: a sum of two metrics, a metric. Throws Error(kInvalidArgument) when the times,
 // quantile counts or spectrum sizes differ (one descriptor with a spectrum and one without, from a
 // format version 1 file: describe the older mesh again), a value is not finite, or the options are bad.
-double heat_kernel_distance(const Signature& a, const Signature& b, const HeatDistanceOptions& options = {});
+double heat_kernel_distance(const HeatSignature& a, const HeatSignature& b, const HeatDistanceOptions& options = {});
 
 // heat_kernel_distance on raw values, unchecked: n quantile values per side (float or double, as
 // kept) and m eigenvalues. The index's packed copies use it, so both give the same number.

@@ -91,7 +91,7 @@ std::vector<CriticalNode> prune_short_branches(const LevelSetDiagram& d, double 
 
 }  // namespace
 
-Signature mlsd_signature(const SurfaceMesh& mesh, const MlsdFeatureOptions& options) {
+MlsdSignature mlsd_signature(const SurfaceMesh& mesh, const MlsdFeatureOptions& options) {
   if (options.centre_samples == 0) fail(ErrorCode::kInvalidArgument, "MLSD: centre_samples must be at least 1");
   if (options.max_points == 0) fail(ErrorCode::kInvalidArgument, "MLSD: max_points must be at least 1");
   if (options.lsd.distance_field) fail(ErrorCode::kInvalidArgument, "MLSD: lsd.distance_field must not be set");
@@ -139,8 +139,7 @@ Signature mlsd_signature(const SurfaceMesh& mesh, const MlsdFeatureOptions& opti
   std::vector<double> curvature_mass(n);
   for (uint32_t v = 0; v < n; ++v) curvature_mass[v] = k_norm[v] * area[v];
 
-  Signature s;
-  s.kind = SignatureKind::kMlsd;
+  MlsdSignature s;
   std::vector<double> g_raw;
   for (const MlsdPointType type : {MlsdPointType::kMaximum, MlsdPointType::kSaddle}) {
     for (const CriticalNode& node : nodes) {

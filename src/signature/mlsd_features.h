@@ -26,6 +26,7 @@
 #include "topology/level_set_diagram.h"
 
 #include <cstdint>
+#include <vector>
 
 namespace topomatch {
 
@@ -47,10 +48,16 @@ struct MlsdFeatureOptions {
   double min_branch_fraction = 0.05;
 };
 
-// Signature{kind = kMlsd, points}: local maximum points first, then saddles, each in LSD order.
+// The MLSD kind's payload: local maximum points first, then saddles, each in LSD order.
+struct MlsdSignature {
+  static constexpr SignatureKind kKind = SignatureKind::kMlsd;
+  std::vector<MlsdPoint> points;
+};
+
+// The MLSD signature of the mesh.
 // Throws Error(kEmptyMesh) for a mesh without faces or area, Error(kInvalidArgument) for options
 // out of range (centre_samples 0, max_points 0, min_branch_fraction outside [0, 1), lsd.distance_field set),
 // Error(kLimitExceeded) when the diagram has more than max_points points.
-Signature mlsd_signature(const SurfaceMesh& mesh, const MlsdFeatureOptions& options = {});
+MlsdSignature mlsd_signature(const SurfaceMesh& mesh, const MlsdFeatureOptions& options = {});
 
 }  // namespace topomatch

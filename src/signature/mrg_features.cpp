@@ -22,13 +22,12 @@ std::vector<double> mrg_mu(const SurfaceMesh& mesh, const MrgFeatureOptions& opt
   return mu;
 }
 
-Signature mrg_signature(const SurfaceMesh& mesh, const MrgFeatureOptions& options) {
+MrgSignature mrg_signature(const SurfaceMesh& mesh, const MrgFeatureOptions& options) {
   if (options.integral.base_vertices == 0) fail(ErrorCode::kInvalidArgument, "mrg: base_vertices must be >= 1");
   if (options.graph.resolution < 1 || options.graph.resolution > kMaxReebResolution)
     fail(ErrorCode::kInvalidArgument, "mrg: resolution outside [1, " + std::to_string(kMaxReebResolution) + "]");
   if (mesh.n_faces() == 0) fail(ErrorCode::kEmptyMesh, "mrg: the mesh has no faces");
-  Signature s;
-  s.kind = SignatureKind::kReeb;
+  MrgSignature s;
   s.reeb = multiresolution_reeb_graph(mesh, mrg_mu(mesh, options), options.graph);
   return s;
 }

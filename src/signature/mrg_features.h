@@ -22,9 +22,15 @@ struct MrgFeatureOptions {
 // mu per vertex, in [0, 1]. Throws Error(kEmptyMesh) for a mesh without vertices.
 std::vector<double> mrg_mu(const SurfaceMesh& mesh, const MrgFeatureOptions& options = {});
 
-// Signature{kind = kReeb, reeb}, the finest level's values rounded as the saved form keeps them
+// The MRG kind's payload: the multiresolution Reeb graph, levels 0..R.
+struct MrgSignature {
+  static constexpr SignatureKind kKind = SignatureKind::kReeb;
+  ReebGraph reeb;
+};
+
+// The MRG signature, the finest level's values rounded as the saved form keeps them
 // (call quantize_signature as describe does). Throws what mrg_mu and multiresolution_reeb_graph
 // throw, and Error(kInvalidArgument) for zero base vertices.
-Signature mrg_signature(const SurfaceMesh& mesh, const MrgFeatureOptions& options = {});
+MrgSignature mrg_signature(const SurfaceMesh& mesh, const MrgFeatureOptions& options = {});
 
 }  // namespace topomatch

@@ -1,21 +1,16 @@
-// What a described model stores: a weighted set of features (the EMD "signature" of Rubner
-// 2000), total weight 1. For the thesis's BDLA kind each feature is a topological point (a
-// protrusion tip) or a topological ring (a region boundary) with its effective area as weight
-// and a feature vector: the normalised geodesic sum and the K, A, H 20-band histograms
-// (Sec. 5.3). The other kinds keep their own payload beside it: D2 a histogram (Osada 2001),
-// MLSD a list of topological points (thesis chapter 4), strings the topological strings of Hong &
-// Kim (seed 001), MRG a multiresolution Reeb graph (Hilaga 2001), heat the quantiles of the heat
-// kernel signature (signature/heat_kernel.h); `features` stays empty for them.
-// The fused kind holds a BDLA feature set (`features`), topological strings (`strings`) and a heat
-// kernel descriptor (`heat`, absent in files of format version 1) of the same mesh, compared as
-// kinds/signature_distance.h's FusedDistanceOptions says.
+// What a described model stores: its kind and that kind's own payload, a struct of the kind's
+// stage (signature/ for the describe algorithms, kinds/ for composites) with the kind's number as
+// its kKind, e.g. BdlaSignature (the thesis's weighted topological points and rings, the EMD
+// "signature" of Rubner 2000), D2Signature, MlsdSignature, StringsSignature, MrgSignature,
+// HeatSignature and FusedSignature. A Signature is a value: copying it copies its payload. Beside
+// it live the feature types two or more payloads share.
 #pragma once
 
+#include <any>
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
-
-#include "topology/reeb_graph.h"
 
 namespace topomatch {
 
@@ -71,16 +66,45 @@ struct TopologicalString {
   std::vector<double> sdf;           // nsdf per node (Eq. 2), tip first; never empty
 };
 
-struct Signature {
-  SignatureKind kind = SignatureKind::kBdla;
-  std::vector<BdlaFeature> features;  // kBdla and kFused
-  std::vector<double> histogram;      // kD2 only: probability per distance bin, sums to 1
-  std::vector<MlsdPoint> points;      // kMlsd only: maxima first, then saddles, each in LSD order
-  std::vector<TopologicalString> strings;  // kStrings and kFused: by decreasing integral geodesic of the tip
-  ReebGraph reeb;                     // kReeb only: levels 0..R
-  std::vector<double> heat_times;     // kHeat and kFused: the diffusion times, ascending (unit-area mesh)
-  std::vector<double> heat;           // kHeat and kFused: log HKS quantiles, heat_times.size() x quantiles, time-major
-  std::vector<double> heat_spectrum;  // kHeat and kFused: lambda_1 .. lambda_n of the unit-area mesh (format version 3; empty before)
+class Signature {
+ public:
+  // An empty BDLA signature (a BdlaSignature without features).
+  Signature();
+  // A signature holding `payload`, of the kind P::kKind.
+  template <class P, class = decltype(P::kKind)>
+  explicit Signature(P payload) : kind_(P::kKind), payload_(std::move(payload)) {}
+
+  SignatureKind kind() const { return kind_; }
+
+  // The payload; Error(kInvalidArgument) "a signature of kind 7 where one of kind 1 is needed" when
+  // the signature is of another kind.
+  template <class P>
+  const P& as() const {
+    const P* p = std::any_cast<P>(&payload_);
+    if (!p) wrong_kind(P::kKind);
+    return *p;
+  }
+  template <class P>
+  P& as() {
+    P* p = std::any_cast<P>(&payload_);
+    if (!p) wrong_kind(P::kKind);
+    return *p;
+  }
+  // The payload, or nullptr when the signature is of another kind.
+  template <class P>
+  const P* find() const {
+    return std::any_cast<P>(&payload_);
+  }
+  template <class P>
+  P* find() {
+    return std::any_cast<P>(&payload_);
+  }
+
+ private:
+  [[noreturn]] void wrong_kind(SignatureKind wanted) const;
+
+  SignatureKind kind_;
+  std::any payload_;
 };
 
 }  // namespace topomatch

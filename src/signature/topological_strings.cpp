@@ -219,7 +219,7 @@ TopologicalStructure topological_structure(const SurfaceMesh& mesh, const Topolo
   return out;
 }
 
-Signature strings_signature(const SurfaceMesh& mesh, const TopologicalStringOptions& options) {
+StringsSignature strings_signature(const SurfaceMesh& mesh, const TopologicalStringOptions& options) {
   const TopologicalStructure t = topological_structure(mesh, options);
   const std::vector<double>& g = t.integral_geodesic;
   // G_max over S only: the other components' values are over themselves.
@@ -227,8 +227,7 @@ Signature strings_signature(const SurfaceMesh& mesh, const TopologicalStringOpti
   double g_max = g[t.centre];
   for (uint32_t v = 0; v < mesh.n_vertices(); ++v)
     if (comps.label[v] == comps.label[t.centre]) g_max = std::max(g_max, g[v]);
-  Signature s;
-  s.kind = SignatureKind::kStrings;
+  StringsSignature s;
   const double root_area = std::sqrt(t.area);
   for (size_t i = 0; i < t.tips.size(); ++i) {
     TopologicalString str;

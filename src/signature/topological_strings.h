@@ -76,7 +76,14 @@ struct TopologicalStructure {
 // options, Error(kNonFinite) for a non-finite position.
 TopologicalStructure topological_structure(const SurfaceMesh& mesh, const TopologicalStringOptions& options = {});
 
-// Signature{kind = kStrings, strings}: Eq. 2 applied to the structure's SDF values.
-Signature strings_signature(const SurfaceMesh& mesh, const TopologicalStringOptions& options = {});
+// The strings kind's payload: one string per protrusion tip, by decreasing integral geodesic of
+// the tip.
+struct StringsSignature {
+  static constexpr SignatureKind kKind = SignatureKind::kStrings;
+  std::vector<TopologicalString> strings;
+};
+
+// The strings signature: Eq. 2 applied to the structure's SDF values.
+StringsSignature strings_signature(const SurfaceMesh& mesh, const TopologicalStringOptions& options = {});
 
 }  // namespace topomatch

@@ -51,7 +51,7 @@ inline std::vector<LabelledSignature> real_signatures(const std::string& set, si
       try {
         const std::vector<uint8_t> bytes = read_whole_file(cached);
         s = deserialize_signature(bytes.data(), bytes.size());
-        have = s.kind == kind;
+        have = s.kind() == kind;
       } catch (const Error&) {
       }
     }

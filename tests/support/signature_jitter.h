@@ -2,12 +2,16 @@
 // many entries keeps the class structure of the real data) and random valid ones.
 #pragma once
 
-#include "signature/signature.h"
 #include "kinds/signature_io.h"
+#include "signature/bdla_features.h"
+#include "signature/d2_distribution.h"
+#include "signature/heat_kernel.h"
+#include "signature/signature.h"
 
 #include <algorithm>
 #include <cstdint>
 #include <random>
+#include <utility>
 
 namespace topomatch::testing {
 
@@ -17,7 +21,8 @@ inline Signature jitter_signature(const Signature& s, double sigma, uint64_t see
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
   Signature out = s;
-  for (BdlaFeature& f : out.features) {
+  BdlaSignature& b = out.as<BdlaSignature>();
+  for (BdlaFeature& f : b.features) {
     f.geodesic_sum = std::clamp(f.geodesic_sum + noise(rng), 0.0, 1.0);
     for (double& x : f.k) x = std::clamp(x + noise(rng), 0.0, 1.0);
     for (double& x : f.h) x = std::clamp(x + noise(rng), 0.0, 1.0);
@@ -28,8 +33,8 @@ inline Signature jitter_signature(const Signature& s, double sigma, uint64_t see
     f.weight = std::max(1e-6, f.weight * (1.0 + noise(rng)));
   }
   double total = 0;
-  for (const BdlaFeature& f : out.features) total += f.weight;
-  for (BdlaFeature& f : out.features) f.weight /= total;
+  for (const BdlaFeature& f : b.features) total += f.weight;
+  for (BdlaFeature& f : b.features) f.weight /= total;
   quantize_signature(out);
   return out;
 }
@@ -41,21 +46,24 @@ inline Signature jitter_vector_signature(const Signature& s, double sigma, uint6
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
   Signature out = s;
-  for (double& x : out.heat) x = static_cast<double>(static_cast<float>(x + noise(rng)));
-  for (double& x : out.heat_spectrum) x = std::max(0.0, x * (1.0 + noise(rng)));
-  std::sort(out.heat_spectrum.begin(), out.heat_spectrum.end());
-  if (!out.histogram.empty()) {
+  if (HeatSignature* h = out.find<HeatSignature>()) {
+    for (double& x : h->quantiles) x = static_cast<double>(static_cast<float>(x + noise(rng)));
+    for (double& x : h->spectrum) x = std::max(0.0, x * (1.0 + noise(rng)));
+    std::sort(h->spectrum.begin(), h->spectrum.end());
+  }
+  D2Signature* d2 = out.find<D2Signature>();
+  if (d2 && !d2->histogram.empty()) {
     double total = 0;
-    const double scale = 1.0 / static_cast<double>(out.histogram.size());
-    for (double& x : out.histogram) total += (x = std::max(0.0, x + noise(rng) * scale));
-    for (double& x : out.histogram) x /= total;
+    const double scale = 1.0 / static_cast<double>(d2->histogram.size());
+    for (double& x : d2->histogram) total += (x = std::max(0.0, x + noise(rng) * scale));
+    for (double& x : d2->histogram) x /= total;
   }
   return out;
 }
 
 inline Signature random_signature(std::mt19937_64& rng, int features) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  Signature s;
+  BdlaSignature s;
   for (int i = 0; i < features; ++i) {
     BdlaFeature f;
     f.kind = u(rng) < 0.5 ? FeatureKind::kPoint : FeatureKind::kRing;
@@ -73,8 +81,9 @@ inline Signature random_signature(std::mt19937_64& rng, int features) {
   double total = 0;
   for (const BdlaFeature& f : s.features) total += f.weight;
   for (BdlaFeature& f : s.features) f.weight /= total;
-  quantize_signature(s);
-  return s;
+  Signature out(std::move(s));
+  quantize_signature(out);
+  return out;
 }
 
 }  // namespace topomatch::testing
