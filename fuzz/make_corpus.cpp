@@ -6,6 +6,7 @@
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
 #include "kinds/describe.h"
+#include "kinds/fused_kind.h"
 #include "kinds/signature_io.h"
 #include "synth/articulated.h"
 #include "synth/primitives.h"
@@ -168,9 +169,9 @@ int main(int argc, char** argv) {
     tp::Signature heat_signature = tp::describe_mesh(r.mesh, heat);
     put("signature", name + "_heat.tms", tp::serialize_signature(heat_signature));
     // The older forms without the heat spectrum: heat version 1, fused version 2.
-    heat_signature.heat_spectrum.clear();
+    heat_signature.as<tp::HeatSignature>().spectrum.clear();
     put("signature", name + "_heat_v1.tms", tp::serialize_signature(heat_signature));
-    fused_signature.heat_spectrum.clear();
+    fused_signature.as<tp::FusedSignature>().heat.as<tp::HeatSignature>().spectrum.clear();
     put("signature", name + "_fused_v2.tms", tp::serialize_signature(fused_signature));
   }
   // Saved indexes: empty, one entry, and all of the signatures above with labels and a removal.

@@ -7,6 +7,7 @@
 #include "core/checksum.h"
 #include "core/error.h"
 #include "index/signature_index.h"
+#include "kinds/fused_kind.h"
 #include "kinds/signature_distance.h"
 #include "match/string_distance.h"
 #include "signature/heat_kernel.h"
@@ -52,31 +53,19 @@ SurfaceMesh creature(CreatureClass c, uint64_t seed) {
 }
 
 Signature part(const Signature& fused, SignatureKind kind) {
-  Signature s;
-  s.kind = kind;
-  if (kind == SignatureKind::kBdla) {
-    s.features = fused.features;
-  } else if (kind == SignatureKind::kStrings) {
-    s.strings = fused.strings;
-  } else {
-    s.heat_times = fused.heat_times;
-    s.heat = fused.heat;
-    s.heat_spectrum = fused.heat_spectrum;
-  }
-  return s;
+  const FusedSignature& f = fused.as<FusedSignature>();
+  return kind == SignatureKind::kBdla ? f.bdla : kind == SignatureKind::kStrings ? f.strings : f.heat;
 }
 
 // What a library of format version 2 described: the heat part without its spectrum.
 Signature without_spectrum(Signature s) {
-  s.heat_spectrum.clear();
+  s.as<FusedSignature>().heat.as<HeatSignature>().spectrum.clear();
   return s;
 }
 
 // What a library before format version 2 described: the fused signature without its heat part.
 Signature without_heat(Signature s) {
-  s.heat.clear();
-  s.heat_times.clear();
-  s.heat_spectrum.clear();
+  s.as<FusedSignature>().heat = Signature(HeatSignature{});
   return s;
 }
 
@@ -87,12 +76,7 @@ void put_u32(std::string& bytes, size_t at, uint32_t v) {
 // A fused file from arbitrary part blobs under a given format version, with a valid outer
 // checksum (what a forger writes); version 3 with three parts is what the library writes.
 std::string forge(const std::vector<std::string>& parts, uint16_t version = 3) {
-  std::string out = serialize_signature([] {
-    Signature s;
-    s.kind = SignatureKind::kD2;
-    s.histogram = {1.0};
-    return s;
-  }());
+  std::string out = serialize_signature(Signature(D2Signature{{1.0}}));
   out.resize(kSignatureHeaderBytes);
   put_u32(out, 8, static_cast<uint32_t>(SignatureKind::kFused));
   put_u32(out, 12, 0);
@@ -121,11 +105,12 @@ TEST(Fused, parts_equal_the_bdla_strings_and_heat_signatures) {
     const Signature bdla = describe_mesh(m, of_kind(SignatureKind::kBdla), &bdla_regions);
     const Signature strings = describe_mesh(m, of_kind(SignatureKind::kStrings));
     const Signature heat = describe_mesh(m, of_kind(SignatureKind::kHeat));
-    ASSERT_EQ(fused.kind, SignatureKind::kFused);
-    ASSERT_FALSE(fused.features.empty());
-    ASSERT_FALSE(fused.strings.empty());
-    ASSERT_FALSE(fused.heat.empty());
-    ASSERT_EQ(fused.heat_spectrum.size(), 20u);
+    ASSERT_EQ(fused.kind(), SignatureKind::kFused);
+    const FusedSignature& parts = fused.as<FusedSignature>();
+    ASSERT_FALSE(parts.bdla_part().features.empty());
+    ASSERT_FALSE(parts.strings_part().strings.empty());
+    ASSERT_FALSE(parts.heat_part().quantiles.empty());
+    ASSERT_EQ(parts.heat_part().spectrum.size(), 20u);
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kBdla)), serialize_signature(bdla));
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kStrings)), serialize_signature(strings));
     EXPECT_EQ(serialize_signature(part(fused, SignatureKind::kHeat)), serialize_signature(heat));
@@ -159,7 +144,7 @@ TEST(Fused, distance_is_the_emd_plus_the_weighted_string_distance_times_the_heat
       StringDistanceOptions alpha;
       alpha.alpha = 0.5;
       EXPECT_EQ(signature_distance(s[i], s[j], heavier),
-                (signature_distance(bi, bj) + 1.5 * string_distance(si, sj, alpha)) * signature_distance(hi, hj));
+                (signature_distance(bi, bj) + 1.5 * string_distance(si.as<StringsSignature>(), sj.as<StringsSignature>(), alpha)) * signature_distance(hi, hj));
       // Two signatures of format version 1 (no heat part) compare as before it: the plain sum;
       // two of version 2 (no spectrum) with the quantiles' distance alone.
       EXPECT_EQ(signature_distance(without_heat(s[i]), without_heat(s[j])), sum);
@@ -217,7 +202,7 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   EXPECT_EQ(bytes.size(), kSignatureHeaderBytes + 4 + bdla.size() + 4 + strings.size() + 4 + heat.size() + 4);
   EXPECT_EQ(bytes[4], 3) << "a fused signature with a heat part and its spectrum is format version 3";
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  EXPECT_EQ(back.kind, SignatureKind::kFused);
+  EXPECT_EQ(back.kind(), SignatureKind::kFused);
   EXPECT_EQ(serialize_signature(back), bytes);
   EXPECT_EQ(signature_distance(back, s), 0.0);
   // The forger's helper writes exactly what the library writes.
@@ -226,7 +211,7 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   const std::string v1 = forge({bdla, strings}, 1);
   ASSERT_EQ(serialize_signature(without_heat(s)), v1);
   const Signature old = deserialize_signature(reinterpret_cast<const uint8_t*>(v1.data()), v1.size());
-  EXPECT_TRUE(old.heat.empty());
+  EXPECT_TRUE(old.as<FusedSignature>().heat_part().quantiles.empty());
   EXPECT_EQ(serialize_signature(part(old, SignatureKind::kStrings)), strings);
   // So does one of version 2 (a heat part of version 1, without the spectrum).
   const std::string heat_v1 = serialize_signature(part(without_spectrum(s), SignatureKind::kHeat));
@@ -234,8 +219,8 @@ TEST(Fused, saved_form_round_trips_and_rejects_corruption) {
   const std::string v2 = forge({bdla, strings, heat_v1}, 2);
   ASSERT_EQ(serialize_signature(without_spectrum(s)), v2);
   const Signature older = deserialize_signature(reinterpret_cast<const uint8_t*>(v2.data()), v2.size());
-  EXPECT_EQ(older.heat, s.heat);
-  EXPECT_TRUE(older.heat_spectrum.empty());
+  EXPECT_EQ(older.as<FusedSignature>().heat_part().quantiles, s.as<FusedSignature>().heat_part().quantiles);
+  EXPECT_TRUE(older.as<FusedSignature>().heat_part().spectrum.empty());
   EXPECT_EQ(serialize_signature(older), v2);
   // The outer version names the heat part's: a version 2 file with a spectrum, or a version 3
   // one without, would not save back to itself.
@@ -329,7 +314,8 @@ TEST(Fused, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_cl
   ASSERT_EQ(cases.size(), testing::invariance_models().size());
   for (const auto& c : cases) {
     std::printf("  %-8s %zu features, %zu strings; moved+scaled %.5f, subdivided %.5f, nearest other class %.5f\n",
-                c.label.c_str(), c.original.features.size(), c.original.strings.size(), c.moved_distance,
+                c.label.c_str(), c.original.as<FusedSignature>().bdla_part().features.size(),
+                c.original.as<FusedSignature>().strings_part().strings.size(), c.moved_distance,
                 c.subdivided_distance, c.nearest_other);
     // Measured with the heat factor: moved+scaled below 0.000005, subdivided 0.033 to 0.13 of the
     // nearest other class (0.24 to 0.52 before it: the BDLA part moves most under

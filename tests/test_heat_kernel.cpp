@@ -13,6 +13,7 @@
 #include "support/invariance.h"
 #include "support/c_creature.h"
 #include "support/meshes.h"
+#include "support/payload_of.h"
 #include "synth/articulated.h"
 #include "synth/primitives.h"
 #include "topomatch.h"
@@ -29,6 +30,8 @@
 
 namespace topomatch {
 namespace {
+
+using testing::heat_of;
 
 using testing::make_mesh;
 
@@ -51,7 +54,7 @@ Signature creature_heat(CreatureClass c, uint64_t seed, double pose = 1.0) {
 
 // What a library of format version 1 described: the quantiles without the spectrum.
 Signature without_spectrum(Signature s) {
-  s.heat_spectrum.clear();
+  heat_of(s).spectrum.clear();
   return s;
 }
 
@@ -67,12 +70,12 @@ std::string resealed(std::string bytes, const std::function<void(std::string&)>&
 // The distance as heat_kernel.h defines it, written out.
 double by_definition(const Signature& a, const Signature& b, double weight) {
   double l1 = 0, squares = 0;
-  for (size_t k = 0; k < a.heat.size(); ++k) l1 += std::abs(a.heat[k] - b.heat[k]);
-  for (size_t i = 0; i < a.heat_spectrum.size(); ++i) {
-    const double d = (a.heat_spectrum[i] - b.heat_spectrum[i]) / static_cast<double>(i + 1);
+  for (size_t k = 0; k < heat_of(a).quantiles.size(); ++k) l1 += std::abs(heat_of(a).quantiles[k] - heat_of(b).quantiles[k]);
+  for (size_t i = 0; i < heat_of(a).spectrum.size(); ++i) {
+    const double d = (heat_of(a).spectrum[i] - heat_of(b).spectrum[i]) / static_cast<double>(i + 1);
     squares += d * d;
   }
-  return l1 / a.heat.size() + weight * std::sqrt(squares);
+  return l1 / heat_of(a).quantiles.size() + weight * std::sqrt(squares);
 }
 
 TEST(HeatKernel, times_are_log_spaced_between_the_bounds) {
@@ -90,15 +93,15 @@ TEST(HeatKernel, sphere_descriptor_is_flat_and_follows_the_spectrum) {
   const SurfaceMesh sphere = make_mesh(icosphere(5, 1.7));
   HeatKernelOptions o;
   o.eigenpairs = 100;  // l = 0..8 is 81 pairs; 100 reaches into l = 9 (up to 100: 19 of its 19)
-  const Signature s = heat_kernel_signature(sphere, o);
-  ASSERT_EQ(s.heat.size(), 70u);
+  const HeatSignature s = heat_kernel_signature(sphere, o);
+  ASSERT_EQ(heat_of(s).quantiles.size(), 70u);
   for (uint32_t ti = 0; ti < 7; ++ti) {
     double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (uint32_t q = 0; q < 10; ++q) {
-      lo = std::min(lo, s.heat[ti * 10 + q]);
-      hi = std::max(hi, s.heat[ti * 10 + q]);
+      lo = std::min(lo, heat_of(s).quantiles[ti * 10 + q]);
+      hi = std::max(hi, heat_of(s).quantiles[ti * 10 + q]);
     }
-    const double t = s.heat_times[ti];
+    const double t = heat_of(s).times[ti];
     double trace = 0;
     for (int l = 0, pairs = 0; pairs < 100; ++l)
       for (int m = 0; m < 2 * l + 1 && pairs < 100; ++m, ++pairs) trace += std::exp(-l * (l + 1) * 4 * M_PI * t);
@@ -120,13 +123,13 @@ TEST(HeatKernel, is_deterministic_to_the_byte_and_saved_form_round_trips) {
   EXPECT_EQ(bytes[4], 3) << "a heat signature with its spectrum is format version 3";
   // The spectrum is lambda_1 .. lambda_20 of the unit-area mesh, exactly as laplace_spectrum gives them.
   const LaplaceSpectrum spectrum = laplace_spectrum(mesh);
-  ASSERT_EQ(a.heat_spectrum.size(), 20u);
-  for (size_t i = 0; i < 20; ++i) EXPECT_EQ(a.heat_spectrum[i], spectrum.values[i + 1]) << i;
+  ASSERT_EQ(heat_of(a).spectrum.size(), 20u);
+  for (size_t i = 0; i < 20; ++i) EXPECT_EQ(heat_of(a).spectrum[i], spectrum.values[i + 1]) << i;
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  EXPECT_EQ(back.kind, SignatureKind::kHeat);
-  EXPECT_EQ(back.heat_times, a.heat_times);
-  EXPECT_EQ(back.heat, a.heat);
-  EXPECT_EQ(back.heat_spectrum, a.heat_spectrum);
+  EXPECT_EQ(back.kind(), SignatureKind::kHeat);
+  EXPECT_EQ(heat_of(back).times, heat_of(a).times);
+  EXPECT_EQ(heat_of(back).quantiles, heat_of(a).quantiles);
+  EXPECT_EQ(heat_of(back).spectrum, heat_of(a).spectrum);
   EXPECT_EQ(serialize_signature(back), bytes);
   EXPECT_EQ(signature_distance(a, back), 0.0);
   // Without a spectrum (what format version 1 held), version 1 is written and reads back as it was.
@@ -135,8 +138,8 @@ TEST(HeatKernel, is_deterministic_to_the_byte_and_saved_form_round_trips) {
   EXPECT_EQ(v1.size(), 24u + 7 * 8 + 70 * 4 + 4);
   EXPECT_EQ(v1[4], 1);
   const Signature old_back = deserialize_signature(reinterpret_cast<const uint8_t*>(v1.data()), v1.size());
-  EXPECT_EQ(old_back.heat, a.heat);
-  EXPECT_TRUE(old_back.heat_spectrum.empty());
+  EXPECT_EQ(heat_of(old_back).quantiles, heat_of(a).quantiles);
+  EXPECT_TRUE(heat_of(old_back).spectrum.empty());
   EXPECT_EQ(serialize_signature(old_back), v1);
   // Two old descriptors compare by their quantiles; an old one against a new one is refused
   // rather than compared on another scale.
@@ -159,13 +162,13 @@ TEST(HeatKernel, saved_form_rejects_corruption) {
   EXPECT_EQ(load(bytes + "x"), ErrorCode::kMalformed);
   // Each with a valid checksum: times out of order, a non-finite value, zero counts.
   Signature bad = s;
-  std::swap(bad.heat_times[0], bad.heat_times[1]);
+  std::swap(heat_of(bad).times[0], heat_of(bad).times[1]);
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   bad = s;
-  bad.heat_times[0] = -1;
+  heat_of(bad).times[0] = -1;
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   bad = s;
-  bad.heat[5] = NAN;
+  heat_of(bad).quantiles[5] = NAN;
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   for (const size_t field : {size_t{12}, size_t{16}}) {
     std::string zero = bytes.substr(0, 24);
@@ -173,16 +176,16 @@ TEST(HeatKernel, saved_form_rejects_corruption) {
     EXPECT_EQ(load(zero + std::string(4, '\0')), ErrorCode::kMalformed) << "byte " << field;
   }
   bad = s;
-  bad.heat.pop_back();  // not a whole number of quantiles per time
+  heat_of(bad).quantiles.pop_back();  // not a whole number of quantiles per time
   EXPECT_EQ(code_of([&] { serialize_signature(bad); }), ErrorCode::kInvalidArgument);
   // The spectrum: descending, negative or non-finite eigenvalues are not written ...
-  for (const double x : {-1.0, 1e300 * 1e300, static_cast<double>(NAN), s.heat_spectrum[2] * 2}) {
+  for (const double x : {-1.0, 1e300 * 1e300, static_cast<double>(NAN), heat_of(s).spectrum[2] * 2}) {
     bad = s;
-    bad.heat_spectrum[1] = x;
+    heat_of(bad).spectrum[1] = x;
     EXPECT_EQ(code_of([&] { serialize_signature(bad); }), ErrorCode::kInvalidArgument) << x;
   }
   bad = s;
-  bad.heat_spectrum.assign(kMaxHeatSpectrum + 1, 1.0);
+  heat_of(bad).spectrum.assign(kMaxHeatSpectrum + 1, 1.0);
   EXPECT_EQ(code_of([&] { serialize_signature(bad); }), ErrorCode::kInvalidArgument);
   // ... nor read: the count at byte 24 (0, above the limit, more than the bytes hold) and the
   // values, each behind a valid checksum.
@@ -288,7 +291,7 @@ TEST(HeatKernel, bad_options_and_meshes_give_clear_errors) {
                 HeatKernelOptions o;
                 o.spectrum = 0;
                 return o;
-              }()).heat_spectrum.empty());
+              }()).spectrum.empty());
   for (const double w : {-1e-3, static_cast<double>(NAN), 1e300 * 1e300}) {
     HeatDistanceOptions o;
     o.spectrum_weight = w;
@@ -299,22 +302,22 @@ TEST(HeatKernel, bad_options_and_meshes_give_clear_errors) {
   }
   // A tetrahedron has 4 eigenpairs, fewer than asked: still a descriptor, its largest eigenvalue
   // repeated to fill the spectrum.
-  const Signature tet = heat_kernel_signature(make_mesh(tetrahedron()));
-  EXPECT_EQ(tet.heat.size(), 70u);
-  for (double x : tet.heat) EXPECT_TRUE(std::isfinite(x));
-  ASSERT_EQ(tet.heat_spectrum.size(), 20u);
-  EXPECT_GT(tet.heat_spectrum[0], 0.0);
-  for (size_t i = 3; i < 20; ++i) EXPECT_EQ(tet.heat_spectrum[i], tet.heat_spectrum[2]) << i;
-  EXPECT_GT(signature_distance(tet, heat_kernel_signature(sphere)), 0.0);
+  const Signature tet(heat_kernel_signature(make_mesh(tetrahedron())));
+  EXPECT_EQ(heat_of(tet).quantiles.size(), 70u);
+  for (double x : heat_of(tet).quantiles) EXPECT_TRUE(std::isfinite(x));
+  ASSERT_EQ(heat_of(tet).spectrum.size(), 20u);
+  EXPECT_GT(heat_of(tet).spectrum[0], 0.0);
+  for (size_t i = 3; i < 20; ++i) EXPECT_EQ(heat_of(tet).spectrum[i], heat_of(tet).spectrum[2]) << i;
+  EXPECT_GT(signature_distance(tet, Signature(heat_kernel_signature(sphere))), 0.0);
   // Spectra of different sizes cannot be compared.
   HeatKernelOptions fewer;
   fewer.spectrum = 10;
-  EXPECT_EQ(code_of([&] { signature_distance(heat_kernel_signature(sphere), heat_kernel_signature(sphere, fewer)); }),
+  EXPECT_EQ(code_of([&] { signature_distance(Signature(heat_kernel_signature(sphere)), Signature(heat_kernel_signature(sphere, fewer))); }),
             ErrorCode::kInvalidArgument);
   // Different times cannot be compared.
   HeatKernelOptions other;
   other.max_time = 1.0;
-  EXPECT_EQ(code_of([&] { signature_distance(heat_kernel_signature(sphere), heat_kernel_signature(sphere, other)); }),
+  EXPECT_EQ(code_of([&] { signature_distance(Signature(heat_kernel_signature(sphere)), Signature(heat_kernel_signature(sphere, other))); }),
             ErrorCode::kInvalidArgument);
 }
 

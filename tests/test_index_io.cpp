@@ -17,20 +17,19 @@ namespace {
 Signature entry(SignatureKind kind, size_t i) {
   std::mt19937_64 rng(1000 + i);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  Signature s;
-  s.kind = kind;
-  if (kind == SignatureKind::kBdla) {
-    s = testing::random_signature(rng, 1 + static_cast<int>(i % 9));
-  } else if (kind == SignatureKind::kHeat) {
-    for (int t = 0; t < 7; ++t) s.heat_times.push_back(0.01 * (t + 1));
-    for (int q = 0; q < 7 * 19; ++q) s.heat.push_back(static_cast<float>(-3 * u(rng)));
-    for (int e = 0; e < 20; ++e) s.heat_spectrum.push_back(e + u(rng));
-  } else {
-    double total = 0;
-    for (int b = 0; b < 64; ++b) total += s.histogram.emplace_back(u(rng));
-    for (double& x : s.histogram) x /= total;
+  if (kind == SignatureKind::kBdla) return testing::random_signature(rng, 1 + static_cast<int>(i % 9));
+  if (kind == SignatureKind::kHeat) {
+    HeatSignature s;
+    for (int t = 0; t < 7; ++t) s.times.push_back(0.01 * (t + 1));
+    for (int q = 0; q < 7 * 19; ++q) s.quantiles.push_back(static_cast<float>(-3 * u(rng)));
+    for (int e = 0; e < 20; ++e) s.spectrum.push_back(e + u(rng));
+    return Signature(std::move(s));
   }
-  return s;
+  D2Signature s;
+  double total = 0;
+  for (int b = 0; b < 64; ++b) total += s.histogram.emplace_back(u(rng));
+  for (double& x : s.histogram) x /= total;
+  return Signature(std::move(s));
 }
 
 uint16_t version_of(const std::string& bytes) {

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "index/index_io.h"
 #include "index/signature_index.h"
+#include "kinds/fused_kind.h"
 #include "kinds/signature_distance.h"
 #include "support/missing.h"
 #include "support/real_signatures.h"
@@ -113,14 +114,9 @@ TEST(RefineIndex, refuses_range_queries_and_bad_entries_and_changes_nothing) {
   EXPECT_EQ(code_of([&] { index.range(lib[0], 1.0); }), kInvalid);
   EXPECT_EQ(code_of([&] { index.add(3, lib[4]); }), kInvalid);  // present id
   Signature no_heat = lib[5];
-  no_heat.heat.clear();
-  no_heat.heat_times.clear();
-  no_heat.heat_spectrum.clear();
+  no_heat.as<FusedSignature>().heat = Signature(HeatSignature{});
   EXPECT_EQ(code_of([&] { index.add(100, no_heat); }), kInvalid);
-  Signature heat = lib[5];
-  heat.kind = SignatureKind::kHeat;
-  heat.features.clear();
-  heat.strings.clear();
+  const Signature heat = lib[5].as<FusedSignature>().heat;
   EXPECT_EQ(code_of([&] { index.add(100, heat); }), kInvalid);
   EXPECT_EQ(code_of([&] { index.knn(heat, 3); }), kInvalid);
   std::vector<uint64_t> ids{100, 101, 102};

@@ -1,6 +1,12 @@
 // The saved form of signatures: round trip, and every corruption rejected with a status.
 #include "core/error.h"
+#include "kinds/fused_kind.h"
 #include "kinds/signature_io.h"
+#include "signature/d2_distribution.h"
+#include "signature/heat_kernel.h"
+#include "signature/mlsd_features.h"
+#include "signature/mrg_features.h"
+#include "signature/topological_strings.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +18,7 @@ namespace {
 Signature random_signature(uint32_t n, uint64_t seed) {
   std::mt19937_64 rng(seed);
   auto unit = [&] { return static_cast<double>(rng() >> 11) / 9007199254740992.0; };
-  Signature s;
+  BdlaSignature s;
   for (uint32_t i = 0; i < n; ++i) {
     BdlaFeature f;
     f.kind = (rng() & 1) ? FeatureKind::kRing : FeatureKind::kPoint;
@@ -28,8 +34,9 @@ Signature random_signature(uint32_t n, uint64_t seed) {
     }
     s.features.push_back(f);
   }
-  quantize_signature(s);
-  return s;
+  Signature out(std::move(s));
+  quantize_signature(out);
+  return out;
 }
 
 ErrorCode code_of(const std::string& bytes) {
@@ -41,8 +48,10 @@ ErrorCode code_of(const std::string& bytes) {
   return ErrorCode::kInternal;  // accepted
 }
 
-bool same(const Signature& a, const Signature& b) {
-  if (a.kind != b.kind || a.features.size() != b.features.size()) return false;
+bool same(const Signature& sa, const Signature& sb) {
+  if (sa.kind() != sb.kind()) return false;
+  const BdlaSignature &a = sa.as<BdlaSignature>(), &b = sb.as<BdlaSignature>();
+  if (a.features.size() != b.features.size()) return false;
   for (size_t i = 0; i < a.features.size(); ++i) {
     const BdlaFeature &x = a.features[i], &y = b.features[i];
     if (x.kind != y.kind || x.vertex != y.vertex || x.region != y.region || x.position != y.position ||
@@ -66,7 +75,7 @@ TEST(SignatureIo, round_trip_is_exact_after_quantisation) {
 TEST(SignatureIo, quantisation_is_idempotent_and_normalises_weights) {
   Signature s = random_signature(12, 3);
   double total = 0;
-  for (const auto& f : s.features) total += f.weight;
+  for (const auto& f : s.as<BdlaSignature>().features) total += f.weight;
   EXPECT_NEAR(total, 1.0, 1e-15);
   Signature again = s;
   quantize_signature(again);
@@ -133,15 +142,13 @@ TEST(SignatureIo, random_garbage_never_crashes) {
 // version the encoder writes (heat 1 and 3, fused 1, 2 and 3, the rest 1).
 
 Signature d2_signature(size_t bins) {
-  Signature s;
-  s.kind = SignatureKind::kD2;
+  D2Signature s;
   s.histogram.assign(bins, 1.0 / static_cast<double>(bins));
-  return s;
+  return Signature(std::move(s));
 }
 
 Signature mlsd_signature(size_t n) {
-  Signature s;
-  s.kind = SignatureKind::kMlsd;
+  MlsdSignature s;
   for (size_t i = 0; i < n; ++i) {
     MlsdPoint p;
     p.type = i % 2 ? MlsdPointType::kSaddle : MlsdPointType::kMaximum;
@@ -150,7 +157,7 @@ Signature mlsd_signature(size_t n) {
     p.curvature[i % kHistogramBands] = 1;
     s.points.push_back(p);
   }
-  return s;
+  return Signature(std::move(s));
 }
 
 std::vector<TopologicalString> some_strings(size_t m) {
@@ -166,10 +173,7 @@ std::vector<TopologicalString> some_strings(size_t m) {
 }
 
 Signature strings_signature(size_t m) {
-  Signature s;
-  s.kind = SignatureKind::kStrings;
-  s.strings = some_strings(m);
-  return s;
+  return Signature(StringsSignature{some_strings(m)});
 }
 
 // A chain of 2^resolution finest nodes, one per interval, each joined to the next.
@@ -184,34 +188,33 @@ Signature reeb_signature(uint32_t resolution) {
     nodes[i].mu_max = static_cast<double>(i + 1) / n;
     if (i + 1 < n) edges.emplace_back(i, i + 1);
   }
-  Signature s;
-  s.kind = SignatureKind::kReeb;
-  s.reeb = reeb_graph_from_finest(resolution, std::move(nodes), edges);
-  return s;
+  return Signature(MrgSignature{reeb_graph_from_finest(resolution, std::move(nodes), edges)});
 }
 
-void set_heat(Signature& s, size_t times, size_t quantiles, size_t eigenvalues) {
-  s.heat_times.clear();
-  for (size_t t = 0; t < times; ++t) s.heat_times.push_back(0.01 * static_cast<double>(t + 1));
-  s.heat.assign(times * quantiles, -1.5);
-  s.heat_spectrum.clear();
-  for (size_t i = 0; i < eigenvalues; ++i) s.heat_spectrum.push_back(static_cast<double>(i + 1));
+HeatSignature heat_payload(size_t times, size_t quantiles, size_t eigenvalues) {
+  HeatSignature s;
+  for (size_t t = 0; t < times; ++t) s.times.push_back(0.01 * static_cast<double>(t + 1));
+  s.quantiles.assign(times * quantiles, -1.5);
+  for (size_t i = 0; i < eigenvalues; ++i) s.spectrum.push_back(static_cast<double>(i + 1));
+  return s;
 }
 
 Signature heat_signature(size_t times, size_t quantiles, size_t eigenvalues) {
-  Signature s;
-  s.kind = SignatureKind::kHeat;
-  set_heat(s, times, quantiles, eigenvalues);
-  return s;
+  return Signature(heat_payload(times, quantiles, eigenvalues));
 }
 
 Signature fused_signature(size_t features, size_t strings, size_t times, size_t eigenvalues) {
-  Signature s = random_signature(static_cast<uint32_t>(features), features + 5);
-  s.kind = SignatureKind::kFused;
-  s.strings = some_strings(strings);
-  if (times) set_heat(s, times, 9, eigenvalues);
-  return s;
+  FusedSignature s;
+  s.bdla = random_signature(static_cast<uint32_t>(features), features + 5);
+  s.strings = Signature(StringsSignature{some_strings(strings)});
+  if (times) s.heat = Signature(heat_payload(times, 9, eigenvalues));
+  return Signature(std::move(s));
 }
+
+// A kind number no kind has.
+struct UnknownPayload {
+  static constexpr SignatureKind kKind = static_cast<SignatureKind>(99);
+};
 
 uint16_t version_of(const std::string& bytes) {
   return static_cast<uint16_t>(static_cast<uint8_t>(bytes[4]) | static_cast<uint8_t>(bytes[5]) << 8);
@@ -266,22 +269,18 @@ TEST(SignatureIo, size_refuses_what_the_encoder_refuses) {
   std::vector<Signature> bad = {d2_signature(0),      d2_signature(4097),      mlsd_signature(0),
                                 strings_signature(0), heat_signature(0, 0, 0), heat_signature(65, 1, 0)};
   Signature empty_string = strings_signature(2);
-  empty_string.strings[1].sdf.clear();
+  empty_string.as<StringsSignature>().strings[1].sdf.clear();
   bad.push_back(empty_string);
-  Signature reeb;
-  reeb.kind = SignatureKind::kReeb;
-  bad.push_back(reeb);
+  bad.push_back(Signature(MrgSignature{}));
   Signature descending = heat_signature(3, 3, 4);
-  descending.heat_spectrum[2] = 0;
+  descending.as<HeatSignature>().spectrum[2] = 0;
   bad.push_back(descending);
   Signature spectrum_only = fused_signature(3, 2, 0, 0);
-  spectrum_only.heat_spectrum = {1.0};
+  spectrum_only.as<FusedSignature>().heat = Signature(HeatSignature{{}, {}, {1.0}});
   bad.push_back(spectrum_only);
   bad.push_back(fused_signature(3, 0, 7, 0));  // a fused signature without strings
   bad.push_back(random_signature(kMaxSignatureFeatures + 1, 3));
-  Signature unknown;
-  unknown.kind = static_cast<SignatureKind>(99);
-  bad.push_back(unknown);
+  bad.push_back(Signature(UnknownPayload{}));
   for (size_t i = 0; i < bad.size(); ++i) {
     SCOPED_TRACE(i);
     const ErrorCode c = error_of([&] { serialize_signature(bad[i]); });

@@ -2,6 +2,7 @@
 // many entries keeps the class structure of the real data) and random valid ones.
 #pragma once
 
+#include "kinds/fused_kind.h"
 #include "kinds/signature_io.h"
 #include "signature/bdla_features.h"
 #include "signature/d2_distribution.h"
@@ -15,13 +16,19 @@
 
 namespace topomatch::testing {
 
-// Every value moved by Gaussian noise of `sigma` (histogram bands clamped to [0, 1], the A histogram
+// The BDLA features of a BDLA or fused signature.
+inline BdlaSignature& bdla_features_of(Signature& s) {
+  if (FusedSignature* f = s.find<FusedSignature>()) return f->bdla.as<BdlaSignature>();
+  return s.as<BdlaSignature>();
+}
+
+// Every value (of the BDLA features of a BDLA or fused signature) moved by Gaussian noise of `sigma` (histogram bands clamped to [0, 1], the A histogram
 // renormalised, masses scaled by 1 + noise), then quantised like a computed signature.
 inline Signature jitter_signature(const Signature& s, double sigma, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
   Signature out = s;
-  BdlaSignature& b = out.as<BdlaSignature>();
+  BdlaSignature& b = bdla_features_of(out);
   for (BdlaFeature& f : b.features) {
     f.geodesic_sum = std::clamp(f.geodesic_sum + noise(rng), 0.0, 1.0);
     for (double& x : f.k) x = std::clamp(x + noise(rng), 0.0, 1.0);
@@ -39,14 +46,15 @@ inline Signature jitter_signature(const Signature& s, double sigma, uint64_t see
   return out;
 }
 
-// Heat: every log HKS quantile moved by Gaussian noise of `sigma` and rounded to float as a computed
+// Heat (or a fused signature's heat part): every log HKS quantile moved by Gaussian noise of `sigma` and rounded to float as a computed
 // one; every eigenvalue scaled by 1 + noise (kept ascending). D2: every bin moved by noise of
 // sigma / bins, clamped at 0 and renormalised.
 inline Signature jitter_vector_signature(const Signature& s, double sigma, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
   Signature out = s;
-  if (HeatSignature* h = out.find<HeatSignature>()) {
+  FusedSignature* fused = out.find<FusedSignature>();
+  if (HeatSignature* h = fused ? fused->heat.find<HeatSignature>() : out.find<HeatSignature>()) {
     for (double& x : h->quantiles) x = static_cast<double>(static_cast<float>(x + noise(rng)));
     for (double& x : h->spectrum) x = std::max(0.0, x * (1.0 + noise(rng)));
     std::sort(h->spectrum.begin(), h->spectrum.end());
