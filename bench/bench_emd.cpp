@@ -283,14 +283,14 @@ void compare_with_pot() {
 // Every pair of the BDLA signatures in dir/*.tms as an EMD problem (files of other kinds are skipped).
 std::vector<Problem> signature_problems(const std::string& dir, size_t* signatures) {
   glob_t g{};
-  std::vector<Signature> set;
+  std::vector<BdlaSignature> set;
   if (glob((dir + "/*.tms").c_str(), 0, nullptr, &g) == 0) {
     for (size_t k = 0; k < g.gl_pathc; ++k) {
       std::ifstream f(g.gl_pathv[k], std::ios::binary);
       const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
       try {
         Signature sig = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-        if (sig.kind == SignatureKind::kBdla) set.push_back(std::move(sig));
+        if (sig.kind() == SignatureKind::kBdla) set.push_back(std::move(sig.as<BdlaSignature>()));
       } catch (const Error& e) {
         std::printf("  %s: skipped (%s)\n", g.gl_pathv[k], e.what());
       }

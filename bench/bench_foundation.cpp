@@ -158,7 +158,7 @@ void BM_describe(benchmark::State& state) {
   size_t features = 0;
   for (auto _ : state) {
     const Signature s = describe_mesh(f.mesh);
-    features = s.features.size();
+    features = s.as<BdlaSignature>().features.size();
     benchmark::DoNotOptimize(features);
   }
   set_counters(state, f);
@@ -174,8 +174,8 @@ void BM_signature_distance(benchmark::State& state) {
   const Signature b = describe_mesh(repair_mesh(make_creature(o)).mesh);
   EmdSolver solver;
   for (auto _ : state) benchmark::DoNotOptimize(signature_distance(a, b, {}, &solver));
-  state.counters["features_a"] = static_cast<double>(a.features.size());
-  state.counters["features_b"] = static_cast<double>(b.features.size());
+  state.counters["features_a"] = static_cast<double>(a.as<BdlaSignature>().features.size());
+  state.counters["features_b"] = static_cast<double>(b.as<BdlaSignature>().features.size());
 }
 BENCHMARK(BM_signature_distance)->Unit(benchmark::kMicrosecond);
 

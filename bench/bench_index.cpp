@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "no signatures: give --signatures DIR or set TOPOMATCH_DATA_DIR\n");
     return 2;
   }
-  kind = real[0].kind;
+  kind = real[0].kind();
   const auto jitter = [&](const Signature& s, uint64_t seed) {
     if (kind == SignatureKind::kFused)  // its features and its heat part
       return testing::jitter_vector_signature(testing::jitter_signature(s, sigma, seed), sigma, seed ^ 0x9e3779b9u);

@@ -124,7 +124,7 @@ const BdlaResult& shared_regions() {
   return regions;
 }
 
-void expect_well_formed(const Signature& s) {
+void expect_well_formed(const BdlaSignature& s) {
   ASSERT_FALSE(s.features.empty());
   double total = 0;
   for (const BdlaFeature& f : s.features) {
@@ -163,7 +163,7 @@ FeatureDifference difference(const BdlaFeature& x, const BdlaFeature& y) {
   return d;
 }
 
-void expect_same_features(const Signature& s, const Signature& t, double tolerance) {
+void expect_same_features(const BdlaSignature& s, const BdlaSignature& t, double tolerance) {
   ASSERT_EQ(s.features.size(), t.features.size());
   for (size_t i = 0; i < s.features.size(); ++i) {
     const FeatureDifference d = difference(s.features[i], t.features[i]);
@@ -180,7 +180,7 @@ void expect_same_features(const Signature& s, const Signature& t, double toleran
 TEST(BdlaFeatures, weights_sum_to_one_and_histograms_are_in_range) {
   const SurfaceMesh& mesh = shared_biped();
   const BdlaResult& regions = shared_regions();
-  const Signature s = bdla_signature(mesh, regions);
+  const BdlaSignature s = bdla_signature(mesh, regions);
   expect_well_formed(s);
   // 5 tips and 10 rings; the protrusion point is followed by its region's ring.
   ASSERT_EQ(s.features.size(), 15u);
@@ -205,7 +205,7 @@ TEST(BdlaFeatures, weights_sum_to_one_and_histograms_are_in_range) {
   BdlaFeatureOptions given;
   IntegralGeodesicSolver centre_solver(mesh, given.centre.integral);
   given.known_centre = sampled_surface_centre(centre_solver, mesh, given.centre, given.centre_samples).centre;
-  const Signature t = bdla_signature(mesh, regions, given);
+  const BdlaSignature t = bdla_signature(mesh, regions, given);
   ASSERT_EQ(t.features.size(), s.features.size());
   for (size_t i = 0; i < s.features.size(); ++i) EXPECT_EQ(t.features[i].geodesic_sum, s.features[i].geodesic_sum);
   given.known_centre = Vertex(mesh.n_vertices());
@@ -240,7 +240,7 @@ TEST(BdlaFeatures, effective_area_follows_the_region_tree) {
   // edge graph overestimates c(U) by a third.
   BdlaFeatureOptions o;
   o.distances = GeodesicSolver::kHeatMethod;
-  const Signature s = bdla_signature(mesh, b, o);
+  const BdlaSignature s = bdla_signature(mesh, b, o);
   expect_well_formed(s);
   ASSERT_EQ(s.features.size(), 3u);
   // Our reading of Eq. 5.9: each region's area is shared equally by the features on it.
@@ -276,7 +276,7 @@ TEST(BdlaFeatures, sphere_without_regions_gets_one_centre_feature) {
   for (uint32_t v = 0; v < mesh.n_vertices(); ++v) fin.vertices.push_back(v);
   b.regions = {fin};
   for (const BdlaResult& r : {b, BdlaResult{}}) {
-    const Signature s = bdla_signature(mesh, r);
+    const BdlaSignature s = bdla_signature(mesh, r);
     expect_well_formed(s);
     ASSERT_EQ(s.features.size(), 1u);
     EXPECT_EQ(s.features[0].kind, FeatureKind::kPoint);
@@ -300,7 +300,7 @@ TEST(BdlaFeatures, zero_area_regions_lose_their_features_but_stay_well_formed) {
   pr.ring = {lonely};
   for (uint32_t v = 0; v < lonely; ++v) fin.vertices.push_back(v);
   b.regions = {pr, fin};
-  const Signature s = bdla_signature(mesh, b);
+  const BdlaSignature s = bdla_signature(mesh, b);
   expect_well_formed(s);
   ASSERT_EQ(s.features.size(), 1u);  // the tip's share of a zero area is 0: only the ring is left
   EXPECT_EQ(s.features[0].kind, FeatureKind::kRing);
@@ -353,7 +353,7 @@ TEST(BdlaFeatures, rejects_regions_that_do_not_fit_the_mesh) {
 TEST(BdlaFeatures, is_deterministic_to_the_byte) {
   const SurfaceMesh& mesh = shared_biped();
   const BdlaResult& regions = shared_regions();
-  const Signature s = bdla_signature(mesh, regions), t = bdla_signature(mesh, regions);
+  const BdlaSignature s = bdla_signature(mesh, regions), t = bdla_signature(mesh, regions);
   ASSERT_EQ(s.features.size(), t.features.size());
   for (size_t i = 0; i < s.features.size(); ++i) {
     const BdlaFeature &x = s.features[i], &y = t.features[i];
@@ -372,12 +372,12 @@ TEST(BdlaFeatures, is_deterministic_to_the_byte) {
 TEST(BdlaFeatures, invariant_under_rotation_translation_and_scale) {
   const SurfaceMesh& mesh = shared_biped();
   const BdlaResult& regions = shared_regions();  // vertex ids carry over
-  const Signature s = bdla_signature(mesh, regions);
+  const BdlaSignature s = bdla_signature(mesh, regions);
   const Eigen::Matrix3d rotation =
       (Eigen::AngleAxisd(0.7, Vec3(0.3, -0.5, 0.8).normalized()) * Eigen::AngleAxisd(2.1, Vec3::UnitX()))
           .toRotationMatrix();
   const SurfaceMesh moved = transformed(mesh, rotation, 3.7, Vec3(12.5, -3.25, 40.0));
-  const Signature t = bdla_signature(moved, regions);
+  const BdlaSignature t = bdla_signature(moved, regions);
   expect_same_features(s, t, 1e-9);
   const SurfaceMesh small = transformed(mesh, Eigen::Matrix3d::Identity(), 0.013, Vec3::Zero());
   expect_same_features(s, bdla_signature(small, regions), 1e-9);
@@ -388,11 +388,11 @@ TEST(BdlaFeatures, other_distance_solvers_give_valid_and_invariant_features) {
   const BdlaResult& regions = shared_regions();
   const SurfaceMesh moved = transformed(mesh, Eigen::AngleAxisd(1.1, Vec3::UnitZ()).toRotationMatrix(), 2.5,
                                         Vec3(1, 2, 3));
-  const Signature reference = bdla_signature(mesh, regions);
+  const BdlaSignature reference = bdla_signature(mesh, regions);
   for (GeodesicSolver solver : {GeodesicSolver::kHeatMethod, GeodesicSolver::kFastMarching}) {
     BdlaFeatureOptions o;
     o.distances = solver;
-    const Signature s = bdla_signature(mesh, regions, o);
+    const BdlaSignature s = bdla_signature(mesh, regions, o);
     expect_well_formed(s);
     expect_same_features(s, bdla_signature(moved, regions, o), 1e-6);
     // Better geodesics move the bands a little, not the features' meaning.
@@ -406,8 +406,8 @@ TEST(BdlaFeatures, stable_under_retessellation) {
   const SurfaceMesh& coarse = shared_biped();
   const SurfaceMesh fine = biped(72);
   ASSERT_GT(fine.n_vertices(), 2 * coarse.n_vertices());
-  const Signature s = bdla_signature(coarse, shared_regions());
-  const Signature t = bdla_signature(fine, synthetic_regions(fine, 5, 0.12, 0.3));
+  const BdlaSignature s = bdla_signature(coarse, shared_regions());
+  const BdlaSignature t = bdla_signature(fine, synthetic_regions(fine, 5, 0.12, 0.3));
   ASSERT_EQ(s.features.size(), t.features.size());
   const double unit = std::sqrt(total_area(coarse));
   FeatureDifference worst;

@@ -93,8 +93,9 @@ TEST(D2Distribution, distance_is_l1_symmetric_with_identity_and_triangle_inequal
       EXPECT_EQ(d, signature_distance(s[j], s[i]));
       EXPECT_GE(d, 0.0);
       EXPECT_LE(d, 2.0);
+      const std::vector<double>&hi = s[i].as<D2Signature>().histogram, &hj = s[j].as<D2Signature>().histogram;
       double l1 = 0;
-      for (size_t k = 0; k < s[i].histogram.size(); ++k) l1 += std::abs(s[i].histogram[k] - s[j].histogram[k]);
+      for (size_t k = 0; k < hi.size(); ++k) l1 += std::abs(hi[k] - hj[k]);
       EXPECT_NEAR(d, l1, 1e-12);
       if (i != j) {
         EXPECT_GT(d, 0.0);
@@ -126,9 +127,9 @@ TEST(D2Distribution, saved_form_round_trips_and_rejects_corruption) {
   const Signature s = creature_d2(CreatureClass::kHand, 3);
   const std::string bytes = serialize_signature(s);
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  EXPECT_EQ(back.kind, SignatureKind::kD2);
-  EXPECT_EQ(back.histogram, s.histogram);
-  EXPECT_TRUE(back.features.empty());
+  EXPECT_EQ(back.kind(), SignatureKind::kD2);
+  EXPECT_EQ(back.as<D2Signature>().histogram, s.as<D2Signature>().histogram);
+  EXPECT_EQ(back.find<BdlaSignature>(), nullptr);  // no BDLA features beside the histogram
   EXPECT_EQ(serialize_signature(back), bytes);
   auto load = [](const std::string& b) {
     return code_of([&] { deserialize_signature(reinterpret_cast<const uint8_t*>(b.data()), b.size()); });
@@ -140,7 +141,7 @@ TEST(D2Distribution, saved_form_round_trips_and_rejects_corruption) {
   EXPECT_EQ(load(bytes + "x"), ErrorCode::kMalformed);
   // A bin count of 0 and a histogram that does not sum to 1, each with a valid checksum.
   Signature bad = s;
-  bad.histogram[0] += 0.25;
+  bad.as<D2Signature>().histogram[0] += 0.25;
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   std::string zero_bins = bytes.substr(0, 24);
   zero_bins[12] = zero_bins[13] = 0;
@@ -164,7 +165,7 @@ TEST(D2Distribution, rejects_bad_input_and_mixed_kinds) {
   o.max_ratio = std::nan("");
   EXPECT_EQ(code_of([&] { d2_histogram(sphere, o); }), ErrorCode::kInvalidArgument);
 
-  const Signature d2 = d2_signature(sphere);
+  const Signature d2(d2_signature(sphere));
   const Signature bdla = describe_mesh(sphere);
   try {
     signature_distance(d2, bdla);
@@ -175,7 +176,7 @@ TEST(D2Distribution, rejects_bad_input_and_mixed_kinds) {
   }
   o = {};
   o.bins = 32;
-  EXPECT_EQ(code_of([&] { signature_distance(d2, d2_signature(sphere, o)); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_distance(d2, Signature(d2_signature(sphere, o))); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { signature_match(d2, d2); }), ErrorCode::kInvalidArgument);
 }
 

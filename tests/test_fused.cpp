@@ -7,13 +7,13 @@
 #include "core/checksum.h"
 #include "core/error.h"
 #include "index/signature_index.h"
+#include "kinds/describe.h"
 #include "kinds/fused_kind.h"
 #include "kinds/signature_distance.h"
-#include "match/string_distance.h"
-#include "signature/heat_kernel.h"
-#include "mesh/repair.h"
-#include "kinds/describe.h"
 #include "kinds/signature_io.h"
+#include "match/string_distance.h"
+#include "mesh/repair.h"
+#include "signature/heat_kernel.h"
 #include "support/c_creature.h"
 #include "support/error_code.h"
 #include "support/invariance.h"
@@ -57,9 +57,11 @@ Signature part(const Signature& fused, SignatureKind kind) {
   return kind == SignatureKind::kBdla ? f.bdla : kind == SignatureKind::kStrings ? f.strings : f.heat;
 }
 
-// What a library of format version 2 described: the heat part without its spectrum.
+// What a library of format version 2 described: the heat part (of a fused or a heat signature)
+// without its spectrum.
 Signature without_spectrum(Signature s) {
-  s.as<FusedSignature>().heat.as<HeatSignature>().spectrum.clear();
+  FusedSignature* fused = s.find<FusedSignature>();
+  (fused ? fused->heat : s).as<HeatSignature>().spectrum.clear();
   return s;
 }
 
@@ -144,7 +146,9 @@ TEST(Fused, distance_is_the_emd_plus_the_weighted_string_distance_times_the_heat
       StringDistanceOptions alpha;
       alpha.alpha = 0.5;
       EXPECT_EQ(signature_distance(s[i], s[j], heavier),
-                (signature_distance(bi, bj) + 1.5 * string_distance(si.as<StringsSignature>(), sj.as<StringsSignature>(), alpha)) * signature_distance(hi, hj));
+                (signature_distance(bi, bj) +
+                 1.5 * string_distance(si.as<StringsSignature>(), sj.as<StringsSignature>(), alpha)) *
+                    signature_distance(hi, hj));
       // Two signatures of format version 1 (no heat part) compare as before it: the plain sum;
       // two of version 2 (no spectrum) with the quantiles' distance alone.
       EXPECT_EQ(signature_distance(without_heat(s[i]), without_heat(s[j])), sum);
@@ -315,8 +319,8 @@ TEST(Fused, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_cl
   for (const auto& c : cases) {
     std::printf("  %-8s %zu features, %zu strings; moved+scaled %.5f, subdivided %.5f, nearest other class %.5f\n",
                 c.label.c_str(), c.original.as<FusedSignature>().bdla_part().features.size(),
-                c.original.as<FusedSignature>().strings_part().strings.size(), c.moved_distance,
-                c.subdivided_distance, c.nearest_other);
+                c.original.as<FusedSignature>().strings_part().strings.size(), c.moved_distance, c.subdivided_distance,
+                c.nearest_other);
     // Measured with the heat factor: moved+scaled below 0.000005, subdivided 0.033 to 0.13 of the
     // nearest other class (0.24 to 0.52 before it: the BDLA part moves most under
     // re-tessellation, the heat part hardly at all, and the product keeps the smaller).

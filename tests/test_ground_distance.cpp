@@ -1,5 +1,8 @@
 #include "core/error.h"
+#include "kinds/signature_distance.h"
 #include "match/ground_distance.h"
+#include "signature/bdla_features.h"
+#include "signature/heat_kernel.h"
 #include "signature/signature.h"
 
 #include <gtest/gtest.h>
@@ -34,8 +37,8 @@ BdlaFeature random_feature(std::mt19937_64& rng) {
   return f;
 }
 
-Signature random_signature(std::mt19937_64& rng, size_t n) {
-  Signature s;
+BdlaSignature random_signature(std::mt19937_64& rng, size_t n) {
+  BdlaSignature s;
   double total = 0;
   for (size_t i = 0; i < n; ++i) {
     s.features.push_back(random_feature(rng));
@@ -48,7 +51,7 @@ Signature random_signature(std::mt19937_64& rng, size_t n) {
 
 // A feasible transport between two signatures of total weight 1: the north-west corner rule on
 // the features taken in random orders (every such flow is a vertex of the transport polytope).
-double random_transport_cost(std::mt19937_64& rng, const Signature& a, const Signature& b,
+double random_transport_cost(std::mt19937_64& rng, const BdlaSignature& a, const BdlaSignature& b,
                              const std::vector<double>& cost) {
   std::vector<size_t> ia(a.features.size()), ib(b.features.size());
   std::iota(ia.begin(), ia.end(), size_t{0});
@@ -144,24 +147,25 @@ TEST(GroundDistance, rejects_invalid_weights) {
     } catch (const Error& e) {
       EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
     }
-    EXPECT_THROW(ground_distance_matrix(Signature{}, Signature{}, o), Error);
+    EXPECT_THROW(ground_distance_matrix(BdlaSignature{}, BdlaSignature{}, o), Error);
   }
   EXPECT_NO_THROW(ground_distance(x, x, {0.1, 0.2, 0.3, 0.4, 0}));
 }
 
 TEST(GroundDistance, cost_matrix_is_row_major_pairwise_distances) {
   std::mt19937_64 rng(4);
-  const Signature a = random_signature(rng, 3), b = random_signature(rng, 5);
+  const BdlaSignature a = random_signature(rng, 3), b = random_signature(rng, 5);
   const GroundDistanceOptions o{0.3, 0.3, 0.2, 0.2, 0.1};
   const std::vector<double> cost = ground_distance_matrix(a, b, o);
   ASSERT_EQ(cost.size(), 15u);
   for (size_t i = 0; i < 3; ++i)
     for (size_t j = 0; j < 5; ++j) EXPECT_EQ(cost[i * 5 + j], ground_distance(a.features[i], b.features[j], o));
-  EXPECT_TRUE(ground_distance_matrix(a, Signature{}).empty());
-  Signature other = b;
-  other.kind = static_cast<SignatureKind>(99);
-  EXPECT_THROW(ground_distance_matrix(a, other), Error);
-  Signature broken = b;
+  EXPECT_TRUE(ground_distance_matrix(a, BdlaSignature{}).empty());
+  // Another kind cannot reach ground_distance_matrix any more (it takes BDLA payloads); the kind-level
+  // distance refuses it.
+  const Signature other(HeatSignature{});
+  EXPECT_THROW(signature_distance(Signature(a), other), Error);
+  BdlaSignature broken = b;
   broken.features[2].h[3] = std::numeric_limits<double>::infinity();
   EXPECT_THROW(ground_distance_matrix(a, broken), Error);
 }
@@ -173,7 +177,7 @@ TEST(GroundDistance, blocked_cost_matrix_is_bit_identical_to_pairwise_distances)
   const GroundDistanceOptions o{0.1, 0.4, 0.2, 0.3, 0.05};
   for (int n = 1; n <= 3; ++n)
     for (int m = 1; m <= 11; ++m) {
-      const Signature a = random_signature(rng, n), b = random_signature(rng, m);
+      const BdlaSignature a = random_signature(rng, n), b = random_signature(rng, m);
       const std::vector<double> cost = ground_distance_matrix(a, b, o);
       for (int i = 0; i < n; ++i)
         for (int j = 0; j < m; ++j)
@@ -186,7 +190,7 @@ TEST(GroundDistance, centroid_distance_bounds_every_feasible_transport) {
   const GroundDistanceOptions o{0.3, 0.2, 0.3, 0.2, 0.15};
   double tightest = 1e9;
   for (int trial = 0; trial < 200; ++trial) {
-    const Signature a = random_signature(rng, 1 + rng() % 6), b = random_signature(rng, 1 + rng() % 6);
+    const BdlaSignature a = random_signature(rng, 1 + rng() % 6), b = random_signature(rng, 1 + rng() % 6);
     const std::vector<double> cost = ground_distance_matrix(a, b, o);
     const double bound = ground_distance(weighted_centroid(a), weighted_centroid(b), o);
     for (int flow = 0; flow < 10; ++flow) {
@@ -197,13 +201,13 @@ TEST(GroundDistance, centroid_distance_bounds_every_feasible_transport) {
   }
   EXPECT_GE(tightest, -1e-12);
   // One feature each: the only transport moves everything, and the bound is exact.
-  const Signature a = random_signature(rng, 1), b = random_signature(rng, 1);
+  const BdlaSignature a = random_signature(rng, 1), b = random_signature(rng, 1);
   EXPECT_NEAR(ground_distance(weighted_centroid(a), weighted_centroid(b), o),
               ground_distance(a.features[0], b.features[0], o), 1e-15);
 }
 
 TEST(GroundDistance, centroid_is_the_weighted_mean) {
-  Signature s;
+  BdlaSignature s;
   BdlaFeature x, y;
   x.weight = 0.25;
   x.geodesic_sum = 1.0;

@@ -4,14 +4,14 @@
 #include "core/checksum.h"
 #include "core/error.h"
 #include "geometry/laplace_spectrum.h"
-#include "kinds/signature_distance.h"
-#include "mesh/repair.h"
 #include "kinds/describe.h"
-#include "signature/heat_kernel.h"
+#include "kinds/signature_distance.h"
 #include "kinds/signature_io.h"
+#include "mesh/repair.h"
+#include "signature/heat_kernel.h"
+#include "support/c_creature.h"
 #include "support/error_code.h"
 #include "support/invariance.h"
-#include "support/c_creature.h"
 #include "support/meshes.h"
 #include "support/payload_of.h"
 #include "synth/articulated.h"
@@ -70,7 +70,8 @@ std::string resealed(std::string bytes, const std::function<void(std::string&)>&
 // The distance as heat_kernel.h defines it, written out.
 double by_definition(const Signature& a, const Signature& b, double weight) {
   double l1 = 0, squares = 0;
-  for (size_t k = 0; k < heat_of(a).quantiles.size(); ++k) l1 += std::abs(heat_of(a).quantiles[k] - heat_of(b).quantiles[k]);
+  for (size_t k = 0; k < heat_of(a).quantiles.size(); ++k)
+    l1 += std::abs(heat_of(a).quantiles[k] - heat_of(b).quantiles[k]);
   for (size_t i = 0; i < heat_of(a).spectrum.size(); ++i) {
     const double d = (heat_of(a).spectrum[i] - heat_of(b).spectrum[i]) / static_cast<double>(i + 1);
     squares += d * d;
@@ -287,11 +288,13 @@ TEST(HeatKernel, bad_options_and_meshes_give_clear_errors) {
             static_cast<ErrorCode>(0));
   EXPECT_EQ(run([](HeatKernelOptions& o) { o.spectrum = o.eigenpairs; }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(run([](HeatKernelOptions& o) { o.spectrum = 0; }), static_cast<ErrorCode>(0));
-  EXPECT_TRUE(heat_kernel_signature(sphere, [] {
-                HeatKernelOptions o;
-                o.spectrum = 0;
-                return o;
-              }()).spectrum.empty());
+  EXPECT_TRUE(heat_kernel_signature(sphere,
+                                    [] {
+                                      HeatKernelOptions o;
+                                      o.spectrum = 0;
+                                      return o;
+                                    }())
+                  .spectrum.empty());
   for (const double w : {-1e-3, static_cast<double>(NAN), 1e300 * 1e300}) {
     HeatDistanceOptions o;
     o.spectrum_weight = w;
@@ -312,12 +315,18 @@ TEST(HeatKernel, bad_options_and_meshes_give_clear_errors) {
   // Spectra of different sizes cannot be compared.
   HeatKernelOptions fewer;
   fewer.spectrum = 10;
-  EXPECT_EQ(code_of([&] { signature_distance(Signature(heat_kernel_signature(sphere)), Signature(heat_kernel_signature(sphere, fewer))); }),
+  EXPECT_EQ(code_of([&] {
+              signature_distance(Signature(heat_kernel_signature(sphere)),
+                                 Signature(heat_kernel_signature(sphere, fewer)));
+            }),
             ErrorCode::kInvalidArgument);
   // Different times cannot be compared.
   HeatKernelOptions other;
   other.max_time = 1.0;
-  EXPECT_EQ(code_of([&] { signature_distance(Signature(heat_kernel_signature(sphere)), Signature(heat_kernel_signature(sphere, other))); }),
+  EXPECT_EQ(code_of([&] {
+              signature_distance(Signature(heat_kernel_signature(sphere)),
+                                 Signature(heat_kernel_signature(sphere, other)));
+            }),
             ErrorCode::kInvalidArgument);
 }
 

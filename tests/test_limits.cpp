@@ -452,7 +452,7 @@ TEST(Cancellation, split_centre_stage_gives_the_same_signature) {
   for (const uint32_t samples : {24u, 0u}) {
     tp::DescribeOptions d;
     d.features.centre_samples = samples;
-    tp::Signature whole = tp::bdla_signature(r.mesh, tp::bidirectional_lsd_analysis(r.mesh, d.topology), d.features);
+    tp::Signature whole(tp::bdla_signature(r.mesh, tp::bidirectional_lsd_analysis(r.mesh, d.topology), d.features));
     tp::quantize_signature(whole);
     EXPECT_EQ(tp::serialize_signature(tp::describe_mesh(r.mesh, d)), tp::serialize_signature(whole)) << samples;
   }

@@ -56,9 +56,8 @@ MlsdPoint point(MlsdPointType type, double g, int band) {
   return p;
 }
 
-Signature from_points(std::vector<MlsdPoint> points) {
-  Signature s;
-  s.kind = SignatureKind::kMlsd;
+MlsdSignature from_points(std::vector<MlsdPoint> points) {
+  MlsdSignature s;
   s.points = std::move(points);
   return s;
 }
@@ -66,15 +65,16 @@ Signature from_points(std::vector<MlsdPoint> points) {
 TEST(Mlsd, features_hold_typed_points_with_normalised_values) {
   const SurfaceMesh m = creature(CreatureClass::kQuadruped, 1);
   const Signature s = describe_mesh(m, mlsd_options());
-  ASSERT_EQ(s.kind, SignatureKind::kMlsd);
-  EXPECT_TRUE(s.features.empty());
+  ASSERT_EQ(s.kind(), SignatureKind::kMlsd);
+  EXPECT_EQ(s.find<BdlaSignature>(), nullptr);  // no BDLA features
+  const std::vector<MlsdPoint>& points = s.as<MlsdSignature>().points;
   size_t maxima = 0, saddles = 0;
   double g_max = 0;
-  for (size_t i = 0; i < s.points.size(); ++i) {
-    const MlsdPoint& p = s.points[i];
+  for (size_t i = 0; i < points.size(); ++i) {
+    const MlsdPoint& p = points[i];
     (p.type == MlsdPointType::kMaximum ? maxima : saddles) += 1;
     if (i) {
-      EXPECT_LE(s.points[i - 1].type, p.type) << "maxima come first";
+      EXPECT_LE(points[i - 1].type, p.type) << "maxima come first";
     }
     EXPECT_GE(p.geodesic_sum, 0.0);
     EXPECT_LE(p.geodesic_sum, 1.0);
@@ -92,7 +92,7 @@ TEST(Mlsd, features_hold_typed_points_with_normalised_values) {
   // Without the branch-length rule only the thesis's one-vertex noise rule applies: more points.
   DescribeOptions thesis = mlsd_options();
   thesis.mlsd.min_branch_fraction = 0;
-  EXPECT_GE(describe_mesh(m, thesis).points.size(), s.points.size());
+  EXPECT_GE(describe_mesh(m, thesis).as<MlsdSignature>().points.size(), points.size());
   thesis.mlsd.min_branch_fraction = 1.5;
   EXPECT_EQ(code_of([&] { describe_mesh(m, thesis); }), ErrorCode::kInvalidArgument);
 }
@@ -105,8 +105,9 @@ TEST(Mlsd, description_is_deterministic_to_the_byte) {
 
 TEST(Mlsd, distance_follows_eq_4_7_to_4_11_on_hand_made_signatures) {
   // A: one maximum. B: the same maximum and a second one that matches nothing (G 1, band 19).
-  const Signature a = from_points({point(MlsdPointType::kMaximum, 0.0, 0)});
-  const Signature b = from_points({point(MlsdPointType::kMaximum, 0.0, 0), point(MlsdPointType::kMaximum, 1.0, 19)});
+  const MlsdSignature a = from_points({point(MlsdPointType::kMaximum, 0.0, 0)});
+  const MlsdSignature b =
+      from_points({point(MlsdPointType::kMaximum, 0.0, 0), point(MlsdPointType::kMaximum, 1.0, 19)});
   // Maxima: c(M) = 1 (A's point to B's first), Sim_set = 1 / 2; no saddles on either side: 1.
   // Sim_model = 0.5 * 1 + 0.5 * 0.5 = 0.75.
   EXPECT_DOUBLE_EQ(mlsd_distance(a, b), 0.25);
@@ -116,14 +117,16 @@ TEST(Mlsd, distance_follows_eq_4_7_to_4_11_on_hand_made_signatures) {
   MlsdPoint half = point(MlsdPointType::kMaximum, 0.5, 0);
   EXPECT_DOUBLE_EQ(mlsd_point_distance(a.points[0], half, 0.3), 0.15);
   // A saddle only in C: the saddle term has one empty side, Sim 0.
-  Signature c = a;
+  MlsdSignature c = a;
   c.points.push_back(point(MlsdPointType::kSaddle, 0.2, 3));
   MlsdDistanceOptions o;
   o.w_s = 0.25;
   EXPECT_DOUBLE_EQ(mlsd_distance(a, c, o), 0.25);  // 1 - (0.25 * 0 + 0.75 * 1)
   // Two maxima each side, crossed: the matching must pair them crosswise (distance 0).
-  const Signature p = from_points({point(MlsdPointType::kMaximum, 0.1, 2), point(MlsdPointType::kMaximum, 0.9, 15)});
-  const Signature q = from_points({point(MlsdPointType::kMaximum, 0.9, 15), point(MlsdPointType::kMaximum, 0.1, 2)});
+  const MlsdSignature p =
+      from_points({point(MlsdPointType::kMaximum, 0.1, 2), point(MlsdPointType::kMaximum, 0.9, 15)});
+  const MlsdSignature q =
+      from_points({point(MlsdPointType::kMaximum, 0.9, 15), point(MlsdPointType::kMaximum, 0.1, 2)});
   EXPECT_DOUBLE_EQ(mlsd_distance(p, q), 0.0);
   const MlsdMatch match = mlsd_match(p, q);
   ASSERT_EQ(match.pairs.size(), 2u);
@@ -151,9 +154,11 @@ TEST(Mlsd, distance_is_symmetric_bounded_with_identity) {
   // The flow read-back: one entry per matched pair, costs are Eq. 4.7, shares sum with the
   // similarities to the distance: 1 - sum(share * (1 - cost)) over the matched pairs.
   const SignatureMatch m = signature_match(s[0], s[5]);
+  const std::vector<MlsdPoint>& from = s[0].as<MlsdSignature>().points;
+  const std::vector<MlsdPoint>& to = s[5].as<MlsdSignature>().points;
   double sim = 0;
   for (size_t k = 0; k < m.flow.size(); ++k) {
-    EXPECT_NEAR(m.cost[k], mlsd_point_distance(s[0].points[m.flow[k].from], s[5].points[m.flow[k].to], 0.5), 1e-15);
+    EXPECT_NEAR(m.cost[k], mlsd_point_distance(from[m.flow[k].from], to[m.flow[k].to], 0.5), 1e-15);
     sim += m.flow[k].mass * (1 - m.cost[k]);
   }
   EXPECT_NEAR(1 - sim, m.distance, 1e-12);
@@ -166,7 +171,7 @@ TEST(Mlsd, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_cla
   ASSERT_EQ(cases.size(), testing::invariance_models().size());
   for (const auto& c : cases) {
     std::printf("  %-8s %zu points; moved+scaled %.4f, subdivided %.4f, nearest other class %.4f\n", c.label.c_str(),
-                c.original.points.size(), c.moved_distance, c.subdivided_distance, c.nearest_other);
+                c.original.as<MlsdSignature>().points.size(), c.moved_distance, c.subdivided_distance, c.nearest_other);
     // Measured: moved 0.0000 for all five, subdivided 0.005-0.018 against nearest others >= 0.047.
     EXPECT_LT(c.moved_distance, 1e-3);
     EXPECT_LT(c.subdivided_distance, 0.03);
@@ -176,16 +181,18 @@ TEST(Mlsd, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_cla
 
 TEST(Mlsd, saved_form_round_trips_and_rejects_corruption) {
   const Signature s = describe_mesh(creature(CreatureClass::kHand, 1), mlsd_options());
+  const std::vector<MlsdPoint>& points = s.as<MlsdSignature>().points;
   const std::string bytes = serialize_signature(s);
-  EXPECT_EQ(bytes.size(), 24 + 68 * s.points.size() + 4);
+  EXPECT_EQ(bytes.size(), 24 + 68 * points.size() + 4);
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  ASSERT_EQ(back.points.size(), s.points.size());
-  for (size_t i = 0; i < s.points.size(); ++i) {
-    EXPECT_EQ(back.points[i].type, s.points[i].type);
-    EXPECT_EQ(back.points[i].vertex, s.points[i].vertex);
-    EXPECT_EQ(back.points[i].position, s.points[i].position);
-    EXPECT_EQ(back.points[i].geodesic_sum, s.points[i].geodesic_sum);
-    EXPECT_EQ(back.points[i].curvature, s.points[i].curvature);
+  const std::vector<MlsdPoint>& back_points = back.as<MlsdSignature>().points;
+  ASSERT_EQ(back_points.size(), points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(back_points[i].type, points[i].type);
+    EXPECT_EQ(back_points[i].vertex, points[i].vertex);
+    EXPECT_EQ(back_points[i].position, points[i].position);
+    EXPECT_EQ(back_points[i].geodesic_sum, points[i].geodesic_sum);
+    EXPECT_EQ(back_points[i].curvature, points[i].curvature);
   }
   EXPECT_EQ(serialize_signature(back), bytes);
   EXPECT_EQ(signature_distance(back, s), 0.0);
@@ -199,10 +206,10 @@ TEST(Mlsd, saved_form_round_trips_and_rejects_corruption) {
   EXPECT_EQ(load(bytes.substr(0, 10)), ErrorCode::kTruncated);
   // Values out of range, each re-checksummed so the range checks are what rejects them.
   Signature bad = s;
-  bad.points[0].geodesic_sum = 1.5;
+  bad.as<MlsdSignature>().points[0].geodesic_sum = 1.5;
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   bad = s;
-  bad.points[0].type = static_cast<MlsdPointType>(7);
+  bad.as<MlsdSignature>().points[0].type = static_cast<MlsdPointType>(7);
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   std::string other_kind = bytes;
   other_kind[8] = 9;
@@ -219,9 +226,9 @@ TEST(Mlsd, bdla_format_one_bytes_still_load_and_reserialise_identically) {
   EXPECT_EQ(static_cast<uint8_t>(v1[4]), 1u);  // format version 1
   EXPECT_EQ(static_cast<uint8_t>(v1[8]), 1u);  // kind BDLA
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(v1.data()), v1.size());
-  EXPECT_EQ(back.kind, SignatureKind::kBdla);
-  EXPECT_TRUE(back.points.empty());
-  EXPECT_TRUE(back.histogram.empty());
+  EXPECT_EQ(back.kind(), SignatureKind::kBdla);
+  EXPECT_EQ(back.find<MlsdSignature>(), nullptr);  // no MLSD points
+  EXPECT_EQ(back.find<D2Signature>(), nullptr);    // no D2 histogram
   EXPECT_EQ(serialize_signature(back), v1);
 }
 
@@ -236,14 +243,14 @@ TEST(Mlsd, rejects_bad_input_and_mixed_kinds) {
   EXPECT_EQ(code_of([&] { mlsd_signature(sphere, fo); }), ErrorCode::kInvalidArgument);
   fo = {};
   fo.max_points = 1;
-  const Signature s = mlsd_signature(sphere);
+  const MlsdSignature s = mlsd_signature(sphere);
   if (s.points.size() > 1) {
     EXPECT_EQ(code_of([&] { mlsd_signature(sphere, fo); }), ErrorCode::kLimitExceeded);
   }
 
   const Signature bdla = describe_mesh(sphere);
-  EXPECT_EQ(code_of([&] { signature_distance(s, bdla); }), ErrorCode::kInvalidArgument);
-  EXPECT_EQ(code_of([&] { signature_match(bdla, s); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_distance(Signature(s), bdla); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_match(bdla, Signature(s)); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { mlsd_distance(s, from_points({})); }), ErrorCode::kInvalidArgument);
   MlsdDistanceOptions o;
   o.w_t = 1.5;
@@ -251,7 +258,7 @@ TEST(Mlsd, rejects_bad_input_and_mixed_kinds) {
   o = {};
   o.w_s = std::nan("");
   EXPECT_EQ(code_of([&] { mlsd_distance(s, s, o); }), ErrorCode::kInvalidArgument);
-  Signature nan_point = s;
+  MlsdSignature nan_point = s;
   nan_point.points[0].curvature[3] = std::nan("");
   EXPECT_EQ(code_of([&] { mlsd_distance(s, nan_point); }), ErrorCode::kInvalidArgument);
 }

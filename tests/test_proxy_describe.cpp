@@ -57,12 +57,14 @@ TEST(ProxyDescribe, vertex_ids_and_regions_are_the_original_meshs) {
     SCOPED_TRACE(static_cast<int>(kind));
     BdlaResult regions;
     const Signature s = describe_mesh(dense, of_kind(kind, 3000), &regions);
-    for (const BdlaFeature& f : s.features) EXPECT_LT(f.vertex, n);
-    for (const TopologicalString& t : s.strings) EXPECT_LT(t.tip, n);
+    if (kind == SignatureKind::kBdla)
+      for (const BdlaFeature& f : s.as<BdlaSignature>().features) EXPECT_LT(f.vertex, n);
+    else
+      for (const TopologicalString& t : s.as<StringsSignature>().strings) EXPECT_LT(t.tip, n);
     if (kind == SignatureKind::kBdla) {
       ASSERT_EQ(regions.region_of_vertex.size(), n);
       for (uint32_t v : regions.seeds) EXPECT_LT(v, n);
-      EXPECT_FALSE(s.features.empty());
+      EXPECT_FALSE(s.as<BdlaSignature>().features.empty());
     }
   }
 }

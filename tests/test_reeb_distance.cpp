@@ -171,8 +171,8 @@ TEST(ReebDistance, real_meshes_moved_scaled_and_retessellated_stay_closer_than_o
   ASSERT_EQ(cases.size(), testing::invariance_models().size());
   for (const auto& c : cases) {
     std::printf("  %-8s %zu finest nodes; moved+scaled %.4f, subdivided %.4f, nearest other class %.4f\n",
-                c.label.c_str(), c.original.reeb.levels.back().nodes.size(), c.moved_distance, c.subdivided_distance,
-                c.nearest_other);
+                c.label.c_str(), c.original.as<MrgSignature>().reeb.levels.back().nodes.size(), c.moved_distance,
+                c.subdivided_distance, c.nearest_other);
     EXPECT_LT(c.moved_distance, 1e-3);
     EXPECT_LT(c.subdivided_distance, 0.5 * c.nearest_other);
   }
@@ -180,18 +180,20 @@ TEST(ReebDistance, real_meshes_moved_scaled_and_retessellated_stay_closer_than_o
 
 TEST(ReebDistance, saved_form_round_trips_and_rejects_corruption) {
   const Signature s = describe_mesh(creature(CreatureClass::kHand, 1), mrg_options());
-  const ReebLevel& finest = s.reeb.levels.back();
+  const ReebGraph& reeb = s.as<MrgSignature>().reeb;
+  const ReebLevel& finest = reeb.levels.back();
   const std::string bytes = serialize_signature(s);
   EXPECT_EQ(bytes.size(), 24 + 4 + 32 * finest.nodes.size() + 8 * finest.edges.size() + 4);
   EXPECT_EQ(static_cast<uint8_t>(bytes[8]), 5u);
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  ASSERT_EQ(back.kind, SignatureKind::kReeb);
-  ASSERT_EQ(back.reeb.levels.size(), s.reeb.levels.size());
-  for (size_t r = 0; r < s.reeb.levels.size(); ++r) {
-    ASSERT_EQ(back.reeb.levels[r].nodes.size(), s.reeb.levels[r].nodes.size());
-    EXPECT_EQ(back.reeb.levels[r].edges, s.reeb.levels[r].edges);
-    for (size_t i = 0; i < s.reeb.levels[r].nodes.size(); ++i) {
-      const ReebNode &x = back.reeb.levels[r].nodes[i], &y = s.reeb.levels[r].nodes[i];
+  ASSERT_EQ(back.kind(), SignatureKind::kReeb);
+  const ReebGraph& back_reeb = back.as<MrgSignature>().reeb;
+  ASSERT_EQ(back_reeb.levels.size(), reeb.levels.size());
+  for (size_t r = 0; r < reeb.levels.size(); ++r) {
+    ASSERT_EQ(back_reeb.levels[r].nodes.size(), reeb.levels[r].nodes.size());
+    EXPECT_EQ(back_reeb.levels[r].edges, reeb.levels[r].edges);
+    for (size_t i = 0; i < reeb.levels[r].nodes.size(); ++i) {
+      const ReebNode &x = back_reeb.levels[r].nodes[i], &y = reeb.levels[r].nodes[i];
       EXPECT_EQ(x.interval, y.interval);
       EXPECT_EQ(x.parent, y.parent);
       EXPECT_EQ(x.area, y.area);
@@ -277,14 +279,15 @@ TEST(ReebDistance, rejects_bad_input_and_mixed_kinds) {
   DescribeOptions coarse = mrg_options();
   coarse.mrg.graph.resolution = 4;
   const Signature c = describe_mesh(sphere, coarse);
-  EXPECT_EQ(c.reeb.levels.size(), 5u);
+  EXPECT_EQ(c.as<MrgSignature>().reeb.levels.size(), 5u);
   EXPECT_EQ(code_of([&] { signature_distance(s, c); }), ErrorCode::kInvalidArgument);
   const Signature bdla = describe_mesh(sphere);
   EXPECT_EQ(code_of([&] { signature_distance(s, bdla); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { signature_match(bdla, s); }), ErrorCode::kInvalidArgument);
-  EXPECT_EQ(code_of([&] { reeb_distance(s.reeb, ReebGraph{}); }), ErrorCode::kInvalidArgument);
-  EXPECT_EQ(code_of([&] { reeb_distance(s.reeb, s.reeb, {1.5}); }), ErrorCode::kInvalidArgument);
-  EXPECT_EQ(code_of([&] { reeb_distance(s.reeb, s.reeb, {std::nan("")}); }), ErrorCode::kInvalidArgument);
+  const ReebGraph& reeb = s.as<MrgSignature>().reeb;
+  EXPECT_EQ(code_of([&] { reeb_distance(reeb, ReebGraph{}); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { reeb_distance(reeb, reeb, {1.5}); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { reeb_distance(reeb, reeb, {std::nan("")}); }), ErrorCode::kInvalidArgument);
 }
 
 TEST(ReebDistance, describe_can_be_cancelled_within_the_geodesic_stage) {
@@ -309,18 +312,19 @@ TEST(ReebDistance, describe_can_be_cancelled_within_the_geodesic_stage) {
 TEST(ReebDistance, match_lists_finest_pairs_whose_masses_make_the_similarity) {
   const Signature a = describe_mesh(creature(CreatureClass::kBiped, 1), mrg_options());
   const Signature b = describe_mesh(creature(CreatureClass::kBiped, 2), mrg_options());
+  const ReebGraph &ra = a.as<MrgSignature>().reeb, &rb = b.as<MrgSignature>().reeb;
   const SignatureMatch m = signature_match(a, b);
-  const ReebMatch r = reeb_match(a.reeb, b.reeb);
+  const ReebMatch r = reeb_match(ra, rb);
   EXPECT_EQ(m.distance, signature_distance(a, b));
   ASSERT_FALSE(m.flow.empty());
   double finest = 0;
   for (const ReebNodePair& p : r.pairs)
-    if (p.level == a.reeb.resolution) finest += p.similarity / (a.reeb.resolution + 1);
+    if (p.level == ra.resolution) finest += p.similarity / (ra.resolution + 1);
   double mass = 0;
   for (size_t k = 0; k < m.flow.size(); ++k) {
-    EXPECT_LT(m.flow[k].from, a.reeb.levels.back().nodes.size());
-    EXPECT_LT(m.flow[k].to, b.reeb.levels.back().nodes.size());
-    EXPECT_EQ(a.reeb.levels.back().nodes[m.flow[k].from].interval, b.reeb.levels.back().nodes[m.flow[k].to].interval);
+    EXPECT_LT(m.flow[k].from, ra.levels.back().nodes.size());
+    EXPECT_LT(m.flow[k].to, rb.levels.back().nodes.size());
+    EXPECT_EQ(ra.levels.back().nodes[m.flow[k].from].interval, rb.levels.back().nodes[m.flow[k].to].interval);
     if (k > 0) {
       EXPECT_GE(m.flow[k - 1].mass, m.flow[k].mass);
     }

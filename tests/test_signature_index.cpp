@@ -149,10 +149,9 @@ TEST(SignatureIndex, rejects_bad_input) {
   expect_code(ErrorCode::kInvalidArgument, [&] { index.add(1, s); });  // repeated id
   expect_code(ErrorCode::kInvalidArgument, [&] { index.add(2, Signature{}); });
   Signature unquantised = s;
-  unquantised.features[0].k[0] = 0.123456789;
+  unquantised.as<BdlaSignature>().features[0].k[0] = 0.123456789;
   expect_code(ErrorCode::kInvalidArgument, [&] { index.add(3, unquantised); });
-  Signature d2 = s;
-  d2.kind = SignatureKind::kD2;
+  const Signature d2(D2Signature{});
   expect_code(ErrorCode::kInvalidArgument, [&] { index.add(4, d2); });
   expect_code(ErrorCode::kInvalidArgument, [&] { index.range(s, -1.0); });
   expect_code(ErrorCode::kInvalidArgument, [&] { index.set_label(99, "x"); });

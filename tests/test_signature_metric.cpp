@@ -97,7 +97,8 @@ TEST(SignatureMetric, description_is_deterministic_to_the_byte) {
 TEST(SignatureMetric, flow_matches_the_masses_and_the_distance) {
   const auto& lib = library();
   const SignatureMatch m = signature_match(lib[0].signature, lib[9].signature);
-  std::vector<double> out(lib[0].signature.features.size(), 0.0), in(lib[9].signature.features.size(), 0.0);
+  const BdlaSignature &a = lib[0].signature.as<BdlaSignature>(), &b = lib[9].signature.as<BdlaSignature>();
+  std::vector<double> out(a.features.size(), 0.0), in(b.features.size(), 0.0);
   double cost = 0;
   for (size_t i = 0; i < m.flow.size(); ++i) {
     out[m.flow[i].from] += m.flow[i].mass;
@@ -107,8 +108,8 @@ TEST(SignatureMetric, flow_matches_the_masses_and_the_distance) {
       EXPECT_GE(m.flow[i - 1].mass, m.flow[i].mass);
     }
   }
-  for (size_t i = 0; i < out.size(); ++i) EXPECT_NEAR(out[i], lib[0].signature.features[i].weight, 1e-12);
-  for (size_t j = 0; j < in.size(); ++j) EXPECT_NEAR(in[j], lib[9].signature.features[j].weight, 1e-12);
+  for (size_t i = 0; i < out.size(); ++i) EXPECT_NEAR(out[i], a.features[i].weight, 1e-12);
+  for (size_t j = 0; j < in.size(); ++j) EXPECT_NEAR(in[j], b.features[j].weight, 1e-12);
   EXPECT_NEAR(cost, m.distance, 1e-12);
   EXPECT_NEAR(m.distance, signature_distance(lib[0].signature, lib[9].signature), 1e-12);
 }
@@ -128,12 +129,13 @@ void expect_pot_agreement(const std::vector<Described>& lib, const std::string& 
     for (size_t i = 0; i < lib.size(); ++i)
       for (size_t j = i + 1; j < lib.size(); ++j) {
         const Signature &a = lib[i].signature, &b = lib[j].signature;
-        const uint32_t n = static_cast<uint32_t>(a.features.size()), m = static_cast<uint32_t>(b.features.size());
+        const BdlaSignature &pa = a.as<BdlaSignature>(), &pb = b.as<BdlaSignature>();
+        const uint32_t n = static_cast<uint32_t>(pa.features.size()), m = static_cast<uint32_t>(pb.features.size());
         f.write(reinterpret_cast<const char*>(&n), 4);
         f.write(reinterpret_cast<const char*>(&m), 4);
-        for (const auto& x : a.features) f.write(reinterpret_cast<const char*>(&x.weight), 8);
-        for (const auto& x : b.features) f.write(reinterpret_cast<const char*>(&x.weight), 8);
-        const std::vector<double> cost = ground_distance_matrix(a, b);
+        for (const auto& x : pa.features) f.write(reinterpret_cast<const char*>(&x.weight), 8);
+        for (const auto& x : pb.features) f.write(reinterpret_cast<const char*>(&x.weight), 8);
+        const std::vector<double> cost = ground_distance_matrix(pa, pb);
         f.write(reinterpret_cast<const char*>(cost.data()), static_cast<std::streamsize>(8 * cost.size()));
         ours.push_back(signature_distance(a, b));
       }

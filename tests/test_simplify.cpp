@@ -328,14 +328,14 @@ TEST(Simplify, proxy_keeps_the_heat_kernel_signature) {
     if (original.n_vertices() == 0) continue;
     any = true;
     SCOPED_TRACE(c.model);
-    const Signature s_original = heat_kernel_signature(original), s_pose = heat_kernel_signature(pose),
-                    s_other = heat_kernel_signature(other);
+    const HeatSignature s_original = heat_kernel_signature(original), s_pose = heat_kernel_signature(pose),
+                        s_other = heat_kernel_signature(other);
     const double to_pose = heat_kernel_distance(s_original, s_pose),
                  to_other = heat_kernel_distance(s_original, s_other);
     for (const bool loop : {false, true}) {
       const SurfaceMesh dense = subdivided(subdivided(original, loop), loop);
       const SimplifyResult r = simplify_mesh(dense, budget(5000));
-      const Signature s_proxy = heat_kernel_signature(r.mesh);
+      const HeatSignature s_proxy = heat_kernel_signature(r.mesh);
       const double proxy = heat_kernel_distance(s_proxy, s_original);
       const double proxy_other = heat_kernel_distance(s_proxy, s_other);
       std::printf(

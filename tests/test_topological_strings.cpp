@@ -54,9 +54,8 @@ SurfaceMesh creature(CreatureClass c, uint64_t seed, uint32_t resolution = 40) {
   return repair_mesh(make_creature(o)).mesh;
 }
 
-Signature from_strings(const std::vector<std::vector<double>>& values) {
-  Signature s;
-  s.kind = SignatureKind::kStrings;
+StringsSignature from_strings(const std::vector<std::vector<double>>& values) {
+  StringsSignature s;
   for (const auto& v : values) {
     TopologicalString t;
     t.sdf = v;
@@ -112,7 +111,7 @@ TEST(TopologicalStrings, structure_follows_the_paper_on_a_quadruped) {
     for (double x : t.node_sdf[i]) EXPECT_GT(x, 0.0);
   }
   // Eq. 2 in the signature; strings share the trunk near the centre, so their last nodes agree.
-  const Signature s = strings_signature(m);
+  const StringsSignature s = strings_signature(m);
   ASSERT_EQ(s.strings.size(), t.tips.size());
   for (size_t i = 0; i < s.strings.size(); ++i) {
     EXPECT_EQ(s.strings[i].tip, t.tips[i]);
@@ -176,8 +175,8 @@ TEST(TopologicalStrings, model_distance_pads_with_means_as_eq_5) {
   //   a1 = {4}: 3, 1, 2
   // The missing row is padded with the column means 1.5, 1.5, 3.5; the best assignment is
   // a0-b0 (0), a1-b2 (2), pad-b1 (1.5): mean 3.5 / 3 (a0-b0, a1-b1, pad-b2 would cost 4.5).
-  const Signature a = from_strings({{1}, {4}});
-  const Signature b = from_strings({{1}, {3}, {6}});
+  const StringsSignature a = from_strings({{1}, {4}});
+  const StringsSignature b = from_strings({{1}, {3}, {6}});
   const StringMatch m = string_match(a, b);
   EXPECT_DOUBLE_EQ(m.distance, 3.5 / 3);
   EXPECT_EQ(m.size, 3u);
@@ -196,7 +195,7 @@ TEST(TopologicalStrings, model_distance_pads_with_means_as_eq_5) {
   // Crossed strings are matched crosswise.
   EXPECT_EQ(string_distance(from_strings({{1, 2}, {5, 5, 5}}), from_strings({{5, 5, 5}, {1, 2}})), 0.0);
   // Through signature_match: mass 1 / 3 per real pair.
-  const SignatureMatch sm = signature_match(a, b);
+  const SignatureMatch sm = signature_match(Signature(a), Signature(b));
   ASSERT_EQ(sm.flow.size(), 2u);
   EXPECT_DOUBLE_EQ(sm.flow[0].mass, 1.0 / 3);
   EXPECT_DOUBLE_EQ(sm.cost[1], 2.0);
@@ -235,7 +234,8 @@ TEST(TopologicalStrings, real_meshes_moved_scaled_and_retessellated_stay_closer_
     std::printf(
         "  %-8s %zu strings (moved %zu, subdivided %zu); moved+scaled %.5f, subdivided %.5f, nearest other "
         "class %.5f\n",
-        c.label.c_str(), c.original.strings.size(), c.moved.strings.size(), c.subdivided.strings.size(),
+        c.label.c_str(), c.original.as<StringsSignature>().strings.size(),
+        c.moved.as<StringsSignature>().strings.size(), c.subdivided.as<StringsSignature>().strings.size(),
         c.moved_distance, c.subdivided_distance, c.nearest_other);
     EXPECT_LT(c.moved_distance, 1e-3);
     EXPECT_LT(c.subdivided_distance, 0.5 * c.nearest_other);
@@ -244,18 +244,20 @@ TEST(TopologicalStrings, real_meshes_moved_scaled_and_retessellated_stay_closer_
 
 TEST(TopologicalStrings, saved_form_round_trips_and_rejects_corruption) {
   const Signature s = describe_mesh(creature(CreatureClass::kHand, 1), strings_options());
+  const std::vector<TopologicalString>& strings = s.as<StringsSignature>().strings;
   const std::string bytes = serialize_signature(s);
   size_t nodes = 0;
-  for (const auto& t : s.strings) nodes += t.sdf.size();
-  EXPECT_EQ(bytes.size(), 24 + 28 * s.strings.size() + 4 * nodes + 4);
+  for (const auto& t : strings) nodes += t.sdf.size();
+  EXPECT_EQ(bytes.size(), 24 + 28 * strings.size() + 4 * nodes + 4);
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
-  ASSERT_EQ(back.kind, SignatureKind::kStrings);
-  ASSERT_EQ(back.strings.size(), s.strings.size());
-  for (size_t i = 0; i < s.strings.size(); ++i) {
-    EXPECT_EQ(back.strings[i].tip, s.strings[i].tip);
-    EXPECT_EQ(back.strings[i].position, s.strings[i].position);
-    EXPECT_EQ(back.strings[i].geodesic_sum, s.strings[i].geodesic_sum);
-    EXPECT_EQ(back.strings[i].sdf, s.strings[i].sdf);
+  ASSERT_EQ(back.kind(), SignatureKind::kStrings);
+  const std::vector<TopologicalString>& back_strings = back.as<StringsSignature>().strings;
+  ASSERT_EQ(back_strings.size(), strings.size());
+  for (size_t i = 0; i < strings.size(); ++i) {
+    EXPECT_EQ(back_strings[i].tip, strings[i].tip);
+    EXPECT_EQ(back_strings[i].position, strings[i].position);
+    EXPECT_EQ(back_strings[i].geodesic_sum, strings[i].geodesic_sum);
+    EXPECT_EQ(back_strings[i].sdf, strings[i].sdf);
   }
   EXPECT_EQ(serialize_signature(back), bytes);
   EXPECT_EQ(signature_distance(back, s), 0.0);
@@ -269,12 +271,12 @@ TEST(TopologicalStrings, saved_form_round_trips_and_rejects_corruption) {
   EXPECT_EQ(load(bytes + std::string(1, '\0')), ErrorCode::kMalformed);
   // Values out of range and inconsistent counts, each re-checksummed so the checks reject them.
   Signature bad = s;
-  bad.strings[0].geodesic_sum = 1.5;
+  bad.as<StringsSignature>().strings[0].geodesic_sum = 1.5;
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   bad = s;
-  bad.strings[0].sdf[0] = -0.1;
+  bad.as<StringsSignature>().strings[0].sdf[0] = -0.1;
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
-  bad.strings[0].sdf[0] = std::nan("");
+  bad.as<StringsSignature>().strings[0].sdf[0] = std::nan("");
   EXPECT_EQ(load(serialize_signature(bad)), ErrorCode::kMalformed);
   // The first string's node count set to 0, the checksum redone: rejected by the count check.
   std::string zero = bytes;
@@ -289,16 +291,16 @@ TEST(TopologicalStrings, saved_form_round_trips_and_rejects_corruption) {
   std::string few = bytes;
   few[12] = 1;  // N = 1 < m: fewer nodes than strings
   few[13] = few[14] = few[15] = 0;
-  if (s.strings.size() > 1) {
+  if (strings.size() > 1) {
     EXPECT_EQ(load(few), ErrorCode::kMalformed);
   }
   std::string no_strings = bytes.substr(0, 24);
   no_strings[16] = no_strings[17] = no_strings[18] = no_strings[19] = 0;
   EXPECT_EQ(load(no_strings + std::string(4, '\0')), ErrorCode::kMalformed);
   Signature empty_string = s;
-  empty_string.strings[0].sdf.clear();
+  empty_string.as<StringsSignature>().strings[0].sdf.clear();
   EXPECT_EQ(code_of([&] { serialize_signature(empty_string); }), ErrorCode::kInvalidArgument);
-  EXPECT_EQ(code_of([&] { serialize_signature(from_strings({})); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { serialize_signature(Signature(from_strings({}))); }), ErrorCode::kInvalidArgument);
 }
 
 TEST(TopologicalStrings, degenerate_meshes_and_bad_input) {
@@ -308,11 +310,11 @@ TEST(TopologicalStrings, degenerate_meshes_and_bad_input) {
   EXPECT_EQ(code_of([&] { strings_signature(flat); }), ErrorCode::kEmptyMesh);
   // A tetrahedron (4 vertices): R_g covers it all, the one maximum of G gives one string.
   const SurfaceMesh tet = testing::make_mesh(tetrahedron());
-  const Signature t = strings_signature(tet);
+  const StringsSignature t = strings_signature(tet);
   ASSERT_EQ(t.strings.size(), 1u);
   EXPECT_GE(t.strings[0].sdf.size(), 1u);
   // A sphere has no protrusion: G is nearly flat, and still at least one string and no error.
-  const Signature sphere = strings_signature(testing::make_mesh(icosphere(3)));
+  const StringsSignature sphere = strings_signature(testing::make_mesh(icosphere(3)));
   EXPECT_GE(sphere.strings.size(), 1u);
   // Several components: only the one of largest area is described, the same as alone.
   TriangleSoup two = make_creature(CreatureOptions{});
@@ -323,11 +325,11 @@ TEST(TopologicalStrings, degenerate_meshes_and_bad_input) {
   for (const auto& f : ball.triangles) two.triangles.push_back({f[0] + base, f[1] + base, f[2] + base});
   RepairOptions keep_all;
   const SurfaceMesh both = repair_mesh(two, keep_all).mesh;
-  const Signature a = strings_signature(alone), b = strings_signature(both);
+  const StringsSignature a = strings_signature(alone), b = strings_signature(both);
   ASSERT_EQ(a.strings.size(), b.strings.size());
   for (size_t i = 0; i < a.strings.size(); ++i) EXPECT_EQ(a.strings[i].sdf.size(), b.strings[i].sdf.size());
   // An open surface: every SDF ray escapes, the nodes get 0 rather than NaN.
-  const Signature plane = strings_signature(testing::make_mesh(grid_plane(1, 0.3, 20, 6)));
+  const StringsSignature plane = strings_signature(testing::make_mesh(grid_plane(1, 0.3, 20, 6)));
   for (const auto& s : plane.strings)
     for (double x : s.sdf) EXPECT_EQ(x, 0.0);
   // Options.
@@ -348,8 +350,8 @@ TEST(TopologicalStrings, degenerate_meshes_and_bad_input) {
   EXPECT_LE(strings_signature(creature(CreatureClass::kOctopus, 1), o).strings.size(), 2u);
   // Distances: mixed kinds, empty signatures, bad alpha, non-finite values.
   const Signature bdla = describe_mesh(tet);
-  EXPECT_EQ(code_of([&] { signature_distance(t, bdla); }), ErrorCode::kInvalidArgument);
-  EXPECT_EQ(code_of([&] { signature_match(bdla, t); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_distance(Signature(t), bdla); }), ErrorCode::kInvalidArgument);
+  EXPECT_EQ(code_of([&] { signature_match(bdla, Signature(t)); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { string_distance(t, from_strings({})); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { string_distance(t, from_strings({{}})); }), ErrorCode::kInvalidArgument);
   StringDistanceOptions so;

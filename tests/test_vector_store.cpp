@@ -17,6 +17,7 @@
 #include <functional>
 #include <random>
 #include <stdexcept>
+#include <utility>
 
 namespace topomatch {
 namespace {
@@ -169,8 +170,8 @@ TEST_P(VectorIndex, a_batch_that_fails_midway_leaves_the_index_as_it_was) {
   EXPECT_FALSE(index.contains(60));
   // A bad signature in the middle of a batch is refused before anything changes.
   std::vector<const Signature*> with_bad = ptrs;
-  Signature other = lib[3];
-  other.kind = kind == SignatureKind::kHeat ? SignatureKind::kD2 : SignatureKind::kHeat;
+  // A signature of the other kind with that kind's payload left empty.
+  Signature other = kind == SignatureKind::kHeat ? Signature(D2Signature{}) : Signature(HeatSignature{});
   with_bad[100] = &other;
   expect_code(ErrorCode::kInvalidArgument, [&] { index.add_batch(ids, with_bad); });
   EXPECT_TRUE(index.serialize() == before);
@@ -214,36 +215,35 @@ TEST(VectorIndexRefusals, kinds_whose_distance_is_not_a_metric_are_refused) {
 }
 
 TEST(VectorIndexRefusals, queries_and_entries_of_another_kind_or_layout_are_refused) {
-  Signature heat;
-  heat.kind = SignatureKind::kHeat;
-  heat.heat_times = {0.01, 0.1};
-  heat.heat = {-1.0, -0.5, -2.0, -1.5};
-  heat.heat_spectrum = {10.0, 20.0, 30.0};
+  HeatSignature payload;
+  payload.times = {0.01, 0.1};
+  payload.quantiles = {-1.0, -0.5, -2.0, -1.5};
+  payload.spectrum = {10.0, 20.0, 30.0};
+  Signature heat(std::move(payload));
   IndexOptions o;
   o.kind = SignatureKind::kHeat;
   SignatureIndex index(o);
   EXPECT_TRUE(index.knn(heat, 3).empty());  // an empty index answers nothing
   index.add(1, heat);
-  Signature bdla;
-  bdla.kind = SignatureKind::kBdla;
+  Signature bdla;  // an empty BDLA signature
   expect_code(
       ErrorCode::kInvalidArgument, [&] { index.knn(bdla, 1); }, "index holds heat signatures");
   expect_code(
       ErrorCode::kInvalidArgument, [&] { index.add(2, bdla); }, "index holds heat signatures");
   Signature other_times = heat;
-  other_times.heat_times = {0.02, 0.1};
+  other_times.as<HeatSignature>().times = {0.02, 0.1};
   expect_code(
       ErrorCode::kInvalidArgument, [&] { index.add(3, other_times); }, "differ");
   Signature old_form = heat;
-  old_form.heat_spectrum.clear();
+  old_form.as<HeatSignature>().spectrum.clear();
   expect_code(
       ErrorCode::kInvalidArgument, [&] { index.knn(old_form, 1); }, "describe the older mesh again");
   Signature unrounded = heat;
-  unrounded.heat[0] = 0.1;  // not a float
+  unrounded.as<HeatSignature>().quantiles[0] = 0.1;  // not a float
   expect_code(
       ErrorCode::kInvalidArgument, [&] { index.add(4, unrounded); }, "rounded to float");
   Signature nan = heat;
-  nan.heat_spectrum[1] = std::nan("");
+  nan.as<HeatSignature>().spectrum[1] = std::nan("");
   expect_code(
       ErrorCode::kInvalidArgument, [&] { index.add(5, nan); }, "non-finite");
   EXPECT_EQ(index.size(), 1u);

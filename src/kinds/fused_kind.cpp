@@ -2,8 +2,8 @@
 // heat kernel descriptor of one mesh, each described and saved exactly as its own kind, compared
 // by (EMD + strings_weight * string distance) * heat distance ^ heat_exponent (signature_distance.h;
 // not a metric, because the string distance is not).
-#include "core/error.h"
 #include "kinds/fused_kind.h"
+#include "core/error.h"
 #include "kinds/kind_table.h"
 #include "kinds/signature_io.h"
 

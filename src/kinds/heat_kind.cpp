@@ -42,8 +42,8 @@ void check_heat(const HeatSignature& s) {
   const size_t times = s.times.size();
   if (times == 0 || times > kMaxHeatTimes || s.quantiles.empty() || s.quantiles.size() % times != 0 ||
       s.quantiles.size() / times > kMaxHeatQuantiles)
-    fail(ErrorCode::kInvalidArgument,
-         "heat signature has " + std::to_string(times) + " times and " + std::to_string(s.quantiles.size()) + " values");
+    fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(times) + " times and " +
+                                          std::to_string(s.quantiles.size()) + " values");
   const std::vector<double>& spectrum = s.spectrum;
   if (spectrum.size() > kMaxHeatSpectrum)
     fail(ErrorCode::kInvalidArgument, "heat signature has " + std::to_string(spectrum.size()) + " eigenvalues");
@@ -66,9 +66,9 @@ std::string heat_save(const Signature& signature) {
   // Version 3 adds the spectrum; without one, version 1 is written, which older readers read.
   const bool spectrum = !s.spectrum.empty();
   ByteWriter w;
-  write_signature_header(
-      w, SignatureKind::kHeat,
-      {static_cast<uint16_t>(spectrum ? 3 : 1), static_cast<uint32_t>(s.quantiles.size() / times), static_cast<uint32_t>(times)});
+  write_signature_header(w, SignatureKind::kHeat,
+                         {static_cast<uint16_t>(spectrum ? 3 : 1), static_cast<uint32_t>(s.quantiles.size() / times),
+                          static_cast<uint32_t>(times)});
   if (spectrum) w.u32(static_cast<uint32_t>(s.spectrum.size()));
   for (double t : s.times) w.f64(t);
   for (double x : s.quantiles) w.f32(static_cast<float>(x));

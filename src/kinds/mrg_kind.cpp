@@ -184,8 +184,8 @@ std::vector<FeatureRecord> mrg_read_features(const Signature& signature) {
   std::vector<FeatureRecord> out;
   if (g.levels.empty()) return out;
   for (const ReebNode& node : g.levels.back().nodes)
-    out.push_back({FeatureKind::kPoint, UINT32_MAX, node.interval, node.position, node.area,
-                   0.5 * (node.mu_min + node.mu_max)});
+    out.push_back(
+        {FeatureKind::kPoint, UINT32_MAX, node.interval, node.position, node.area, 0.5 * (node.mu_min + node.mu_max)});
   return out;
 }
 

@@ -51,7 +51,8 @@ struct StringMatch {
 
 // Throws Error(kInvalidArgument) when a signature is not of kind kStrings, has no strings, holds
 // an empty string or a non-finite value, or for bad options.
-StringMatch string_match(const StringsSignature& a, const StringsSignature& b, const StringDistanceOptions& options = {});
+StringMatch string_match(const StringsSignature& a, const StringsSignature& b,
+                         const StringDistanceOptions& options = {});
 double string_distance(const StringsSignature& a, const StringsSignature& b, const StringDistanceOptions& options = {});
 
 }  // namespace topomatch

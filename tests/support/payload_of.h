@@ -13,11 +13,19 @@
 
 namespace topomatch::testing {
 
-#define TOPOMATCH_TEST_PAYLOAD_OF(name, P)                    \
-  inline P& name(Signature& s) { return s.as<P>(); }             \
-  inline const P& name(const Signature& s) { return s.as<P>(); } \
-  inline P& name(P& p) { return p; }                             \
-  inline const P& name(const P& p) { return p; }
+#define TOPOMATCH_TEST_PAYLOAD_OF(name, P)   \
+  inline P& name(Signature& s) {             \
+    return s.as<P>();                        \
+  }                                          \
+  inline const P& name(const Signature& s) { \
+    return s.as<P>();                        \
+  }                                          \
+  inline P& name(P& p) {                     \
+    return p;                                \
+  }                                          \
+  inline const P& name(const P& p) {         \
+    return p;                                \
+  }
 
 TOPOMATCH_TEST_PAYLOAD_OF(bdla_of, BdlaSignature)
 TOPOMATCH_TEST_PAYLOAD_OF(d2_of, D2Signature)

@@ -22,8 +22,9 @@ inline BdlaSignature& bdla_features_of(Signature& s) {
   return s.as<BdlaSignature>();
 }
 
-// Every value (of the BDLA features of a BDLA or fused signature) moved by Gaussian noise of `sigma` (histogram bands clamped to [0, 1], the A histogram
-// renormalised, masses scaled by 1 + noise), then quantised like a computed signature.
+// Every value (of the BDLA features of a BDLA or fused signature) moved by Gaussian noise of `sigma` (histogram bands
+// clamped to [0, 1], the A histogram renormalised, masses scaled by 1 + noise), then quantised like a computed
+// signature.
 inline Signature jitter_signature(const Signature& s, double sigma, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
@@ -46,9 +47,9 @@ inline Signature jitter_signature(const Signature& s, double sigma, uint64_t see
   return out;
 }
 
-// Heat (or a fused signature's heat part): every log HKS quantile moved by Gaussian noise of `sigma` and rounded to float as a computed
-// one; every eigenvalue scaled by 1 + noise (kept ascending). D2: every bin moved by noise of
-// sigma / bins, clamped at 0 and renormalised.
+// Heat (or a fused signature's heat part): every log HKS quantile moved by Gaussian noise of `sigma` and rounded to
+// float as a computed one; every eigenvalue scaled by 1 + noise (kept ascending). D2: every bin moved by noise of sigma
+// / bins, clamped at 0 and renormalised.
 inline Signature jitter_vector_signature(const Signature& s, double sigma, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0.0, sigma);
