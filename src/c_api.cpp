@@ -31,6 +31,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <new>
@@ -1681,15 +1682,53 @@ tm_heat_describe_options shared_heat(const tm_describe_options& o) {
     }                                                           \
   } while (0)
 
+// A check function of the library on one kind's fields, its message as it is: the prefix it was
+// given names the fields as the caller knows them ("d2_", "tm_d2_describe_options.").
+bool check_fields(const tm_context* ctx, const std::function<void()>& check, tm_status& st) {
+  try {
+    check();
+  } catch (const tp::Error& e) {
+    st = report(ctx, TM_ERROR_INVALID_ARGUMENT, "%s", e.what());
+    return false;
+  }
+  return true;
+}
+
+// One kind's C fields into its C++ options (which keep their other members): one conversion for
+// the check and for describe.
+void to_bdla(const tm_bdla_describe_options& b, tp::BdlaOptions& t) {
+  t.seed_count = b.seed_count;
+  t.normal_angle_threshold_deg = b.normal_angle_threshold_deg;
+  t.min_final_fraction = b.min_final_fraction;
+}
+
+void to_d2(const tm_d2_describe_options& x, tp::D2Options& t) {
+  t.sample_pairs = x.sample_pairs;
+  t.bins = x.bins;
+  t.seed = x.seed;
+}
+
+void to_mlsd(const tm_mlsd_describe_options& m, tp::MlsdFeatureOptions& t) {
+  t.min_branch_fraction = m.min_branch_fraction;
+  t.centre_samples = m.centre_samples;
+  t.lsd.noise_filter = m.noise_filter != 0;
+}
+
+void to_mrg(const tm_mrg_describe_options& x, tp::MrgFeatureOptions& t) {
+  t.graph.resolution = x.resolution;
+  t.integral.base_vertices = x.base_vertices;
+}
+
 // The checks of one kind's parameters, for its shared fields (p: their prefix, "strings_") and for
 // its link's ("tm_strings_describe_options."), so both give the same messages but for the names.
+// BDLA's, D2's, MLSD's and MRG's bounds are the library's (check_bdla_options, ...): only what the
+// C types can hold and the C++ ones cannot (an int flag, an enum value) is checked here.
 bool check_bdla(const tm_context* ctx, const tm_bdla_describe_options& b, const char* p, tm_status& st) {
-  TM_LINK_REQUIRE(b.seed_count >= 2 && b.seed_count <= tp::kMaxBdlaSeeds, "%sseed_count must be in [2, 64]", p);
-  TM_LINK_REQUIRE(std::isfinite(b.normal_angle_threshold_deg) && b.normal_angle_threshold_deg >= 0 &&
-                      b.normal_angle_threshold_deg <= 180,
-                  "%snormal_angle_threshold_deg must be in [0, 180]", p);
-  // The bounds bidirectional_lsd_analysis and bdla_signature check, before any work.
-  TM_LINK_REQUIRE(b.min_final_fraction >= 0 && b.min_final_fraction <= 1, "%smin_final_fraction must be in [0, 1]", p);
+  tp::BdlaOptions t = tp::default_describe_topology();
+  to_bdla(b, t);
+  if (!check_fields(
+          ctx, [&] { tp::check_bdla_options(t, p); }, st))
+    return false;
   TM_LINK_REQUIRE(b.distances == TM_GEODESIC_DIJKSTRA || b.distances == TM_GEODESIC_HEAT ||
                       b.distances == TM_GEODESIC_FAST_MARCHING,
                   "%sdistances must be TM_GEODESIC_DIJKSTRA, TM_GEODESIC_HEAT or TM_GEODESIC_FAST_MARCHING", p);
@@ -1697,8 +1736,19 @@ bool check_bdla(const tm_context* ctx, const tm_bdla_describe_options& b, const 
 }
 
 bool check_d2(const tm_context* ctx, const tm_d2_describe_options& x, const char* p, tm_status& st) {
-  TM_LINK_REQUIRE(x.sample_pairs >= 1 && x.sample_pairs <= tp::kMaxD2Pairs, "%ssample_pairs must be in [1, 1e7]", p);
-  TM_LINK_REQUIRE(x.bins >= 1 && x.bins <= tp::kMaxD2Bins, "%sbins must be in [1, 4096]", p);
+  tp::D2Options t;
+  to_d2(x, t);
+  return check_fields(
+      ctx, [&] { tp::check_d2_options(t, p); }, st);
+}
+
+bool check_mlsd(const tm_context* ctx, const tm_mlsd_describe_options& m, const char* p, tm_status& st) {
+  tp::MlsdFeatureOptions t;
+  to_mlsd(m, t);
+  if (!check_fields(
+          ctx, [&] { tp::check_mlsd_feature_options(t, p); }, st))
+    return false;
+  TM_LINK_REQUIRE(m.noise_filter == 0 || m.noise_filter == 1, "%snoise_filter must be 0 or 1", p);
   return true;
 }
 
@@ -1711,9 +1761,10 @@ bool check_strings(const tm_context* ctx, const tm_strings_describe_options& x, 
 }
 
 bool check_mrg(const tm_context* ctx, const tm_mrg_describe_options& x, const char* p, tm_status& st) {
-  TM_LINK_REQUIRE(x.resolution >= 1 && x.resolution <= tp::kMaxReebResolution, "%sresolution must be in [1, 10]", p);
-  TM_LINK_REQUIRE(x.base_vertices >= 1 && x.base_vertices <= 65536, "%sbase_vertices must be in [1, 65536]", p);
-  return true;
+  tp::MrgFeatureOptions t;
+  to_mrg(x, t);
+  return check_fields(
+      ctx, [&] { tp::check_mrg_feature_options(t, p); }, st);
 }
 
 // The shared fields of every kind, checked before the chain is read (so a struct of garbage is
@@ -1733,30 +1784,19 @@ bool to_describe_kinds(const tm_context* ctx, const tm_describe_options& o, cons
     const bool linked = links.has(TM_OPTIONS_BDLA_DESCRIBE);
     const tm_bdla_describe_options b = linked ? links.bdla_describe : shared_bdla(o);
     if (linked && !check_bdla(ctx, b, "tm_bdla_describe_options.", st)) return false;
-    d.topology.seed_count = b.seed_count;
-    d.topology.normal_angle_threshold_deg = b.normal_angle_threshold_deg;
-    d.topology.min_final_fraction = b.min_final_fraction;
+    to_bdla(b, d.topology);
     d.features.distances = to_solver(b.distances);
   }
   {
     const bool linked = links.has(TM_OPTIONS_D2_DESCRIBE);
     const tm_d2_describe_options x = linked ? links.d2_describe : shared_d2(o);
     if (linked && !check_d2(ctx, x, "tm_d2_describe_options.", st)) return false;
-    d.d2.sample_pairs = x.sample_pairs;
-    d.d2.bins = x.bins;
-    d.d2.seed = x.seed;
+    to_d2(x, d.d2);
   }
   if (links.has(TM_OPTIONS_MLSD_DESCRIBE)) {  // the shared struct has no MLSD fields
     const tm_mlsd_describe_options& m = links.mlsd_describe;
-    const char* p = "tm_mlsd_describe_options.";
-    // The bounds mlsd_signature checks, before any work; centre_samples capped as base vertices are.
-    TM_LINK_REQUIRE(m.min_branch_fraction >= 0 && m.min_branch_fraction < 1, "%smin_branch_fraction must be in [0, 1)",
-                    p);
-    TM_LINK_REQUIRE(m.centre_samples >= 1 && m.centre_samples <= 65536, "%scentre_samples must be in [1, 65536]", p);
-    TM_LINK_REQUIRE(m.noise_filter == 0 || m.noise_filter == 1, "%snoise_filter must be 0 or 1", p);
-    d.mlsd.min_branch_fraction = m.min_branch_fraction;
-    d.mlsd.centre_samples = m.centre_samples;
-    d.mlsd.lsd.noise_filter = m.noise_filter != 0;
+    if (!check_mlsd(ctx, m, "tm_mlsd_describe_options.", st)) return false;
+    to_mlsd(m, d.mlsd);
   }
   {
     const bool linked = links.has(TM_OPTIONS_STRINGS_DESCRIBE);
@@ -1776,8 +1816,7 @@ bool to_describe_kinds(const tm_context* ctx, const tm_describe_options& o, cons
     const bool linked = links.has(TM_OPTIONS_MRG_DESCRIBE);
     const tm_mrg_describe_options x = linked ? links.mrg_describe : shared_mrg(o);
     if (linked && !check_mrg(ctx, x, "tm_mrg_describe_options.", st)) return false;
-    d.mrg.graph.resolution = x.resolution;
-    d.mrg.integral.base_vertices = x.base_vertices;
+    to_mrg(x, d.mrg);
   }
   {
     const bool linked = links.has(TM_OPTIONS_HEAT_DESCRIBE);

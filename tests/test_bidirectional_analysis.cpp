@@ -4,10 +4,14 @@
 #include "synth/articulated.h"
 #include "synth/primitives.h"
 #include "topology/bidirectional_analysis.h"
+#include "topomatch.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace topomatch {
@@ -262,7 +266,129 @@ TEST(BidirectionalAnalysis, rejects_invalid_options) {
   o = {};
   o.seed_count = kMaxBdlaSeeds + 1;
   EXPECT_THROW(bidirectional_lsd_analysis(mesh, o), Error);
+  o = {};
+  o.seed_count = 1;  // one sweep: not bidirectional
+  EXPECT_THROW(bidirectional_lsd_analysis(mesh, o), Error);
   EXPECT_THROW(bidirectional_lsd_analysis(SurfaceMesh()), Error);
+}
+
+// The message of the Error(kInvalidArgument) a call throws, or "" when it returns.
+std::string refusal(const std::function<void()>& call) {
+  try {
+    call();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+// The C ABI's answer to describe options: "" when it takes them (the call then stops at
+// max_vertices = 1, before any work), else the message it refuses them with.
+class CDescribe {
+ public:
+  CDescribe() {
+    EXPECT_EQ(tm_context_create(nullptr, &ctx_), TM_OK);
+    static const double p[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const uint32_t t[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    tm_mesh_view v;
+    tm_mesh_view_init(&v, sizeof v);
+    v.positions_f64 = p;
+    v.vertex_count = 4;
+    v.indices = t;
+    v.index_count = 12;
+    EXPECT_EQ(tm_mesh_create(ctx_, &v, nullptr, &mesh_), TM_OK) << tm_context_last_error(ctx_);
+  }
+  ~CDescribe() {
+    tm_mesh_destroy(mesh_);
+    tm_context_destroy(ctx_);
+  }
+  std::string refusal(tm_describe_options o) const {
+    o.max_vertices = 1;
+    tm_signature* sig = nullptr;
+    const tm_status st = tm_signature_compute(ctx_, mesh_, &o, &sig);
+    tm_signature_destroy(sig);
+    if (st == TM_ERROR_LIMIT_EXCEEDED) return "";
+    EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT) << tm_context_last_error(ctx_);
+    return tm_context_last_error(ctx_);
+  }
+
+ private:
+  tm_context* ctx_ = nullptr;
+  tm_mesh* mesh_ = nullptr;
+};
+
+// check_bdla_options holds the bounds for C++ callers and for the C ABI's fields (the shared ones
+// and tm_bdla_describe_options): at each bound both take the value just inside and refuse the one
+// just outside, with the same message but for the field's name.
+TEST(BidirectionalAnalysis, cpp_and_c_abi_refuse_the_same_options_at_each_bound) {
+  struct Case {
+    uint32_t seeds;
+    double angle;
+    double final_fraction;
+    const char* refused;  // the message after the field's prefix, "" when taken
+    bool shared;          // tm_describe_options has the field (seed_count, normal_angle_threshold_deg)
+  };
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const char* seeds = "seed_count must be in [2, 64]";
+  const char* angle = "normal_angle_threshold_deg must be in [0, 180]";
+  const char* final_fraction = "min_final_fraction must be in [0, 1]";
+  const std::vector<Case> cases = {
+      {kMinBdlaSeeds, 50, 0.3, "", true},
+      {kMaxBdlaSeeds, 50, 0.3, "", true},
+      {kMinBdlaSeeds - 1, 50, 0.3, seeds, true},
+      {kMaxBdlaSeeds + 1, 50, 0.3, seeds, true},
+      {0, 50, 0.3, seeds, true},
+      {4, 0.0, 0.3, "", true},
+      {4, 180.0, 0.3, "", true},
+      {4, std::nextafter(0.0, -1.0), 0.3, angle, true},
+      {4, std::nextafter(180.0, 181.0), 0.3, angle, true},
+      {4, nan, 0.3, angle, true},
+      {4, inf, 0.3, angle, true},
+      {4, 50, 0.0, "", false},
+      {4, 50, 1.0, "", false},
+      {4, 50, std::nextafter(0.0, -1.0), final_fraction, false},
+      {4, 50, std::nextafter(1.0, 2.0), final_fraction, false},
+      {4, 50, nan, final_fraction, false},
+  };
+  const SurfaceMesh mesh = make_mesh(tetrahedron());
+  const CDescribe c;
+  for (const Case& k : cases) {
+    SCOPED_TRACE(std::to_string(k.seeds) + " seeds, angle " + std::to_string(k.angle) + ", final " +
+                 std::to_string(k.final_fraction));
+    const std::string refused = k.refused;
+    const auto named = [&](const std::string& prefix) { return refused.empty() ? "" : prefix + refused; };
+    BdlaOptions o;
+    o.seed_count = k.seeds;
+    o.normal_angle_threshold_deg = k.angle;
+    o.min_final_fraction = k.final_fraction;
+    EXPECT_EQ(refusal([&] { check_bdla_options(o); }), named("bidirectional analysis: "));
+    EXPECT_EQ(refusal([&] { bidirectional_lsd_analysis(mesh, o); }), named("bidirectional analysis: "));
+
+    tm_bdla_describe_options l;
+    tm_bdla_describe_options_init(&l, sizeof l);
+    l.seed_count = k.seeds;
+    l.normal_angle_threshold_deg = k.angle;
+    l.min_final_fraction = k.final_fraction;
+    tm_describe_options d;
+    tm_describe_options_init(&d, sizeof d);
+    d.kind = TM_SIGNATURE_BDLA;
+    d.next = &l;
+    EXPECT_EQ(c.refusal(d), named("tm_bdla_describe_options."));
+    d.next = nullptr;
+    d.seed_count = k.seeds;
+    d.normal_angle_threshold_deg = k.angle;
+    EXPECT_EQ(c.refusal(d), k.shared ? named("") : "");
+  }
+  // Only C++ callers can set these.
+  BdlaOptions o;
+  o.source_parent_fraction = std::nextafter(1.0, 2.0);
+  EXPECT_EQ(refusal([&] { check_bdla_options(o, "x."); }), "x.source_parent_fraction must be in [0, 1]");
+  o = {};
+  const std::vector<double> field(4, 0.0);
+  o.lsd.distance_field = &field;
+  EXPECT_EQ(refusal([&] { check_bdla_options(o); }),
+            "bidirectional analysis: lsd.distance_field must not be set (each seed has its own field)");
 }
 
 }  // namespace

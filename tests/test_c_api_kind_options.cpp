@@ -829,10 +829,14 @@ TEST(CApiKindOptions, out_of_range_link_values_are_refused_naming_the_field) {
       {"tm_bdla_describe_options.distances", with(tm_bdla_describe_options_init, [](auto& l) { l.distances = 3; })},
       {"tm_d2_describe_options.sample_pairs", with(tm_d2_describe_options_init, [](auto& l) { l.sample_pairs = 0; })},
       {"tm_d2_describe_options.bins", with(tm_d2_describe_options_init, [](auto& l) { l.bins = 4097; })},
+      {"tm_d2_describe_options.sample_pairs must be in [1, 10000000]",
+       with(tm_d2_describe_options_init, [](auto& l) { l.sample_pairs = 10000001; })},
       {"tm_mlsd_describe_options.min_branch_fraction",
        with(tm_mlsd_describe_options_init, [](auto& l) { l.min_branch_fraction = 1; })},
       {"tm_mlsd_describe_options.centre_samples",
        with(tm_mlsd_describe_options_init, [](auto& l) { l.centre_samples = 0; })},
+      {"tm_mlsd_describe_options.centre_samples must be in [1, 65536]",
+       with(tm_mlsd_describe_options_init, [](auto& l) { l.centre_samples = 65537; })},
       {"tm_mlsd_describe_options.noise_filter",
        with(tm_mlsd_describe_options_init, [](auto& l) { l.noise_filter = 2; })},
       {"tm_strings_describe_options.sdf_rays", with(tm_strings_describe_options_init, [](auto& l) { l.sdf_rays = 0; })},
@@ -847,6 +851,8 @@ TEST(CApiKindOptions, out_of_range_link_values_are_refused_naming_the_field) {
       {"tm_mrg_describe_options.resolution", with(tm_mrg_describe_options_init, [](auto& l) { l.resolution = 11; })},
       {"tm_mrg_describe_options.base_vertices",
        with(tm_mrg_describe_options_init, [](auto& l) { l.base_vertices = 0; })},
+      {"tm_mrg_describe_options.base_vertices must be in [1, 65536]",
+       with(tm_mrg_describe_options_init, [](auto& l) { l.base_vertices = 65537; })},
       {"eigenpairs", with(tm_heat_describe_options_init, [](auto& l) { l.eigenpairs = 1001; })},
       {"times must be in [1, 64]", with(tm_heat_describe_options_init, [](auto& l) { l.times = 0; })},
       {"spectrum must be below eigenpairs", with(tm_heat_describe_options_init, [](auto& l) { l.spectrum = 60; })},
@@ -871,6 +877,17 @@ TEST(CApiKindOptions, out_of_range_link_values_are_refused_naming_the_field) {
   o.seed_count = 1;
   f.saved(&o, &st);
   EXPECT_NE(f.message().find("seed_count must be in [2, 64]"), std::string::npos) << f.message();
+  // The library's checks name them too (check_mrg_feature_options, check_d2_options).
+  o = heat_describe();
+  o.mrg_base_vertices = 65537;
+  f.saved(&o, &st);
+  EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(f.message(), "mrg_base_vertices must be in [1, 65536]");
+  o = heat_describe();
+  o.d2_bins = 0;
+  f.saved(&o, &st);
+  EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(f.message(), "d2_bins must be in [1, 4096]");
 
   struct DistanceCase {
     const char* link;

@@ -15,6 +15,7 @@
 #include "support/shared_data.h"
 #include "synth/articulated.h"
 #include "synth/primitives.h"
+#include "topomatch.h"
 
 #include "support/missing.h"
 #include <gtest/gtest.h>
@@ -178,6 +179,101 @@ TEST(D2Distribution, rejects_bad_input_and_mixed_kinds) {
   o.bins = 32;
   EXPECT_EQ(code_of([&] { signature_distance(d2, Signature(d2_signature(sphere, o))); }), ErrorCode::kInvalidArgument);
   EXPECT_EQ(code_of([&] { signature_match(d2, d2); }), ErrorCode::kInvalidArgument);
+}
+
+// The message of the Error(kInvalidArgument) a call throws, or "" when it returns.
+std::string refusal(const std::function<void()>& call) {
+  try {
+    call();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+// The C ABI's answer to describe options: "" when it takes them (the call then stops at
+// max_vertices = 1, before any work), else the message it refuses them with.
+class CDescribe {
+ public:
+  CDescribe() {
+    EXPECT_EQ(tm_context_create(nullptr, &ctx_), TM_OK);
+    static const double p[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const uint32_t t[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    tm_mesh_view v;
+    tm_mesh_view_init(&v, sizeof v);
+    v.positions_f64 = p;
+    v.vertex_count = 4;
+    v.indices = t;
+    v.index_count = 12;
+    EXPECT_EQ(tm_mesh_create(ctx_, &v, nullptr, &mesh_), TM_OK) << tm_context_last_error(ctx_);
+  }
+  ~CDescribe() {
+    tm_mesh_destroy(mesh_);
+    tm_context_destroy(ctx_);
+  }
+  std::string refusal(tm_describe_options o) const {
+    o.max_vertices = 1;
+    tm_signature* sig = nullptr;
+    const tm_status st = tm_signature_compute(ctx_, mesh_, &o, &sig);
+    tm_signature_destroy(sig);
+    if (st == TM_ERROR_LIMIT_EXCEEDED) return "";
+    EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT) << tm_context_last_error(ctx_);
+    return tm_context_last_error(ctx_);
+  }
+
+ private:
+  tm_context* ctx_ = nullptr;
+  tm_mesh* mesh_ = nullptr;
+};
+
+// check_d2_options holds the bounds for C++ callers and for the C ABI's fields (d2_* and
+// tm_d2_describe_options): at each bound both take the value just inside and refuse the one just
+// outside, with the same message but for the field's name.
+TEST(D2Distribution, cpp_and_c_abi_refuse_the_same_options_at_each_bound) {
+  struct Case {
+    uint32_t pairs;
+    uint32_t bins;
+    const char* refused;  // the message after the field's prefix, "" when taken
+  };
+  const char* pairs = "sample_pairs must be in [1, 10000000]";
+  const char* bins = "bins must be in [1, 4096]";
+  const std::vector<Case> cases = {
+      {1, 64, ""},   {kMaxD2Pairs, 64, ""},  {0, 64, pairs},  {kMaxD2Pairs + 1, 64, pairs},
+      {1000, 1, ""}, {1000, kMaxD2Bins, ""}, {1000, 0, bins}, {1000, kMaxD2Bins + 1, bins},
+  };
+  const SurfaceMesh sphere = make_mesh(icosphere(1));
+  const CDescribe c;
+  for (const Case& k : cases) {
+    SCOPED_TRACE(std::to_string(k.pairs) + " pairs, " + std::to_string(k.bins) + " bins");
+    const std::string refused = k.refused;
+    const auto named = [&](const std::string& prefix) { return refused.empty() ? "" : prefix + refused; };
+    D2Options o;
+    o.sample_pairs = k.pairs;
+    o.bins = k.bins;
+    EXPECT_EQ(refusal([&] { check_d2_options(o); }), named("D2: "));
+    if (!refused.empty()) {
+      EXPECT_EQ(refusal([&] { d2_histogram(sphere, o); }), named("D2: "));
+    }
+
+    tm_d2_describe_options l;
+    tm_d2_describe_options_init(&l, sizeof l);
+    l.sample_pairs = k.pairs;
+    l.bins = k.bins;
+    tm_describe_options d;
+    tm_describe_options_init(&d, sizeof d);
+    d.kind = TM_SIGNATURE_D2;
+    d.next = &l;
+    EXPECT_EQ(c.refusal(d), named("tm_d2_describe_options."));
+    d.next = nullptr;
+    d.d2_sample_pairs = k.pairs;
+    d.d2_bins = k.bins;
+    EXPECT_EQ(c.refusal(d), named("d2_"));
+  }
+  // Only C++ callers can set the histogram's range.
+  D2Options o;
+  o.max_ratio = 0;
+  EXPECT_EQ(refusal([&] { check_d2_options(o, "x."); }), "x.max_ratio must be finite and positive");
 }
 
 }  // namespace

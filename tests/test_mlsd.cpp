@@ -263,6 +263,108 @@ TEST(Mlsd, rejects_bad_input_and_mixed_kinds) {
   EXPECT_EQ(code_of([&] { mlsd_distance(s, nan_point); }), ErrorCode::kInvalidArgument);
 }
 
+// The message of the Error(kInvalidArgument) a call throws, or "" when it returns.
+std::string refusal(const std::function<void()>& call) {
+  try {
+    call();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+// The C ABI's answer to describe options: "" when it takes them (the call then stops at
+// max_vertices = 1, before any work), else the message it refuses them with.
+class CDescribe {
+ public:
+  CDescribe() {
+    EXPECT_EQ(tm_context_create(nullptr, &ctx_), TM_OK);
+    static const double p[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const uint32_t t[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    tm_mesh_view v;
+    tm_mesh_view_init(&v, sizeof v);
+    v.positions_f64 = p;
+    v.vertex_count = 4;
+    v.indices = t;
+    v.index_count = 12;
+    EXPECT_EQ(tm_mesh_create(ctx_, &v, nullptr, &mesh_), TM_OK) << tm_context_last_error(ctx_);
+  }
+  ~CDescribe() {
+    tm_mesh_destroy(mesh_);
+    tm_context_destroy(ctx_);
+  }
+  std::string refusal(tm_describe_options o) const {
+    o.max_vertices = 1;
+    tm_signature* sig = nullptr;
+    const tm_status st = tm_signature_compute(ctx_, mesh_, &o, &sig);
+    tm_signature_destroy(sig);
+    if (st == TM_ERROR_LIMIT_EXCEEDED) return "";
+    EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT) << tm_context_last_error(ctx_);
+    return tm_context_last_error(ctx_);
+  }
+
+ private:
+  tm_context* ctx_ = nullptr;
+  tm_mesh* mesh_ = nullptr;
+};
+
+// check_mlsd_feature_options holds the bounds for C++ callers and for the C ABI's
+// tm_mlsd_describe_options: at each bound both take the value just inside and refuse the one just
+// outside, with the same message but for the field's name.
+TEST(Mlsd, cpp_and_c_abi_refuse_the_same_options_at_each_bound) {
+  struct Case {
+    double branch;
+    uint32_t samples;
+    const char* refused;  // the message after the field's prefix, "" when taken
+  };
+  const char* branch = "min_branch_fraction must be in [0, 1)";
+  const char* samples = "centre_samples must be in [1, 65536]";
+  const std::vector<Case> cases = {
+      {0.0, 24, ""},
+      {std::nextafter(1.0, 0.0), 24, ""},
+      {std::nextafter(0.0, -1.0), 24, branch},
+      {1.0, 24, branch},
+      {std::nan(""), 24, branch},
+      {0.05, 1, ""},
+      {0.05, kMaxMlsdCentreSamples, ""},
+      {0.05, 0, samples},
+      {0.05, kMaxMlsdCentreSamples + 1, samples},
+  };
+  const SurfaceMesh sphere = testing::make_mesh(icosphere(1));
+  const CDescribe c;
+  for (const Case& k : cases) {
+    SCOPED_TRACE("min_branch_fraction " + std::to_string(k.branch) + ", " + std::to_string(k.samples) + " samples");
+    const std::string refused = k.refused;
+    const auto named = [&](const std::string& prefix) { return refused.empty() ? "" : prefix + refused; };
+    MlsdFeatureOptions o;
+    o.min_branch_fraction = k.branch;
+    o.centre_samples = k.samples;
+    EXPECT_EQ(refusal([&] { check_mlsd_feature_options(o); }), named("MLSD: "));
+    if (!refused.empty()) {
+      EXPECT_EQ(refusal([&] { mlsd_signature(sphere, o); }), named("MLSD: "));
+    }
+
+    tm_mlsd_describe_options l;
+    tm_mlsd_describe_options_init(&l, sizeof l);
+    l.min_branch_fraction = k.branch;
+    l.centre_samples = k.samples;
+    tm_describe_options d;
+    tm_describe_options_init(&d, sizeof d);
+    d.kind = TM_SIGNATURE_MLSD;
+    d.next = &l;
+    EXPECT_EQ(c.refusal(d), named("tm_mlsd_describe_options."));
+  }
+  // Only C++ callers can set these.
+  MlsdFeatureOptions o;
+  o.max_points = 0;
+  EXPECT_EQ(refusal([&] { check_mlsd_feature_options(o, "x."); }), "x.max_points must be at least 1");
+  o = {};
+  const std::vector<double> field(4, 0.0);
+  o.lsd.distance_field = &field;
+  EXPECT_EQ(refusal([&] { check_mlsd_feature_options(o); }), "MLSD: lsd.distance_field must not be set");
+}
+
 TEST(Mlsd, kinds_through_the_c_abi) {
   tm_context* ctx = nullptr;
   ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);

@@ -333,6 +333,97 @@ TEST(ReebDistance, match_lists_finest_pairs_whose_masses_make_the_similarity) {
   EXPECT_NEAR(mass, finest, 1e-12);
 }
 
+// The message of the Error(kInvalidArgument) a call throws, or "" when it returns.
+std::string refusal(const std::function<void()>& call) {
+  try {
+    call();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+// The C ABI's answer to describe options: "" when it takes them (the call then stops at
+// max_vertices = 1, before any work), else the message it refuses them with.
+class CDescribe {
+ public:
+  CDescribe() {
+    EXPECT_EQ(tm_context_create(nullptr, &ctx_), TM_OK);
+    static const double p[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    static const uint32_t t[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+    tm_mesh_view v;
+    tm_mesh_view_init(&v, sizeof v);
+    v.positions_f64 = p;
+    v.vertex_count = 4;
+    v.indices = t;
+    v.index_count = 12;
+    EXPECT_EQ(tm_mesh_create(ctx_, &v, nullptr, &mesh_), TM_OK) << tm_context_last_error(ctx_);
+  }
+  ~CDescribe() {
+    tm_mesh_destroy(mesh_);
+    tm_context_destroy(ctx_);
+  }
+  std::string refusal(tm_describe_options o) const {
+    o.max_vertices = 1;
+    tm_signature* sig = nullptr;
+    const tm_status st = tm_signature_compute(ctx_, mesh_, &o, &sig);
+    tm_signature_destroy(sig);
+    if (st == TM_ERROR_LIMIT_EXCEEDED) return "";
+    EXPECT_EQ(st, TM_ERROR_INVALID_ARGUMENT) << tm_context_last_error(ctx_);
+    return tm_context_last_error(ctx_);
+  }
+
+ private:
+  tm_context* ctx_ = nullptr;
+  tm_mesh* mesh_ = nullptr;
+};
+
+// check_mrg_feature_options holds the bounds for C++ callers and for the C ABI's fields (mrg_* and
+// tm_mrg_describe_options): at each bound both take the value just inside and refuse the one just
+// outside, with the same message but for the field's name.
+TEST(ReebDistance, cpp_and_c_abi_refuse_the_same_options_at_each_bound) {
+  struct Case {
+    uint32_t resolution;
+    uint32_t bases;
+    const char* refused;  // the message after the field's prefix, "" when taken
+  };
+  const char* resolution = "resolution must be in [1, 10]";
+  const char* bases = "base_vertices must be in [1, 65536]";
+  const std::vector<Case> cases = {
+      {1, 128, ""}, {kMaxReebResolution, 128, ""}, {0, 128, resolution}, {kMaxReebResolution + 1, 128, resolution},
+      {6, 1, ""},   {6, kMaxMrgBaseVertices, ""},  {6, 0, bases},        {6, kMaxMrgBaseVertices + 1, bases},
+  };
+  const SurfaceMesh sphere = testing::make_mesh(icosphere(1));
+  const CDescribe c;
+  for (const Case& k : cases) {
+    SCOPED_TRACE("resolution " + std::to_string(k.resolution) + ", " + std::to_string(k.bases) + " bases");
+    const std::string refused = k.refused;
+    const auto named = [&](const std::string& prefix) { return refused.empty() ? "" : prefix + refused; };
+    MrgFeatureOptions o;
+    o.graph.resolution = k.resolution;
+    o.integral.base_vertices = k.bases;
+    EXPECT_EQ(refusal([&] { check_mrg_feature_options(o); }), named("mrg: "));
+    if (!refused.empty()) {
+      EXPECT_EQ(refusal([&] { mrg_signature(sphere, o); }), named("mrg: "));
+    }
+
+    tm_mrg_describe_options l;
+    tm_mrg_describe_options_init(&l, sizeof l);
+    l.resolution = k.resolution;
+    l.base_vertices = k.bases;
+    tm_describe_options d;
+    tm_describe_options_init(&d, sizeof d);
+    d.kind = TM_SIGNATURE_MRG;
+    d.next = &l;
+    EXPECT_EQ(c.refusal(d), named("tm_mrg_describe_options."));
+    d.next = nullptr;
+    d.mrg_resolution = k.resolution;
+    d.mrg_base_vertices = k.bases;
+    EXPECT_EQ(c.refusal(d), named("mrg_"));
+  }
+}
+
 TEST(ReebDistance, kind_through_the_c_abi) {
   tm_context* ctx = nullptr;
   ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);

@@ -35,19 +35,20 @@ class Xoshiro256 {
   uint64_t s_[4];
 };
 
-void check_options(const D2Options& o) {
-  if (o.sample_pairs < 1 || o.sample_pairs > kMaxD2Pairs)
-    fail(ErrorCode::kInvalidArgument, "D2: sample_pairs must be in [1, " + std::to_string(kMaxD2Pairs) + "]");
-  if (o.bins < 1 || o.bins > kMaxD2Bins)
-    fail(ErrorCode::kInvalidArgument, "D2: bins must be in [1, " + std::to_string(kMaxD2Bins) + "]");
-  if (!std::isfinite(o.max_ratio) || !(o.max_ratio > 0))
-    fail(ErrorCode::kInvalidArgument, "D2: max_ratio must be finite and positive");
-}
-
 }  // namespace
 
+void check_d2_options(const D2Options& o, const char* prefix) {
+  const std::string p = prefix;
+  if (o.sample_pairs < 1 || o.sample_pairs > kMaxD2Pairs)
+    fail(ErrorCode::kInvalidArgument, p + "sample_pairs must be in [1, " + std::to_string(kMaxD2Pairs) + "]");
+  if (o.bins < 1 || o.bins > kMaxD2Bins)
+    fail(ErrorCode::kInvalidArgument, p + "bins must be in [1, " + std::to_string(kMaxD2Bins) + "]");
+  if (!std::isfinite(o.max_ratio) || !(o.max_ratio > 0))
+    fail(ErrorCode::kInvalidArgument, p + "max_ratio must be finite and positive");
+}
+
 std::vector<double> d2_histogram(const SurfaceMesh& mesh, const D2Options& options) {
-  check_options(options);
+  check_d2_options(options);
   const uint32_t nf = mesh.n_faces();
   if (nf == 0) fail(ErrorCode::kEmptyMesh, "D2: the mesh has no faces");
   // Cumulative face areas, summed in face order so the table (and the samples) are deterministic.

@@ -31,9 +31,13 @@ struct D2Options {
   uint64_t seed = 0x7d2d2d2d2d2d2d2dull;
 };
 
-// Throws Error(kInvalidArgument) for options out of range (pairs < 1 or > kMaxD2Pairs, bins < 1
-// or > kMaxD2Bins, max_ratio not finite or <= 0), Error(kEmptyMesh) for a mesh without faces or
-// with zero area, Error(kInvalidMesh) when every sampled distance is 0 (all faces on one point).
+// Throws Error(kInvalidArgument) for an option out of range, with the message prefix + the field +
+// " must be ...": sample_pairs outside [1, kMaxD2Pairs], bins outside [1, kMaxD2Bins], max_ratio
+// not finite or <= 0. The C ABI checks its D2 fields with it, under their own names.
+void check_d2_options(const D2Options& options, const char* prefix = "D2: ");
+
+// Throws what check_d2_options throws, before any work, Error(kEmptyMesh) for a mesh without faces
+// or with zero area, Error(kInvalidMesh) when every sampled distance is 0 (all faces on one point).
 // Pairs beyond max_ratio times the mean are left out before normalising (as np.histogram's range).
 std::vector<double> d2_histogram(const SurfaceMesh& mesh, const D2Options& options = {});
 

@@ -91,12 +91,19 @@ std::vector<CriticalNode> prune_short_branches(const LevelSetDiagram& d, double 
 
 }  // namespace
 
+void check_mlsd_feature_options(const MlsdFeatureOptions& o, const char* prefix) {
+  const std::string p = prefix;
+  if (!(o.min_branch_fraction >= 0 && o.min_branch_fraction < 1))
+    fail(ErrorCode::kInvalidArgument, p + "min_branch_fraction must be in [0, 1)");
+  if (o.centre_samples < 1 || o.centre_samples > kMaxMlsdCentreSamples)
+    fail(ErrorCode::kInvalidArgument,
+         p + "centre_samples must be in [1, " + std::to_string(kMaxMlsdCentreSamples) + "]");
+  if (o.max_points == 0) fail(ErrorCode::kInvalidArgument, p + "max_points must be at least 1");
+  if (o.lsd.distance_field) fail(ErrorCode::kInvalidArgument, p + "lsd.distance_field must not be set");
+}
+
 MlsdSignature mlsd_signature(const SurfaceMesh& mesh, const MlsdFeatureOptions& options) {
-  if (options.centre_samples == 0) fail(ErrorCode::kInvalidArgument, "MLSD: centre_samples must be at least 1");
-  if (options.max_points == 0) fail(ErrorCode::kInvalidArgument, "MLSD: max_points must be at least 1");
-  if (options.lsd.distance_field) fail(ErrorCode::kInvalidArgument, "MLSD: lsd.distance_field must not be set");
-  if (!(options.min_branch_fraction >= 0 && options.min_branch_fraction < 1))
-    fail(ErrorCode::kInvalidArgument, "MLSD: min_branch_fraction must be in [0, 1)");
+  check_mlsd_feature_options(options);
   if (mesh.n_faces() == 0) fail(ErrorCode::kEmptyMesh, "MLSD: the mesh has no faces");
   const std::vector<double> area = vertex_areas(mesh);
   const uint32_t n = mesh.n_vertices();

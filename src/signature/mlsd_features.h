@@ -30,13 +30,17 @@
 
 namespace topomatch {
 
+// Each centre sample is a base of the sampled integral geodesic (one field over the mesh): the cap
+// bounds a call's work.
+constexpr uint32_t kMaxMlsdCentreSamples = 65536;
+
 struct MlsdFeatureOptions {
   MlsdOptions lsd;  // noise filter and the front threshold (lsd.distance_field must stay unset)
   // Fields for G and the bands: the edge graph like the LSD itself (fast marching is more exact
   // and ~2.5x slower per field).
   GeodesicSolver distances = GeodesicSolver::kDijkstra;
-  uint32_t centre_samples = 24;  // G_min: sampled surface centre with this many bases (>= 1)
-  uint32_t max_points = 1u << 16;
+  uint32_t centre_samples = 24;    // G_min: sampled surface centre with this many bases, [1, kMaxMlsdCentreSamples]
+  uint32_t max_points = 1u << 16;  // >= 1
   // The thesis's noise rule (two critical points one vertex apart) depends on the resolution: the
   // same TOSCA cat has 14 points at 5k vertices and 20 at 80k. So a branch (maximum minus its
   // parent saddle, in sweep distance) shorter than this fraction of the sweep's length is also
@@ -54,10 +58,15 @@ struct MlsdSignature {
   std::vector<MlsdPoint> points;
 };
 
+// Throws Error(kInvalidArgument) for an option out of range, with the message prefix + the field +
+// " must be ...": min_branch_fraction outside [0, 1) (NaN is outside), centre_samples outside
+// [1, kMaxMlsdCentreSamples], max_points 0, lsd.distance_field set. The C ABI checks its MLSD
+// fields with it, under their own names.
+void check_mlsd_feature_options(const MlsdFeatureOptions& options, const char* prefix = "MLSD: ");
+
 // The MLSD signature of the mesh.
-// Throws Error(kEmptyMesh) for a mesh without faces or area, Error(kInvalidArgument) for options
-// out of range (centre_samples 0, max_points 0, min_branch_fraction outside [0, 1), lsd.distance_field set),
-// Error(kLimitExceeded) when the diagram has more than max_points points.
+// Throws what check_mlsd_feature_options throws, before any work, Error(kEmptyMesh) for a mesh
+// without faces or area, Error(kLimitExceeded) when the diagram has more than max_points points.
 MlsdSignature mlsd_signature(const SurfaceMesh& mesh, const MlsdFeatureOptions& options = {});
 
 }  // namespace topomatch

@@ -22,10 +22,16 @@ std::vector<double> mrg_mu(const SurfaceMesh& mesh, const MrgFeatureOptions& opt
   return mu;
 }
 
+void check_mrg_feature_options(const MrgFeatureOptions& o, const char* prefix) {
+  const std::string p = prefix;
+  if (o.graph.resolution < 1 || o.graph.resolution > kMaxReebResolution)
+    fail(ErrorCode::kInvalidArgument, p + "resolution must be in [1, " + std::to_string(kMaxReebResolution) + "]");
+  if (o.integral.base_vertices < 1 || o.integral.base_vertices > kMaxMrgBaseVertices)
+    fail(ErrorCode::kInvalidArgument, p + "base_vertices must be in [1, " + std::to_string(kMaxMrgBaseVertices) + "]");
+}
+
 MrgSignature mrg_signature(const SurfaceMesh& mesh, const MrgFeatureOptions& options) {
-  if (options.integral.base_vertices == 0) fail(ErrorCode::kInvalidArgument, "mrg: base_vertices must be >= 1");
-  if (options.graph.resolution < 1 || options.graph.resolution > kMaxReebResolution)
-    fail(ErrorCode::kInvalidArgument, "mrg: resolution outside [1, " + std::to_string(kMaxReebResolution) + "]");
+  check_mrg_feature_options(options);
   if (mesh.n_faces() == 0) fail(ErrorCode::kEmptyMesh, "mrg: the mesh has no faces");
   MrgSignature s;
   s.reeb = multiresolution_reeb_graph(mesh, mrg_mu(mesh, options), options.graph);

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <queue>
+#include <string>
 #include <utility>
 
 namespace topomatch {
@@ -529,18 +530,25 @@ class Analysis {
 
 }  // namespace
 
+void check_bdla_options(const BdlaOptions& o, const char* prefix) {
+  const std::string p = prefix;
+  if (o.seed_count < kMinBdlaSeeds || o.seed_count > kMaxBdlaSeeds)
+    fail(ErrorCode::kInvalidArgument,
+         p + "seed_count must be in [" + std::to_string(kMinBdlaSeeds) + ", " + std::to_string(kMaxBdlaSeeds) + "]");
+  // The average angle between normals is in [0, 180]; a threshold outside would keep all or none.
+  if (!(o.normal_angle_threshold_deg >= 0.0 && o.normal_angle_threshold_deg <= 180.0))
+    fail(ErrorCode::kInvalidArgument, p + "normal_angle_threshold_deg must be in [0, 180]");
+  if (!(o.min_final_fraction >= 0.0 && o.min_final_fraction <= 1.0))
+    fail(ErrorCode::kInvalidArgument, p + "min_final_fraction must be in [0, 1]");
+  if (!(o.source_parent_fraction >= 0.0 && o.source_parent_fraction <= 1.0))
+    fail(ErrorCode::kInvalidArgument, p + "source_parent_fraction must be in [0, 1]");
+  if (o.lsd.distance_field)
+    fail(ErrorCode::kInvalidArgument, p + "lsd.distance_field must not be set (each seed has its own field)");
+}
+
 BdlaResult bidirectional_lsd_analysis(const SurfaceMesh& mesh, const BdlaOptions& options) {
+  check_bdla_options(options);
   if (mesh.n_vertices() == 0) fail(ErrorCode::kEmptyMesh, "bidirectional analysis: mesh has no vertices");
-  if (options.seed_count == 0 || options.seed_count > kMaxBdlaSeeds)
-    fail(ErrorCode::kInvalidArgument, "bidirectional analysis: seed_count outside [1, 64]");
-  if (!std::isfinite(options.normal_angle_threshold_deg))
-    fail(ErrorCode::kInvalidArgument, "bidirectional analysis: normal angle threshold not finite");
-  if (!(options.min_final_fraction >= 0.0 && options.min_final_fraction <= 1.0))
-    fail(ErrorCode::kInvalidArgument, "bidirectional analysis: min_final_fraction outside [0, 1]");
-  if (!(options.source_parent_fraction >= 0.0 && options.source_parent_fraction <= 1.0))
-    fail(ErrorCode::kInvalidArgument, "bidirectional analysis: source_parent_fraction outside [0, 1]");
-  if (options.lsd.distance_field)
-    fail(ErrorCode::kInvalidArgument, "bidirectional analysis: a distance field serves one source only");
   Analysis analysis(mesh, options);
   return analysis.run();
 }

@@ -44,16 +44,17 @@ struct BdlaResult {
   std::vector<uint32_t> region_of_vertex;         // region index per vertex (every vertex has one)
 };
 
+constexpr uint32_t kMinBdlaSeeds = 2;  // the farthest pair: the analysis is bidirectional
 constexpr uint32_t kMaxBdlaSeeds = 64;
 
 struct BdlaOptions {
   // LSD sources: the farthest pair, then (seed_count > 2) farthest-point sampling, the thesis's
-  // remedy for the slicing direction (Sec. 6.2.1, 7.2). In [1, kMaxBdlaSeeds].
+  // remedy for the slicing direction (Sec. 6.2.1, 7.2). In [kMinBdlaSeeds, kMaxBdlaSeeds].
   uint32_t seed_count = 2;
-  // Eq. 5.6: a protrusion region is kept when its average normal angle exceeds this.
+  // Eq. 5.6: a protrusion region is kept when its average normal angle exceeds this, in [0, 180].
   double normal_angle_threshold_deg = 50.0;
   // A maximum whose LSD parent is the source itself has no saddle to bound it (a tube, a sphere):
-  // the source's distance to z then counts only this fraction in Eq. 5.3.
+  // the source's distance to z then counts only this fraction in Eq. 5.3, in [0, 1].
   double source_parent_fraction = 1.0 / 3.0;
   // A segment region is not extracted when it would leave less than this fraction of the
   // component's area for the final region (the body), in [0, 1].
@@ -67,10 +68,16 @@ struct BdlaOptions {
   std::function<void()> check;
 };
 
+// Throws Error(kInvalidArgument) for an option out of range, with the message prefix + the field +
+// " must be ...": seed_count outside [kMinBdlaSeeds, kMaxBdlaSeeds], normal_angle_threshold_deg
+// outside [0, 180], min_final_fraction or source_parent_fraction outside [0, 1] (NaN is outside),
+// lsd.distance_field set. The C ABI checks its BDLA fields with it, under their own names.
+void check_bdla_options(const BdlaOptions& options, const char* prefix = "bidirectional analysis: ");
+
 // The Bi-Directional LSD Analysis of the largest connected component (by area); the vertices of
 // every other component (and isolated vertices) join the final region, so every vertex has a
-// region. Deterministic. Throws Error(kEmptyMesh) for a mesh without vertices and
-// Error(kInvalidArgument) for an option out of range (or lsd.distance_field set).
+// region. Deterministic. Throws what check_bdla_options throws, before any work, and
+// Error(kEmptyMesh) for a mesh without vertices.
 BdlaResult bidirectional_lsd_analysis(const SurfaceMesh& mesh, const BdlaOptions& options = {});
 
 }  // namespace topomatch
