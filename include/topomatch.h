@@ -476,9 +476,9 @@ typedef struct tm_describe_options {
   const void* next;
   /* 0.5.0: multiresolution describe: a mesh of more than proxy_vertices vertices is described
    * through a proxy of at most that many, made by quadric edge collapse with its topology kept, so
-   * the cost stops growing with the mesh; 0 (the default) describes the mesh itself, else at least
-   * 4. The limits above apply to the mesh as given; feature vertex ids and vertex regions are the
-   * mesh's (each proxy vertex stands for its nearest original vertex). */
+   * the cost stops growing with the mesh; 0 describes the mesh itself, else at least 4; the
+   * default is 5000. The limits above apply to the mesh as given; feature vertex ids and vertex
+   * regions are the mesh's (each proxy vertex stands for its nearest original vertex). */
   uint32_t proxy_vertices;
 } tm_describe_options;
 

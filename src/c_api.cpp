@@ -648,6 +648,7 @@ tm_describe_options describe_defaults() {
   o.mrg_base_vertices = d.mrg.integral.base_vertices;
   o.heat_eigenpairs = d.heat.eigenpairs;
   o.heat_spectrum = d.heat.spectrum;
+  o.proxy_vertices = d.proxy_vertices;
   return o;
 }
 

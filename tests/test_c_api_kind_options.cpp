@@ -407,6 +407,8 @@ TEST(CApiKindOptions, new_link_parameters_reach_the_kinds_describe) {
     o.next = &l;
     topomatch::DescribeOptions d;
     d.kind = topomatch::SignatureKind::kMlsd;
+    // The mesh itself: on the default proxy 3 and 24 centre samples happen to find one centre.
+    o.proxy_vertices = d.proxy_vertices = 0;
     l.min_branch_fraction = 0;
     d.mlsd.min_branch_fraction = 0;
     expect_as_cpp(o, d, "min_branch_fraction");

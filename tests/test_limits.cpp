@@ -432,7 +432,8 @@ TEST(Cancellation, progress_reports_every_stage_in_order_and_changes_nothing) {
   std::vector<std::string> distinct;
   for (const std::string& st : r.stages)
     if (distinct.empty() || distinct.back() != st) distinct.push_back(st);
-  EXPECT_EQ(distinct, (std::vector<std::string>{"topology", "centre", "features", "quantize", "done"}));
+  // The creature has more vertices than the default proxy budget, so the proxy comes first.
+  EXPECT_EQ(distinct, (std::vector<std::string>{"proxy", "topology", "centre", "features", "quantize", "done"}));
   EXPECT_GT(r.fractions.size(), 20u) << "reports within the stages";
   EXPECT_EQ(r.fractions.front(), 0.0);
   EXPECT_EQ(r.fractions.back(), 1.0);
@@ -452,6 +453,7 @@ TEST(Cancellation, split_centre_stage_gives_the_same_signature) {
   for (const uint32_t samples : {24u, 0u}) {
     tp::DescribeOptions d;
     d.features.centre_samples = samples;
+    d.proxy_vertices = 0;  // the mesh itself, as bdla_signature sees it
     tp::Signature whole(tp::bdla_signature(r.mesh, tp::bidirectional_lsd_analysis(r.mesh, d.topology), d.features));
     tp::quantize_signature(whole);
     EXPECT_EQ(tp::serialize_signature(tp::describe_mesh(r.mesh, d)), tp::serialize_signature(whole)) << samples;

@@ -64,7 +64,9 @@ MlsdSignature from_points(std::vector<MlsdPoint> points) {
 
 TEST(Mlsd, features_hold_typed_points_with_normalised_values) {
   const SurfaceMesh m = creature(CreatureClass::kQuadruped, 1);
-  const Signature s = describe_mesh(m, mlsd_options());
+  DescribeOptions full = mlsd_options();
+  full.proxy_vertices = 0;  // the points' positions are the mesh's (through a proxy, the proxy's)
+  const Signature s = describe_mesh(m, full);
   ASSERT_EQ(s.kind(), SignatureKind::kMlsd);
   EXPECT_EQ(s.find<BdlaSignature>(), nullptr);  // no BDLA features
   const std::vector<MlsdPoint>& points = s.as<MlsdSignature>().points;
@@ -90,7 +92,7 @@ TEST(Mlsd, features_hold_typed_points_with_normalised_values) {
   EXPECT_GE(saddles, 3u);
   EXPECT_DOUBLE_EQ(g_max, 1.0);  // G_max is taken over the points, so the farthest one is at 1
   // Without the branch-length rule only the thesis's one-vertex noise rule applies: more points.
-  DescribeOptions thesis = mlsd_options();
+  DescribeOptions thesis = full;
   thesis.mlsd.min_branch_fraction = 0;
   EXPECT_GE(describe_mesh(m, thesis).as<MlsdSignature>().points.size(), points.size());
   thesis.mlsd.min_branch_fraction = 1.5;

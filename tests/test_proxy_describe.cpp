@@ -84,7 +84,7 @@ TEST(ProxyDescribe, a_mesh_within_the_budget_is_described_as_without_a_proxy_and
   ASSERT_EQ(tm_mesh_create_creature(ctx, &co, nullptr, &mesh), TM_OK);
   tm_describe_options d;
   ASSERT_EQ(tm_describe_options_init(&d, sizeof d), TM_OK);
-  EXPECT_EQ(d.proxy_vertices, 0u);
+  EXPECT_EQ(d.proxy_vertices, kDefaultProxyVertices);
   d.proxy_vertices = 3;
   tm_signature* s = nullptr;
   EXPECT_EQ(tm_signature_compute(ctx, mesh, &d, &s), TM_ERROR_INVALID_ARGUMENT);

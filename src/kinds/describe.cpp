@@ -62,13 +62,20 @@ Signature describe_mesh(const SurfaceMesh& mesh, const DescribeOptions& options,
   if (options.proxy_vertices == 0 || mesh.n_vertices() <= options.proxy_vertices)
     return kind.describe(mesh, DescribeContext{options, regions_out});
   if (options.proxy_vertices < 4) fail(ErrorCode::kInvalidArgument, "describe: proxy_vertices must be 0 or at least 4");
-  DescribeContext context{options, regions_out};
-  context.stage(0.0, "proxy");
+  // The proxy takes the first fifth of the progress range, the kind's own stages the rest.
+  constexpr double kProxyShare = 0.2;
+  const DescribeContext outer{options, regions_out};
+  outer.stage(0.0, "proxy");
   SimplifyOptions simplify;
   simplify.target_vertices = options.proxy_vertices;
-  if (options.progress) simplify.check = [&context] { context.stage(0.0, "proxy"); };
+  simplify.check = outer.within(0.0, kProxyShare, "proxy");
   const SimplifyResult proxy = simplify_mesh(mesh, simplify);
-  Signature s = kind.describe(proxy.mesh, context);
+  DescribeOptions rest = options;
+  if (options.progress)
+    rest.progress = [&options](double f, const char* name) {
+      return options.progress(kProxyShare + (1.0 - kProxyShare) * f, name);
+    };
+  Signature s = kind.describe(proxy.mesh, DescribeContext{rest, regions_out});
   to_original_vertices(proxy, s, regions_out);
   return s;
 }

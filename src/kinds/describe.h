@@ -30,6 +30,9 @@ inline BdlaOptions default_describe_topology() {
   return o;
 }
 
+// The proxy budget describe uses unless told otherwise (DescribeOptions::proxy_vertices).
+constexpr uint32_t kDefaultProxyVertices = 5000;
+
 struct DescribeOptions {
   BdlaOptions topology = default_describe_topology();  // Sec. 5.2: seeds, noise filter
   BdlaFeatureOptions features;                         // Sec. 5.3: distances, histograms
@@ -46,12 +49,13 @@ struct DescribeOptions {
   uint64_t max_memory_bytes = 0;
   // Multiresolution describe: a mesh of more than proxy_vertices vertices is described through a
   // proxy of at most that many (mesh/simplify.h: quadric edge collapse, topology kept), so the
-  // cost stops growing with the mesh; 0 describes the mesh itself. The limits above apply to the
+  // cost stops growing with the mesh; 0 describes the mesh itself (docs/BENCHMARKS.md has the
+  // figures at full resolution and through proxies of 2500 and 5000). The limits above apply to the
   // mesh as given. With a proxy, the features' vertex ids (BDLA, MLSD, strings) and regions_out's
   // seeds and region_of_vertex are the mesh's (each proxy vertex stands for the original vertex
   // nearest to it; each original vertex takes its proxy vertex's region), positions are the
   // proxy's, and regions_out's diagrams, clusters and regions are the proxy's.
-  uint32_t proxy_vertices = 0;
+  uint32_t proxy_vertices = kDefaultProxyVertices;
   // Called with the fraction done and the stage about to run ("topology", "features", ...) at
   // every stage of describe_mesh; returning false stops it with Error(kCancelled). Unset: never.
   std::function<bool(double fraction, const char* stage)> progress;
