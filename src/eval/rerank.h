@@ -66,6 +66,8 @@ struct KReciprocalOptions {
 // list ranks j by descending F_qj of F = (I - alpha S)^-1, solved column by column by conjugate
 // gradients to a relative residual of `tolerance` (the offline form of Iscen et al. 2017).
 // A sigma of 0 (k-th neighbour at distance 0) is replaced by the smallest positive sigma, or 1.
+// As alpha -> 1 on a connected graph, F tends to a multiple of D^1/2 1 1^T D^1/2, the same order
+// (by degree) for every query; smaller alpha keeps more of each query's own neighbourhood.
 // Cost: O(n^2 log n) for the k-NN lists, O(n c n k) for the solves (c conjugate-gradient steps,
 // growing like sqrt(1 / (1 - alpha)) log(1 / tolerance)), O(n^2) memory.
 struct DiffusionOptions {
