@@ -342,6 +342,16 @@ TEST(TopologicalStrings, degenerate_meshes_and_bad_input) {
   o = {};
   o.base_vertices = 0;
   EXPECT_EQ(code_of([&] { strings_signature(tet, o); }), ErrorCode::kInvalidArgument);
+  // The C ABI's bounds are these (tm_strings_describe_options): at each, inside taken, outside refused.
+  o.base_vertices = kMaxStringsBaseVertices;
+  EXPECT_NO_THROW(check_topological_string_options(o));
+  o.base_vertices = kMaxStringsBaseVertices + 1;
+  EXPECT_EQ(code_of([&] { check_topological_string_options(o); }), ErrorCode::kInvalidArgument);
+  o = {};
+  o.sdf.rays = kMaxSdfRays;
+  EXPECT_NO_THROW(check_topological_string_options(o));
+  o.sdf.rays = kMaxSdfRays + 1;
+  EXPECT_EQ(code_of([&] { check_topological_string_options(o); }), ErrorCode::kInvalidArgument);
   o = {};
   o.sdf.rays = 0;
   EXPECT_EQ(code_of([&] { strings_signature(tet, o); }), ErrorCode::kInvalidArgument);

@@ -17,7 +17,8 @@ constexpr double kPi = 3.14159265358979323846;
 void check_shape_diameter_options(const ShapeDiameterOptions& o) {
   if (!(o.cone_angle_deg > 0 && o.cone_angle_deg < 180))
     fail(ErrorCode::kInvalidArgument, "SDF: cone_angle_deg must be in (0, 180)");
-  if (o.rays < 1 || o.rays > 1024) fail(ErrorCode::kInvalidArgument, "SDF: rays must be in [1, 1024]");
+  if (o.rays < 1 || o.rays > kMaxSdfRays)
+    fail(ErrorCode::kInvalidArgument, "SDF: rays must be in [1, " + std::to_string(kMaxSdfRays) + "]");
   if (!(o.outlier_std_devs > 0)) fail(ErrorCode::kInvalidArgument, "SDF: outlier_std_devs must be > 0");
 }
 

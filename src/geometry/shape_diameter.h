@@ -22,9 +22,11 @@
 
 namespace topomatch {
 
+constexpr uint32_t kMaxSdfRays = 1024;
+
 struct ShapeDiameterOptions {
   double cone_angle_deg = 120;  // full opening angle of the cone, in (0, 180)
-  uint32_t rays = 30;           // per face, [1, 1024]
+  uint32_t rays = 30;           // per face, [1, kMaxSdfRays]
   // Rays whose length is farther than this many standard deviations from the median of the
   // valid lengths are dropped (Shapira: 1); +inf keeps them all. Must be > 0.
   double outlier_std_devs = 1;

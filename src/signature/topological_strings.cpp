@@ -49,7 +49,9 @@ std::vector<uint32_t> path_to_centre(const SurfaceMesh& mesh, uint32_t tip, uint
 }  // namespace
 
 void check_topological_string_options(const TopologicalStringOptions& o) {
-  if (o.base_vertices == 0) fail(ErrorCode::kInvalidArgument, "strings: base_vertices must be at least 1");
+  if (o.base_vertices == 0 || o.base_vertices > kMaxStringsBaseVertices)
+    fail(ErrorCode::kInvalidArgument,
+         "strings: base_vertices must be in [1, " + std::to_string(kMaxStringsBaseVertices) + "]");
   if (!(o.tip_radius_factor > 0) || !std::isfinite(o.tip_radius_factor))
     fail(ErrorCode::kInvalidArgument, "strings: tip_radius_factor must be finite and > 0");
   if (!(o.node_spacing_factor > 0) || !std::isfinite(o.node_spacing_factor))

@@ -40,9 +40,11 @@
 
 namespace topomatch {
 
+constexpr uint32_t kMaxStringsBaseVertices = 65536;
+
 struct TopologicalStringOptions {
   bool exact_integral_geodesic = false;  // integral_geodesic_all (slow: one field per vertex)
-  uint32_t base_vertices = 128;          // the approximation's bases (sampled_integral_geodesic.h), >= 1
+  uint32_t base_vertices = 128;          // sampled_integral_geodesic.h bases, [1, kMaxStringsBaseVertices]
   double tip_radius_factor = 3.0;        // R_g = factor * sqrt(0.005 area(S)) (Table 1: 3), > 0
   double node_spacing_factor = 0.75;     // T_n = factor * sqrt(0.005 area(S)) (Table 2: 0.75), > 0
   ShapeDiameterOptions sdf;              // cone angle, rays, outlier rule
