@@ -1756,7 +1756,8 @@ bool check_mlsd(const tm_context* ctx, const tm_mlsd_describe_options& m, const 
 bool check_strings(const tm_context* ctx, const tm_strings_describe_options& x, const char* p, tm_status& st) {
   // The bounds of check_topological_string_options and check_shape_diameter_options, named by the
   // C fields (the SDF's fields are sdf.rays and sdf.cone_angle_deg there).
-  TM_LINK_REQUIRE(x.sdf_rays >= 1 && x.sdf_rays <= tp::kMaxSdfRays, "%ssdf_rays must be in [1, %u]", p, tp::kMaxSdfRays);
+  TM_LINK_REQUIRE(x.sdf_rays >= 1 && x.sdf_rays <= tp::kMaxSdfRays, "%ssdf_rays must be in [1, %u]", p,
+                  tp::kMaxSdfRays);
   TM_LINK_REQUIRE(x.exact_integral == 0 || x.exact_integral == 1, "%sexact_integral must be 0 or 1", p);
   TM_LINK_REQUIRE(x.cone_angle_deg > 0 && x.cone_angle_deg < 180, "%scone_angle_deg must be in (0, 180)", p);
   TM_LINK_REQUIRE(x.base_vertices >= 1 && x.base_vertices <= tp::kMaxStringsBaseVertices,
