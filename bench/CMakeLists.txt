@@ -12,3 +12,4 @@ target_link_libraries(bench_methods PRIVATE topomatch_static topomatch_sanitize)
 target_include_directories(bench_methods PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # cli_common.h: JSON strings
 add_executable(bench_simplify bench_simplify.cpp)
 target_link_libraries(bench_simplify PRIVATE topomatch_static topomatch_sanitize benchmark::benchmark)
+target_include_directories(bench_simplify PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/subdivide.h

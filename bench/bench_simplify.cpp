@@ -7,6 +7,7 @@
 #include "io/mesh_io.h"
 #include "mesh/repair.h"
 #include "mesh/simplify.h"
+#include "support/subdivide.h"
 
 #include <benchmark/benchmark.h>
 
@@ -18,33 +19,9 @@
 namespace topomatch {
 namespace {
 
-// One step of Loop's subdivision (Loop 1987, Warren's beta = 3 / 8n); closed meshes only.
+// One step of Loop's subdivision (tests/support/subdivide.h).
 SurfaceMesh loop_subdivided(const SurfaceMesh& m) {
-  const uint32_t nv = m.n_vertices();
-  std::vector<Vec3> p(nv + m.n_edges());
-  for (uint32_t v = 0; v < nv; ++v) {
-    const double n = m.valence(Vertex(v)), beta = n == 3 ? 3.0 / 16 : 3.0 / (8 * n);
-    Vec3 sum = Vec3::Zero();
-    m.for_each_neighbor(Vertex(v), [&](Vertex w) { sum += m.position(w); });
-    p[v] = (1 - n * beta) * m.position(Vertex(v)) + beta * sum;
-  }
-  for (uint32_t e = 0; e < m.n_edges(); ++e) {
-    const Halfedge h = m.halfedge(Edge(e), 0), o = m.halfedge(Edge(e), 1);
-    p[nv + e] = 0.375 * (m.position(m.from_vertex(h)) + m.position(m.to_vertex(h))) +
-                0.125 * (m.position(m.to_vertex(m.next(h))) + m.position(m.to_vertex(m.next(o))));
-  }
-  std::vector<std::array<uint32_t, 3>> tris;
-  for (uint32_t f = 0; f < m.n_faces(); ++f) {
-    const Halfedge h0 = m.halfedge(Face(f)), h1 = m.next(h0), h2 = m.next(h1);
-    const uint32_t a = m.from_vertex(h0).idx, b = m.to_vertex(h0).idx, c = m.to_vertex(h1).idx;
-    const uint32_t ab = nv + SurfaceMesh::edge(h0).idx, bc = nv + SurfaceMesh::edge(h1).idx,
-                   ca = nv + SurfaceMesh::edge(h2).idx;
-    tris.push_back({a, ab, ca});
-    tris.push_back({ab, b, bc});
-    tris.push_back({ca, bc, c});
-    tris.push_back({ab, bc, ca});
-  }
-  return SurfaceMesh::from_triangles(std::move(p), tris);
+  return testing::subdivided(m, true);
 }
 
 // The mesh of about `thousands` thousand vertices, or an empty one when the data is absent.
