@@ -13,3 +13,5 @@ target_include_directories(bench_methods PRIVATE ${PROJECT_SOURCE_DIR}/examples)
 add_executable(bench_simplify bench_simplify.cpp)
 target_link_libraries(bench_simplify PRIVATE topomatch_static topomatch_sanitize benchmark::benchmark)
 target_include_directories(bench_simplify PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/subdivide.h
+add_executable(bench_describe bench_describe.cpp)
+target_link_libraries(bench_describe PRIVATE topomatch_static topomatch_sanitize)
