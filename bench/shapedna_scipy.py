@@ -30,7 +30,7 @@ def read_off(path):
         tokens = [t for line in f for t in line.split("#", 1)[0].split()]
     if not tokens or not tokens[0].endswith("OFF"):
         raise ValueError("not an OFF file")
-    i = 1  # OFF, COFF, NOFF: the counts follow the keyword (colours and normals are not read)
+    i = 1  # plain OFF: x y z per vertex line (a COFF or NOFF file, with more numbers per line, is not read)
     nv, nf = int(tokens[i]), int(tokens[i + 1])
     i += 3
     v = np.array(tokens[i:i + 3 * nv], dtype=np.float64).reshape(nv, 3)
