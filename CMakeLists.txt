@@ -21,7 +21,8 @@ endif()
 
 option(TOPOMATCH_BUILD_TESTS "Build the GoogleTest suites" ${TOPOMATCH_IS_TOP_LEVEL})
 option(TOPOMATCH_BUILD_BENCH "Build the Google Benchmark programs" ${TOPOMATCH_IS_TOP_LEVEL})
-option(TOPOMATCH_BUILD_EXAMPLES "Build the command-line tool and examples" ${TOPOMATCH_IS_TOP_LEVEL})
+option(TOPOMATCH_BUILD_TOOLS "Build the command-line tool (tools/)" ${TOPOMATCH_IS_TOP_LEVEL})
+option(TOPOMATCH_BUILD_EXAMPLES "Build the examples (examples/)" ${TOPOMATCH_IS_TOP_LEVEL})
 option(TOPOMATCH_INSTALL "Install the libraries, header, CMake and pkg-config packages" ${TOPOMATCH_IS_TOP_LEVEL})
 # OFF; ON = AddressSanitizer + UndefinedBehaviorSanitizer; thread = ThreadSanitizer.
 set(TOPOMATCH_SANITIZE OFF CACHE STRING "Sanitizers: OFF, ON (address + undefined) or thread")
@@ -141,6 +142,10 @@ else()
   add_library(topomatch::topomatch ALIAS topomatch_static)
 endif()
 
+# tools/ (the CLI and topomatch_eval) comes first: tests and bench link topomatch_eval.
+if(TOPOMATCH_BUILD_TOOLS OR TOPOMATCH_BUILD_TESTS OR TOPOMATCH_BUILD_BENCH)
+  add_subdirectory(tools)
+endif()
 if(TOPOMATCH_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()

@@ -3,13 +3,13 @@ target_link_libraries(bench_foundation PRIVATE topomatch_static topomatch_saniti
 add_executable(bench_emd bench_emd.cpp)
 target_link_libraries(bench_emd PRIVATE topomatch_static topomatch_sanitize benchmark::benchmark)
 add_executable(tune_weights tune_weights.cpp)
-target_link_libraries(tune_weights PRIVATE topomatch_static topomatch_sanitize)
+target_link_libraries(tune_weights PRIVATE topomatch_eval topomatch_sanitize)
 add_executable(bench_index bench_index.cpp)
 target_link_libraries(bench_index PRIVATE topomatch_static topomatch_sanitize)
 target_include_directories(bench_index PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_executable(bench_methods bench_methods.cpp)
 target_link_libraries(bench_methods PRIVATE topomatch_static topomatch_sanitize)
-target_include_directories(bench_methods PRIVATE ${PROJECT_SOURCE_DIR}/examples)  # cli_common.h: JSON strings
+target_include_directories(bench_methods PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)  # cli_common.h: JSON strings
 add_executable(bench_simplify bench_simplify.cpp)
 target_link_libraries(bench_simplify PRIVATE topomatch_static topomatch_sanitize benchmark::benchmark)
 target_include_directories(bench_simplify PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/subdivide.h

@@ -7,13 +7,13 @@
 #
 # Usage: bash scripts/compare_methods.sh [DATA_DIR] [TOPOMATCH_BINARY]
 #   DATA_DIR defaults to build/data (scripts/test.sh unpacks the sets there); the binary to
-#   build/release/examples/topomatch (built when missing).
+#   build/release/tools/topomatch (built when missing).
 #   COMPARE_ONLY=heat,fused re-runs only those methods and reuses the other methods' results from
 #   an earlier run in build/compare (each must be there), for a change that touches only them.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 data="${1:-$root/build/data}"
-tool="${2:-$root/build/release/examples/topomatch}"
+tool="${2:-$root/build/release/tools/topomatch}"
 baselines="$root/../shared/baselines"
 if [ ! -x "$tool" ]; then
   cmake -S "$root" -B "$root/build/release" -DCMAKE_BUILD_TYPE=Release >/dev/null

@@ -11,4 +11,4 @@ mkdir -p "$root/build/demo"
 args=()
 for a in "$@"; do args+=("$(cd "$(dirname "$a")" && pwd)/$(basename "$a")"); done
 cd "$root/build/demo"
-exec "$root/build/demo-release/examples/topomatch" demo "${args[@]}"
+exec "$root/build/demo-release/tools/topomatch" demo "${args[@]}"

@@ -24,12 +24,12 @@
 # in place rescores only (under a minute).
 #
 # Usage: bash scripts/held_out.sh [DATA_DIR] [TOPOMATCH_BINARY] [TUNE_WEIGHTS_BINARY]
-#   defaults build/data (unpacked from ../shared/data when missing), build/release/examples/topomatch
+#   defaults build/data (unpacked from ../shared/data when missing), build/release/tools/topomatch
 #   and build/release/bench/tune_weights. Delete build/held_out to describe everything again.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 data="${1:-$root/build/data}"
-tool="${2:-$root/build/release/examples/topomatch}"
+tool="${2:-$root/build/release/tools/topomatch}"
 tune_weights="${3:-$root/build/release/bench/tune_weights}"
 baselines="$root/../shared/baselines"
 out="$root/build/held_out"

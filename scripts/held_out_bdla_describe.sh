@@ -10,12 +10,12 @@
 # About 30 min on the 2-core VM.
 #
 # Usage: bash scripts/held_out_bdla_describe.sh [DATA_DIR] [TOPOMATCH_BINARY] [TUNE_WEIGHTS_BINARY]
-#   defaults as scripts/held_out.sh's (build/data, build/release/examples/topomatch,
+#   defaults as scripts/held_out.sh's (build/data, build/release/tools/topomatch,
 #   build/release/bench/tune_weights); the generated set is made as held_out.sh makes it.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 data="${1:-$root/build/data}"
-tool="${2:-$root/build/release/examples/topomatch}"
+tool="${2:-$root/build/release/tools/topomatch}"
 tune_weights="${3:-$root/build/release/bench/tune_weights}"
 out="$root/build/held_out/bdla_describe"
 gen="$root/build/held_out/generated"
@@ -71,7 +71,7 @@ doc="$root/docs/HELD_OUT_BDLA.md"
   echo "each setting of the grid seeds {2, 3, 4, 6} x final region {0.1, 0.2, 0.3, 0.4} is chosen on"
   echo "one set (the largest NN + FT + ST + E + DCG, ties to the first of the grid) and reported on the"
   echo "others; shrec07-watertight (all 20 classes) is never used to choose. Ground weights are the"
-  echo "library's, W = (0, 0.4, 0.1, 0.5); figures by bench/tune_weights (src/eval's definitions)."
+  echo "library's, W = (0, 0.4, 0.1, 0.5); figures by bench/tune_weights (tools/eval's definitions)."
   echo
   echo "## The grid on the two choosing sets (five-figure sum)"
   echo

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Held-out figures for unsupervised re-ranking (`topomatch eval --rerank`, src/eval/rerank.h) of the
+# Held-out figures for unsupervised re-ranking (`topomatch eval --rerank`, tools/eval/rerank.h) of the
 # default kind's ranking: each method's parameters are chosen on one set (the largest NN + FT + ST +
 # E + DCG there, ties to the first setting of the grid) and reported on the others. Chosen on
 # tosca5k: reported on shrec07-watertight and the generated creatures; chosen on shrec07-watertight:
@@ -15,11 +15,11 @@
 #
 # Usage: bash scripts/held_out_rerank.sh [DATA_DIR] [TOPOMATCH_BINARY]
 #   defaults build/data (unpacked from ../shared/data when missing) and
-#   build/rerank/examples/topomatch. REV names the commit the binary was built from (default: HEAD).
+#   build/rerank/tools/topomatch. REV names the commit the binary was built from (default: HEAD).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 data="${1:-$root/build/data}"
-tool="${2:-$root/build/rerank/examples/topomatch}"
+tool="${2:-$root/build/rerank/tools/topomatch}"
 rev="${REV:-$(git -C "$root" rev-parse --short HEAD)}"
 baselines="$root/../shared/baselines"
 out="$root/build/held_out_rerank"
@@ -176,7 +176,7 @@ w("# Re-ranking the library against itself, held out")
 w("")
 w("Written by `bash scripts/held_out_rerank.sh` (do not edit by hand; the script says exactly what is")
 w("done). `topomatch eval --rerank METHOD` re-ranks the default kind's (heat's) ranking with the")
-w("library's own neighbourhood structure before the figures are computed (src/eval/rerank.h): `rl-sim`")
+w("library's own neighbourhood structure before the figures are computed (tools/eval/rerank.h): `rl-sim`")
 w("(ranked-list similarity, Pedronette & Torres 2013), `k-reciprocal` (k-reciprocal encoding, Zhong et")
 w("al. 2017) and `diffusion` (manifold ranking on the k-NN graph, Iscen et al. 2017). Each method's")
 w("parameters are chosen on one set and reported on the others; rows marked **in-sample** were chosen")

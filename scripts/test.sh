@@ -48,7 +48,7 @@ bash scripts/build.sh build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_S
 echo "== ThreadSanitizer build: every test whose name says concurrent or thread(s/ed), either case"
 tsan_start=$SECONDS
 bash scripts/build.sh build/tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTOPOMATCH_SANITIZE=thread \
-   -DTOPOMATCH_BUILD_BENCH=OFF -DTOPOMATCH_BUILD_EXAMPLES=OFF
+   -DTOPOMATCH_BUILD_BENCH=OFF -DTOPOMATCH_BUILD_EXAMPLES=OFF -DTOPOMATCH_BUILD_TOOLS=OFF
 (cd build/tsan && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest --output-on-failure -j2 -R '[Cc]oncurrent|[Tt]hread')
 echo "ThreadSanitizer build and tests: $((SECONDS - tsan_start)) s"
 

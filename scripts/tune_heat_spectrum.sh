@@ -14,7 +14,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 data="${1:-$root/build/data}"
-tool="${2:-$root/build/release/examples/topomatch}"
+tool="${2:-$root/build/release/tools/topomatch}"
 baselines="$root/../shared/baselines"
 out="$root/build/tune_heat_spectrum"
 mkdir -p "$out"

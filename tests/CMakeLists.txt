@@ -3,7 +3,7 @@ include(GoogleTest)
 
 file(GLOB TOPOMATCH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(topomatch_tests ${TOPOMATCH_TEST_SOURCES})
-target_link_libraries(topomatch_tests PRIVATE topomatch_static GTest::gtest_main topomatch_sanitize)
+target_link_libraries(topomatch_tests PRIVATE topomatch_eval topomatch_static GTest::gtest_main topomatch_sanitize)
 target_compile_options(topomatch_tests PRIVATE -Wall -Wextra)
 if(TOPOMATCH_WITH_ASSIMP)
   # test_assimp_format.cpp writes its glTF and FBX files with Assimp's own exporter.
