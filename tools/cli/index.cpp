@@ -1,8 +1,5 @@
-// topomatch index build | add | info, and topomatch query: the metric index from the command line,
-// through the public C ABI.
-#include "topomatch.h"
-
-#include "cli_common.h"
+// topomatch index build | add | info: the metric index from the command line, through the public C ABI.
+#include "commands.h"
 
 #include <dirent.h>
 #include <sys/stat.h>
@@ -17,6 +14,7 @@
 #include <string>
 #include <vector>
 
+namespace cli {
 namespace {
 
 const char* kIndexUsage =
@@ -39,24 +37,7 @@ const char* kIndexUsage =
     "  --json  one object: build {\"library\", \"entries\", \"ids\": [first, last]}; add the same\n"
     "          with \"added\"; info {\"path\", \"kind\", \"entries\", \"file_bytes\", \"tree_depth\", ...}\n";
 
-const char* kQueryUsage =
-    "usage: topomatch query LIBRARY.tmi INPUT [-k K] [--radius R] [--json]\n"
-    "  The K (default 10) nearest entries of the library to a mesh or .tms signature, nearest\n"
-    "  first, with id, label and distance (the library's kind: a mesh is described with it); or,\n"
-    "  with --radius, every entry within R. Also prints how many exact distance evaluations the\n"
-    "  search needed out of the library's size. A fused library answers by filter-and-refine (not\n"
-    "  exact, no --radius).\n"
-    "  --json  {\"query\", \"entries\", \"exact_evaluations\", \"exact\", \"hits\": [{\"rank\", \"id\",\n"
-    "          \"label\", \"distance\"}]}\n";
-
-using cli::bad_number;
-using cli::fail;
-using cli::json_string;
-using cli::parse_real;
-using cli::parse_u32;
-using cli::parse_u64;
-using cli::usage_error;
-using Bar = cli::Progress;
+using Bar = Progress;
 
 bool has_suffix(const std::string& s, const char* suffix) {
   const size_t n = std::strlen(suffix);
@@ -112,6 +93,8 @@ int32_t build_progress(void* user, double fraction, const char*) {
   return 0;
 }
 
+}  // namespace
+
 // A .tms file as it is, or a mesh described with the given kind's default options.
 tm_status signature_of(tm_context* ctx, const std::string& path, tm_signature_kind kind, tm_signature** out) {
   if (has_suffix(path, ".tms")) return tm_signature_load(ctx, path.c_str(), out);
@@ -143,6 +126,9 @@ tm_signature_kind kind_of(tm_context* ctx, const tm_index* index) {
 }
 
 // Describes (or loads) every input and adds them with ids from first_id, labelled by path.
+
+namespace {
+
 int add_inputs(tm_context* ctx, tm_index* index, const std::vector<std::string>& inputs, uint64_t first_id) {
   const tm_signature_kind kind = kind_of(ctx, index);
   Bar bar;
@@ -174,6 +160,8 @@ int add_inputs(tm_context* ctx, tm_index* index, const std::vector<std::string>&
   return rc;
 }
 
+}  // namespace
+
 std::string label_of(tm_context* ctx, const tm_index* index, uint64_t id) {
   size_t need = 0;
   if (tm_index_get_label(ctx, index, id, nullptr, 0, &need) != TM_OK) return "";
@@ -182,6 +170,8 @@ std::string label_of(tm_context* ctx, const tm_index* index, uint64_t id) {
   s.resize(need ? need - 1 : 0);
   return s;
 }
+
+namespace {
 
 int index_build(tm_context* ctx, int argc, char** argv) {
   std::vector<std::string> inputs;
@@ -221,7 +211,7 @@ int index_build(tm_context* ctx, int argc, char** argv) {
     st = tm_index_save(ctx, index, out.c_str());
     if (st != TM_OK)
       rc = fail(ctx, st, out);
-    else if (cli::json_mode())
+    else if (json_mode())
       std::printf("{\"library\":%s,\"kind\":%s,\"entries\":%zu,\"ids\":[0,%zu]}\n", json_string(out).c_str(),
                   json_string(cli::kind_name(o.kind)).c_str(), inputs.size(), inputs.size() - 1);
     else
@@ -271,7 +261,7 @@ int index_add(tm_context* ctx, int argc, char** argv) {
     else {
       size_t n = 0;
       tm_index_size(ctx, index, &n);
-      if (cli::json_mode())
+      if (json_mode())
         std::printf("{\"library\":%s,\"added\":%zu,\"ids\":[%llu,%llu],\"entries\":%zu}\n",
                     json_string(library).c_str(), inputs.size(), (unsigned long long)first,
                     (unsigned long long)(first + inputs.size() - 1), n);
@@ -298,7 +288,7 @@ int index_info(tm_context* ctx, int argc, char** argv) {
   }
   if (pos.size() != 1) return usage_error(pos.empty() ? "" : "index info takes one LIBRARY.tmi", kIndexUsage);
   argv[0] = const_cast<char*>(pos[0]);
-  const bool json = cli::json_mode();
+  const bool json = json_mode();
   tm_index* index = nullptr;
   tm_status st = tm_index_load(ctx, argv[0], &index);
   if (st != TM_OK) return fail(ctx, st, argv[0]);
@@ -359,9 +349,9 @@ int index_info(tm_context* ctx, int argc, char** argv) {
 }  // namespace
 
 int cmd_index(tm_context* ctx, int argc, char** argv) {
-  if (cli::has_help(argc, argv)) {
+  if (has_help(argc, argv)) {
     std::printf("%s", kIndexUsage);
-    return cli::kExitOk;
+    return kExitOk;
   }
   if (argc < 1) return usage_error("", kIndexUsage);
   const std::string sub = argv[0];
@@ -371,81 +361,4 @@ int cmd_index(tm_context* ctx, int argc, char** argv) {
   return usage_error("unknown index command " + sub, kIndexUsage);
 }
 
-int cmd_query(tm_context* ctx, int argc, char** argv) {
-  if (cli::has_help(argc, argv)) {
-    std::printf("%s", kQueryUsage);
-    return 0;
-  }
-  std::vector<std::string> pos;
-  size_t k = 10;
-  double radius = -1;
-  const bool json = cli::json_mode();
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-k" && i + 1 < argc) {
-      uint64_t n = 0;
-      if (!parse_u64(argv[++i], n)) return bad_number(a, argv[i], kQueryUsage);
-      k = static_cast<size_t>(n);
-    } else if (a == "--radius" && i + 1 < argc) {
-      if (!parse_real(argv[++i], radius)) return bad_number(a, argv[i], kQueryUsage);
-      if (!(radius >= 0)) return usage_error("--radius must be a non-negative number", kQueryUsage);
-    } else if (a == "--json") {
-    } else if (!a.empty() && a[0] == '-') {
-      return usage_error("unknown option " + a, kQueryUsage);
-    } else {
-      pos.push_back(a);
-    }
-  }
-  if (pos.size() != 2) return usage_error(pos.size() < 2 ? "" : "query takes LIBRARY.tmi and one INPUT", kQueryUsage);
-  tm_index* index = nullptr;
-  tm_status st = tm_index_load(ctx, pos[0].c_str(), &index);
-  if (st != TM_OK) return fail(ctx, st, pos[0]);
-  tm_signature* q = nullptr;
-  st = signature_of(ctx, pos[1], kind_of(ctx, index), &q);
-  if (st != TM_OK) {
-    tm_index_destroy(index);
-    return fail(ctx, st, pos[1]);
-  }
-  tm_index_query_stats stats;
-  std::memset(&stats, 0, sizeof stats);
-  stats.struct_size = sizeof stats;
-  std::vector<tm_index_hit> hits;
-  size_t count = 0;
-  if (radius >= 0) {
-    st = tm_index_range(ctx, index, q, radius, nullptr, 0, &count, nullptr);
-    hits.resize(count);
-    if (st == TM_OK) st = tm_index_range(ctx, index, q, radius, hits.data(), hits.size(), &count, &stats);
-  } else {
-    hits.resize(k);
-    st = tm_index_knn(ctx, index, q, k, hits.data(), hits.size(), &count, &stats);
-  }
-  int rc = 0;
-  if (st != TM_OK) {
-    rc = fail(ctx, st, "query");
-  } else {
-    hits.resize(count);
-    if (json) {
-      std::printf("{\"query\":%s,\"entries\":%llu,\"exact_evaluations\":%llu,\"exact\":%s,\"hits\":[",
-                  json_string(pos[1]).c_str(), (unsigned long long)stats.entries,
-                  (unsigned long long)stats.exact_evaluations, exact_kind(kind_of(ctx, index)) ? "true" : "false");
-      for (size_t i = 0; i < hits.size(); ++i)
-        std::printf("%s{\"rank\":%zu,\"id\":%llu,\"label\":%s,\"distance\":%.17g}", i ? "," : "", i + 1,
-                    (unsigned long long)hits[i].id, json_string(label_of(ctx, index, hits[i].id)).c_str(),
-                    hits[i].distance);
-      std::printf("]}\n");
-    } else {
-      std::printf("%4s %8s %12s  %s\n", "rank", "id", "distance", "label");
-      for (size_t i = 0; i < hits.size(); ++i)
-        std::printf("%4zu %8llu %12.6f  %s\n", i + 1, (unsigned long long)hits[i].id, hits[i].distance,
-                    label_of(ctx, index, hits[i].id).c_str());
-      std::printf("%llu exact distance evaluations for %llu entries (%.1f%%)\n",
-                  (unsigned long long)stats.exact_evaluations, (unsigned long long)stats.entries,
-                  stats.entries ? 100.0 * stats.exact_evaluations / stats.entries : 0.0);
-      if (!exact_kind(kind_of(ctx, index)))
-        std::printf("filter-and-refine: the heat part's nearest re-ranked by the fused distance (not exact)\n");
-    }
-  }
-  tm_signature_destroy(q);
-  tm_index_destroy(index);
-  return rc;
-}
+}  // namespace cli
