@@ -8,3 +8,11 @@ if(TOPOMATCH_BUILD_TESTS)
   enable_testing()  # this directory is added before the top level enables testing
   add_test(NAME example_embed COMMAND topomatch_embed)
 endif()
+
+# The C++ host: RAII handles, a library of generated creatures in an index, a query by mesh.
+add_executable(topomatch_library library.cpp)
+target_link_libraries(topomatch_library PRIVATE topomatch topomatch_sanitize)
+target_compile_options(topomatch_library PRIVATE -Wall -Wextra -Wpedantic)
+if(TOPOMATCH_BUILD_TESTS)
+  add_test(NAME example_library COMMAND topomatch_library)
+endif()

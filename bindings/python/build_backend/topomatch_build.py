@@ -126,7 +126,8 @@ def _build_library(build_dir, extra_args):
     stage = os.path.join(build_dir, "stage")
     configure = [cmake, "-S", _SOURCE_ROOT, "-B", build_dir, "--no-warn-unused-cli", "-DCMAKE_BUILD_TYPE=Release",
                  "-DBUILD_SHARED_LIBS=ON", "-DTOPOMATCH_BUILD_TESTS=OFF", "-DTOPOMATCH_BUILD_BENCH=OFF",
-                 "-DTOPOMATCH_BUILD_EXAMPLES=OFF", "-DTOPOMATCH_INSTALL=ON", "-DTOPOMATCH_INSTALL_PYTHON=OFF",
+                 "-DTOPOMATCH_BUILD_EXAMPLES=OFF", "-DTOPOMATCH_BUILD_TOOLS=OFF", "-DTOPOMATCH_INSTALL=ON",
+                 "-DTOPOMATCH_INSTALL_PYTHON=OFF",
                  "-DCMAKE_INSTALL_LIBDIR=lib",
                  # The OBJ reader compiled in, so the bundled library does not need the system's
                  # libtinyobjloader_double beside it (nor pick up a host's float copy of it).
