@@ -45,6 +45,9 @@ HeatSignature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOpt
   const std::vector<double> times = heat_kernel_times(options);
   LaplaceSpectrumOptions so;
   so.count = options.eigenpairs;
+  // Ritz residuals of 1e-4 leave the eigenvalues within about 1e-9 (relative) and log HKS within
+  // about 1e-6 of the 1e-6 solve's, a few float roundings of the saved quantiles, in fewer steps.
+  so.tolerance = 1e-4;
   const LaplaceSpectrum spectrum = laplace_spectrum(mesh, so);
   const Eigen::Index n = spectrum.vectors.rows(), k = spectrum.vectors.cols();
 
