@@ -22,6 +22,7 @@ enum class SignatureKind : uint32_t {
   kReeb = 5,  // Hilaga et al. 2001: multiresolution Reeb graph + coarse-to-fine topology matching
   kFused = 6,  // kBdla's features, kStrings' strings and kHeat's descriptor of one mesh: (EMD + w S) H^b
   kHeat = 7,   // Sun et al. 2009 / TreeSha (seed 004): quantiles of the heat kernel signature, L1
+  kTreeSha = 8,  // TreeSha (seed 004): the tree of autodiffusion maxima across scales, graph kernel distance
 };
 
 enum class FeatureKind : uint8_t {
