@@ -37,18 +37,29 @@ void check_range(size_t value, size_t lo, size_t hi, const char* name) {
                                           std::to_string(lo) + " .. " + std::to_string(hi));
 }
 
-// Row q: q first, then the others by ascending (key[q n + j], j).
-std::vector<uint32_t> ranked_lists(const std::vector<double>& key, size_t n) {
+// Each row's list: q first, then the others by ascending (score[q n + j], tie[q n + j], j); tie
+// may be null (then by score, then j).
+std::vector<uint32_t> sorted_lists(const std::vector<double>& score, const std::vector<double>* tie, size_t n) {
   std::vector<uint32_t> lists(n * n);
   for (size_t q = 0; q < n; ++q) {
     uint32_t* row = &lists[q * n];
     row[0] = static_cast<uint32_t>(q);
     for (size_t j = 0, p = 1; j < n; ++j)
       if (j != q) row[p++] = static_cast<uint32_t>(j);
-    const double* k = &key[q * n];
-    std::sort(row + 1, row + n, [k](uint32_t a, uint32_t b) { return k[a] < k[b] || (k[a] == k[b] && a < b); });
+    const double* s = &score[q * n];
+    const double* t = tie ? &(*tie)[q * n] : nullptr;
+    std::sort(row + 1, row + n, [s, t](uint32_t a, uint32_t b) {
+      if (s[a] != s[b]) return s[a] < s[b];
+      if (t && t[a] != t[b]) return t[a] < t[b];
+      return a < b;
+    });
   }
   return lists;
+}
+
+// Each query's ranked list by the original distance, q first.
+std::vector<uint32_t> ranked_lists(const std::vector<double>& key, size_t n) {
+  return sorted_lists(key, nullptr, n);
 }
 
 // The rank matrix of a set of lists: out[q n + lists[q n + p]] = p.
@@ -61,21 +72,7 @@ std::vector<double> positions(const std::vector<uint32_t>& lists, size_t n) {
 
 // The rank matrix ordering row q by ascending (score[q n + j], tie[q n + j], j), q first.
 std::vector<double> ranks_by(const std::vector<double>& score, const std::vector<double>& tie, size_t n) {
-  std::vector<uint32_t> lists(n * n);
-  for (size_t q = 0; q < n; ++q) {
-    uint32_t* row = &lists[q * n];
-    row[0] = static_cast<uint32_t>(q);
-    for (size_t j = 0, p = 1; j < n; ++j)
-      if (j != q) row[p++] = static_cast<uint32_t>(j);
-    const double* s = &score[q * n];
-    const double* t = &tie[q * n];
-    std::sort(row + 1, row + n, [s, t](uint32_t a, uint32_t b) {
-      if (s[a] != s[b]) return s[a] < s[b];
-      if (t[a] != t[b]) return t[a] < t[b];
-      return a < b;
-    });
-  }
-  return positions(lists, n);
+  return positions(sorted_lists(score, &tie, n), n);
 }
 
 void check(const RlSimOptions& o, size_t n) {
