@@ -1,24 +1,36 @@
 // TreeSha's tree (seed 004, Sec. 3.1-3.2): the persistence of the maxima against a brute-force
 // prominence, the basins, the times and the normalised ADF, a sphere's one maximum per scale, a
 // creature's maxima at its limb tips, the tree's layout and pruning, invariance to rigid motion
-// and scale, determinism, and bad options.
+// and scale, determinism, and bad options; the kind's entry: describe, the saved form's round trip
+// and its refusals, invariance of real meshes through the kind's distance, proxy vertex ids, and
+// describe's time.
+#include "core/checksum.h"
 #include "core/error.h"
 #include "geometry/laplace_spectrum.h"
+#include "kinds/describe.h"
+#include "kinds/kind_table.h"
+#include "kinds/signature_distance.h"
+#include "kinds/signature_io.h"
 #include "mesh/repair.h"
 #include "signature/tree_sha.h"
 #include "support/error_code.h"
+#include "support/invariance.h"
 #include "support/mesh_variants.h"
 #include "support/meshes.h"
+#include "support/missing.h"
 #include "synth/articulated.h"
 #include "synth/primitives.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <queue>
+#include <string>
 #include <vector>
 
 namespace topomatch {
@@ -337,6 +349,204 @@ TEST(TreeSha, bad_options_are_refused) {
   bad = tree_sha_signature(sphere);
   bad.nodes[1].area = 1.5;
   EXPECT_EQ(code_of([&] { tree_sha_degrees(bad); }), ErrorCode::kInvalidArgument);
+}
+
+Signature describe_treesha(const SurfaceMesh& mesh, uint32_t proxy = kDefaultProxyVertices) {
+  DescribeOptions d;
+  d.kind = SignatureKind::kTreeSha;
+  d.proxy_vertices = proxy;
+  return describe_mesh(mesh, d);
+}
+
+// The saved form with a valid checksum after `edit` changed its bytes (what a forger writes).
+std::string resealed(std::string bytes, const std::function<void(std::string&)>& edit) {
+  bytes.resize(bytes.size() - 4);
+  edit(bytes);
+  const uint32_t crc = crc32c(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+  for (int i = 0; i < 4; ++i) bytes.push_back(static_cast<char>((crc >> (8 * i)) & 0xff));
+  return bytes;
+}
+
+ErrorCode load_code(const std::string& b) {
+  return code_of([&] { deserialize_signature(reinterpret_cast<const uint8_t*>(b.data()), b.size()); });
+}
+
+TEST(TreeShaKind, entry_is_registered_as_a_metric_with_features_and_no_index_store) {
+  const KindEntry* k = find_kind("treesha");
+  ASSERT_NE(k, nullptr);
+  EXPECT_EQ(k, find_kind(SignatureKind::kTreeSha));
+  EXPECT_STREQ(k->label, "TreeSha");
+  EXPECT_TRUE(k->metric);
+  EXPECT_TRUE(k->features);
+  EXPECT_FALSE(k->correspondence);
+  EXPECT_EQ(k->format_version, 1u);
+  EXPECT_EQ(k->versions_read, 1u << 1);
+  EXPECT_EQ(k->index, IndexStorage::kNone);
+  EXPECT_STREQ(signature_kind_name(SignatureKind::kTreeSha), "TreeSha");
+}
+
+TEST(TreeShaKind, describe_reports_its_stages_and_equals_the_algorithm_rounded) {
+  const SurfaceMesh mesh = creature_mesh(CreatureClass::kBiped, 4);
+  DescribeOptions d;
+  d.kind = SignatureKind::kTreeSha;
+  d.proxy_vertices = 0;  // the mesh itself (the proxy's own stage is describe's, tested elsewhere)
+  std::vector<std::string> stages;
+  d.progress = [&](double, const char* stage) {
+    stages.push_back(stage);
+    return true;
+  };
+  const Signature s = describe_mesh(mesh, d);
+  EXPECT_EQ(stages, (std::vector<std::string>{"spectrum", "tree", "quantize", "done"}));
+  const TreeShaSignature direct = tree_sha_signature(mesh);
+  const TreeShaSignature& t = s.as<TreeShaSignature>();
+  ASSERT_EQ(t.nodes.size(), direct.nodes.size());
+  for (size_t i = 0; i < t.nodes.size(); ++i) {
+    EXPECT_EQ(t.nodes[i].vertex, direct.nodes[i].vertex);
+    EXPECT_EQ(t.nodes[i].area, static_cast<double>(static_cast<float>(direct.nodes[i].area)));
+  }
+  // The features: one per maximum, the root left out.
+  const std::vector<FeatureRecord> f = kind_entry(SignatureKind::kTreeSha).read_features(s);
+  ASSERT_EQ(f.size(), t.nodes.size() - 1);
+  EXPECT_EQ(f[0].vertex, t.nodes[1].vertex);
+  EXPECT_EQ(f[0].region, t.nodes[1].level);
+  EXPECT_EQ(f[0].weight, t.nodes[1].area);
+  // Cancelled by the callback.
+  d.progress = [](double, const char* stage) { return std::strcmp(stage, "tree") != 0; };
+  EXPECT_EQ(code_of([&] { describe_mesh(mesh, d); }), ErrorCode::kCancelled);
+  EXPECT_GT(describe_memory_estimate(mesh, d), 8ull * mesh.n_vertices() * 60);
+}
+
+TEST(TreeShaKind, saved_form_round_trips_to_the_byte) {
+  const Signature a = describe_treesha(creature_mesh(CreatureClass::kOctopus, 2));
+  const Signature b = describe_treesha(creature_mesh(CreatureClass::kOctopus, 2));
+  const std::string bytes = serialize_signature(a);
+  EXPECT_EQ(bytes, serialize_signature(b)) << "deterministic";
+  const TreeShaSignature& t = a.as<TreeShaSignature>();
+  EXPECT_EQ(bytes.size(), 24u + 10 * 8 + 32 * t.nodes.size() + 4);
+  EXPECT_EQ(bytes.size(), serialized_signature_size(a));
+  EXPECT_EQ(bytes[4], 1);
+  const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
+  ASSERT_EQ(back.kind(), SignatureKind::kTreeSha);
+  const TreeShaSignature& u = back.as<TreeShaSignature>();
+  EXPECT_EQ(u.times, t.times);
+  ASSERT_EQ(u.nodes.size(), t.nodes.size());
+  for (size_t i = 0; i < t.nodes.size(); ++i) {
+    EXPECT_EQ(u.nodes[i].parent, t.nodes[i].parent);
+    EXPECT_EQ(u.nodes[i].level, t.nodes[i].level);
+    EXPECT_EQ(u.nodes[i].vertex, t.nodes[i].vertex);
+    EXPECT_EQ(u.nodes[i].area, t.nodes[i].area);
+    EXPECT_EQ(u.nodes[i].persistence, t.nodes[i].persistence);
+    EXPECT_EQ(u.nodes[i].position, t.nodes[i].position);
+  }
+  EXPECT_EQ(serialize_signature(back), bytes);
+  EXPECT_EQ(signature_distance(a, back), 0.0);
+  Signature again = back;
+  quantize_signature(again);
+  EXPECT_EQ(serialize_signature(again), bytes) << "quantize is idempotent";
+}
+
+TEST(TreeShaKind, saved_form_refuses_truncation_and_corruption_with_clear_errors) {
+  const Signature s = describe_treesha(creature_mesh(CreatureClass::kHand, 1));
+  const std::string bytes = serialize_signature(s);
+  const size_t nodes_at = 24 + 10 * 8;
+  std::string flipped = bytes;
+  flipped[nodes_at + 40] ^= 0x10;
+  EXPECT_EQ(load_code(flipped), ErrorCode::kCorruptData);
+  for (const size_t keep : {size_t{10}, size_t{30}, bytes.size() - 1, bytes.size() - 33})
+    EXPECT_EQ(load_code(bytes.substr(0, keep)), ErrorCode::kTruncated) << keep;
+  try {
+    deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size() - 9);
+    ADD_FAILURE() << "a truncated signature loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("more bytes"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(load_code(bytes + "x"), ErrorCode::kMalformed);
+  const auto put_u32 = [](std::string& b, size_t at, uint32_t v) {
+    for (int i = 0; i < 4; ++i) b[at + i] = static_cast<char>((v >> (8 * i)) & 0xff);
+  };
+  const auto put_f32 = [](std::string& b, size_t at, float v) { std::memcpy(&b[at], &v, 4); };
+  const auto put_f64 = [](std::string& b, size_t at, double v) { std::memcpy(&b[at], &v, 8); };
+  // Behind a valid checksum: the counts, the times, each field of a node.
+  for (const uint32_t times : {0u, 1u, 65u})
+    EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, 12, times); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, 16, 1); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, 16, kMaxTreeShaNodes + 1); })),
+            ErrorCode::kMalformed);
+  const uint32_t count = static_cast<uint32_t>(s.as<TreeShaSignature>().nodes.size());
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, 16, count + 1); })), ErrorCode::kTruncated);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, 16, count - 1); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_f64(b, 24, -1.0); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_f64(b, 32, 1e-30); })), ErrorCode::kMalformed);
+  const size_t second = nodes_at + 32;  // node 1: a maximum under the root
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, second, 1); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, nodes_at, 0); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_u32(b, second + 4, kTreeShaNone); })),
+            ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { b[second + 8] = 10; })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { b[second + 10] = 1; })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_f32(b, second + 12, 1.5f); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_f32(b, second + 16, NAN); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [&](std::string& b) { put_f32(b, second + 24, INFINITY); })),
+            ErrorCode::kMalformed);
+  EXPECT_EQ(load_code(resealed(bytes, [](std::string& b) { b[4] = 2; })), ErrorCode::kMalformed)
+      << "TreeSha was never written in format version 2";
+  try {
+    const std::string b = resealed(bytes, [&](std::string& x) { put_f32(x, second + 12, 1.5f); });
+    deserialize_signature(reinterpret_cast<const uint8_t*>(b.data()), b.size());
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("node 1 has an area outside [0, 1]"), std::string::npos) << e.what();
+  }
+  // Nor is a malformed tree written.
+  Signature bad = s;
+  bad.as<TreeShaSignature>().nodes[1].parent = 1;
+  EXPECT_EQ(code_of([&] { serialize_signature(bad); }), ErrorCode::kInvalidArgument);
+}
+
+TEST(TreeShaKind, proxy_describe_names_the_original_meshes_vertices) {
+  CreatureOptions o;
+  o.creature = CreatureClass::kQuadruped;
+  o.resolution = 96;
+  const SurfaceMesh mesh = repair_mesh(make_creature(o)).mesh;
+  ASSERT_GT(mesh.n_vertices(), 2000u);
+  const Signature s = describe_treesha(mesh, 2000);
+  for (const TreeShaNode& n : s.as<TreeShaSignature>().nodes) {
+    if (n.vertex == kTreeShaNone) continue;
+    ASSERT_LT(n.vertex, mesh.n_vertices());
+    const Vec3 p(n.position[0], n.position[1], n.position[2]);
+    EXPECT_LT((mesh.position(Vertex(n.vertex)) - p).norm(), 0.1) << "the proxy vertex's original is near it";
+  }
+}
+
+TEST(TreeShaKind, real_meshes_moved_scaled_and_retessellated_stay_closer_than_other_classes) {
+  DescribeOptions d;
+  d.kind = SignatureKind::kTreeSha;
+  const auto cases = testing::invariance_cases(d);
+  if (cases.empty()) TM_SKIP_IF_MISSING("tosca5k not found under $TOPOMATCH_DATA_DIR");
+  ASSERT_EQ(cases.size(), testing::invariance_models().size());
+  size_t closer = 0;
+  for (const auto& c : cases) {
+    std::printf("  %-8s moved+scaled %.3g, subdivided %.4f, nearest other class %.4f\n", c.label.c_str(),
+                c.moved_distance, c.subdivided_distance, c.nearest_other);
+    EXPECT_LT(c.moved_distance, 1e-3);
+    closer += c.subdivided_distance < c.nearest_other;
+  }
+  EXPECT_GE(closer, cases.size() - 1);
+}
+
+TEST(TreeShaKind, describe_time_of_a_10k_vertex_mesh) {
+  // Not an assertion: the time, printed for docs/KINDS.md, of a creature of about 10k vertices
+  // described as it is and through describe's default 5000-vertex proxy.
+  CreatureOptions o;
+  o.creature = CreatureClass::kBiped;
+  o.resolution = 58;
+  const SurfaceMesh mesh = repair_mesh(make_creature(o)).mesh;
+  for (const uint32_t proxy : {0u, kDefaultProxyVertices}) {
+    const auto start = std::chrono::steady_clock::now();
+    const Signature s = describe_treesha(mesh, proxy);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    std::printf("  %u vertices, proxy %u: %.0f ms, %zu nodes\n", mesh.n_vertices(), proxy, ms,
+                s.as<TreeShaSignature>().nodes.size());
+  }
 }
 
 }  // namespace

@@ -15,10 +15,12 @@ extern const KindEntry kStringsKind;  // kinds/strings_kind.cpp
 extern const KindEntry kMrgKind;      // kinds/mrg_kind.cpp
 extern const KindEntry kFusedKind;    // kinds/fused_kind.cpp
 extern const KindEntry kHeatKind;     // kinds/heat_kind.cpp
+extern const KindEntry kTreeShaKind;  // kinds/treesha_kind.cpp
 
 namespace {
 
-const KindEntry* const kKinds[] = {&kBdlaKind, &kD2Kind, &kMlsdKind, &kStringsKind, &kMrgKind, &kFusedKind, &kHeatKind};
+const KindEntry* const kKinds[] = {&kBdlaKind, &kD2Kind,    &kMlsdKind, &kStringsKind,
+                                   &kMrgKind,  &kFusedKind, &kHeatKind, &kTreeShaKind};
 
 }  // namespace
 
