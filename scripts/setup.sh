@@ -6,7 +6,8 @@
 #                  (the install test), clang-14 with its runtimes (libFuzzer and the sanitizers),
 #                  FLANN and lz4 (the prefilter build), xz-utils (the real-data archives), Python
 #                  with numpy, POT, SciPy (the oracles), pytest, Dask distributed and venv (the pip
-#                  test), and cargo for the Rust binding.
+#                  test), cargo for the Rust binding, and chromium (headless, for the HTML report's
+#                  screenshot test, tests/report/html_screenshot.sh).
 # Runs apt-get as root (or through sudo); prints nothing and does nothing when every package is there.
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libtinyobjloader-dev libassimp-dev)
@@ -15,7 +16,7 @@ case "${1:-}" in
   --tests)
     packages+=(pkg-config libgtest-dev libgmock-dev libbenchmark-dev clang-14 libclang-rt-14-dev libflann-dev
                liblz4-dev xz-utils python3 python3-numpy python3-pot python3-scipy python3-pytest
-               python3-distributed python3-venv)
+               python3-distributed python3-venv chromium)
     # The Rust binding's tests need cargo: Debian's, unless a toolchain is already there (rustup's).
     command -v cargo >/dev/null || [ -x "$HOME/.cargo/bin/cargo" ] || packages+=(cargo)
     ;;
