@@ -86,14 +86,16 @@ std::string html_report(const Report& report, const HtmlReportOptions& options) 
     fail(ErrorCode::kInvalidArgument, "html_report: distance_digits must be in [1, 17]");
   const std::string t = px(o.thumbnail_pixels), h = px(o.thumbnail_pixels / 2);
   std::string out;
+  // The page's greys are neutral, so nothing but a thumbnail has the mesh's bluish shade (the
+  // browser test, tests/report/html_screenshot.sh, finds the thumbnails by it).
   out += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(report.title) +
          "</title>\n<style>\n"
-         "body{font:14px/1.35 sans-serif;margin:16px;background:#eceff3;color:#1d232b}\n"
+         "body{font:14px/1.35 sans-serif;margin:16px;background:#eeeeee;color:#1f1f1f}\n"
          "h1{font-size:20px;margin:0 0 6px}\n"
-         "p.note{margin:2px 0;color:#454e5a}\n"
+         "p.note{margin:2px 0;color:#505050}\n"
          "section.row{display:flex;flex-wrap:wrap;gap:10px;align-items:flex-start;margin:12px 0;padding:10px;"
-         "background:#fafbfc;border-radius:6px}\n"
-         "figure{margin:0;padding:5px;border:3px solid #b9bfc8;border-radius:6px;background:#fff;width:" +
+         "background:#fafafa;border-radius:6px}\n"
+         "figure{margin:0;padding:5px;border:3px solid #bbbbbb;border-radius:6px;background:#fff;width:" +
          t +
          "}\n"
          "figure.query{border-color:#2b4c7e}\n"
@@ -106,10 +108,10 @@ std::string html_report(const Report& report, const HtmlReportOptions& options) 
          "img.half,div.missing.half{display:block;width:" +
          h + ";height:" + h +
          "}\n"
-         "div.missing{box-sizing:border-box;border:1px dashed #9aa1ab;color:#6b737e;font-size:12px;display:flex;"
+         "div.missing{box-sizing:border-box;border:1px dashed #999999;color:#666666;font-size:12px;display:flex;"
          "align-items:center;justify-content:center}\n"
          "figcaption{font-size:12px;margin-top:4px;overflow-wrap:anywhere}\n"
-         ".rank{font-weight:bold}\n.small{font-size:11px;color:#6b737e}\n"
+         ".rank{font-weight:bold}\n.small{font-size:11px;color:#666666}\n"
          ".yes{color:#2e9d4a}\n.no{color:#d0342c}\n"
          "</style>\n</head>\n<body>\n<h1>" +
          html_escape(report.title) + "</h1>\n";
