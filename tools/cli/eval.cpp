@@ -1,9 +1,13 @@
 // topomatch eval DATASET_DIR: retrieval figures (NN, FT, ST, E, DCG, precision-recall) on a labelled set.
 #include "commands.h"
 
+#include "core/error.h"
 #include "eval/plot_svg.h"
 #include "eval/rerank.h"
 #include "eval/retrieval_metrics.h"
+#include "report/html_report.h"
+#include "report/model_pictures.h"
+#include "report/thumbnail.h"
 
 #include <unistd.h>
 
@@ -30,7 +34,7 @@ const char* kEvalUsage =
     "                      [--heat-times K] [--heat-min-time T] [--heat-max-time T] [--heat-quantiles Q]\n"
     "                      [--proxy N] [--from-matrix FILE] [--rerank rl-sim|k-reciprocal|diffusion]\n"
     "                      [--rerank-k K] [--rerank-iterations T] [--rerank-list L] [--rerank-k2 K2]\n"
-    "                      [--rerank-lambda X] [--rerank-alpha A]\n"
+    "                      [--rerank-lambda X] [--rerank-alpha A] [--html FILE] [--html-hits N]\n"
     "  Reads DATASET_DIR/labels.csv (a header, then a line per model: its columns named file or\n"
     "  path, and class; other columns ignored), describes every model, ranks every model\n"
     "  against all others and prints NN, FT, ST, E (first 32) and DCG with the Princeton Shape\n"
@@ -40,6 +44,12 @@ const char* kEvalUsage =
     "  --baseline F   add the curves of a baselines JSON file to the plot\n"
     "  --curves F     add the curves of an earlier eval's pr.csv to the plot (repeatable)\n"
     "  --matrix FILE  write the full distance matrix as CSV in the row order of labels.csv\n"
+    "  --html FILE    write a self-contained page (no network): every model with thumbnails of it\n"
+    "                 and of its --html-hits nearest others by distance (not re-ranked), their\n"
+    "                 distances and classes, and for kinds with a flow and vertex regions (bdla,\n"
+    "                 fused) the matched regions in the same colours on both (each mesh is loaded\n"
+    "                 once more for them; with --from-matrix, for the thumbnails)\n"
+    "  --html-hits N  hits per model on the page (default 5)\n"
     "  --method M     heat (heat kernel signature, Sun 2009; the default), bdla (thesis ch. 5),\n"
     "                 d2 (Osada 2001), mlsd (thesis ch. 4), strings (Hong & Kim), mrg (Hilaga\n"
     "                 2001) or fused (bdla + strings + heat); see describe --help\n"
@@ -70,7 +80,7 @@ const char* kEvalUsage =
     "  --rerank-lambda X  k-reciprocal: weight of the original distance, 0 .. 1 (default 0.3)\n"
     "  --rerank-alpha A   diffusion: 0 < A < 1 (default 0.99)\n"
     "  --json         one object: the figures, the median times, the re-ranking (\"rerank\": its\n"
-    "                 method and settings) and the precision-recall curve\n";
+    "                 method and settings), the precision-recall curve and, with --html, \"html\"\n";
 
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> out;
@@ -210,6 +220,64 @@ std::string rerank_words(const topomatch::RerankOptions& r) {
   return buf;
 }
 
+// --html: each model's `hits` nearest others by distance, nearest first (ties by index), as
+// (model, hit) pairs grouped by model.
+std::vector<std::pair<size_t, size_t>> page_pairs(const std::vector<double>& dist, size_t n, size_t hits) {
+  std::vector<std::pair<size_t, size_t>> pairs;
+  std::vector<size_t> order;
+  for (size_t i = 0; i < n; ++i) {
+    order.clear();
+    for (size_t j = 0; j < n; ++j)
+      if (j != i) order.push_back(j);
+    const size_t k = std::min(hits, order.size());
+    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](size_t a, size_t b) {
+      return dist[i * n + a] < dist[i * n + b] || (dist[i * n + a] == dist[i * n + b] && a < b);
+    });
+    for (size_t r = 0; r < k; ++r) pairs.push_back({i, order[r]});
+  }
+  return pairs;
+}
+
+// A model's mesh as arrays for the page's pictures; false when it cannot be loaded.
+bool load_arrays(tm_context* ctx, const std::string& path, topomatch::MeshArrays& out) {
+  tm_mesh* mesh = nullptr;
+  if (tm_mesh_load(ctx, path.c_str(), nullptr, &mesh) != TM_OK) return false;
+  try {
+    out = topomatch::mesh_arrays(ctx, mesh);
+  } catch (...) {
+    tm_mesh_destroy(mesh);
+    throw;
+  }
+  tm_mesh_destroy(mesh);
+  return true;
+}
+
+// The page of eval --html: a row per model with its nearest others (tools/report).
+topomatch::Report eval_page(const std::string& dir, const std::string& method, const topomatch::RetrievalScores& scores,
+                            const std::vector<std::string>& paths, const std::vector<std::string>& labels,
+                            const std::vector<double>& dist, const std::vector<std::vector<uint8_t>>& thumbnails,
+                            const std::vector<std::pair<size_t, size_t>>& pairs,
+                            const std::vector<topomatch::RegionPictures>& pictures) {
+  const size_t n = paths.size();
+  topomatch::Report report;
+  report.title = "topomatch eval " + dir;
+  char figures[160];
+  std::snprintf(figures, sizeof figures, "%zu models, method %s: NN %.3f, FT %.3f, ST %.3f, E %.3f, DCG %.3f", n,
+                method.c_str(), scores.nn, scores.ft, scores.st, scores.e, scores.dcg);
+  report.notes = {figures};
+  const auto name = [&](size_t i) { return paths[i].substr(dir.size() + 1); };
+  for (size_t i = 0; i < n; ++i) report.rows.push_back({{name(i), labels[i], thumbnails[i]}, {}});
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const auto [i, j] = pairs[p];
+    topomatch::ReportHit hit;
+    hit.rank = static_cast<uint32_t>(report.rows[i].hits.size() + 1);
+    hit.model = {name(j), labels[j], thumbnails[j]};
+    hit.distance = dist[i * n + j];
+    if (p < pictures.size()) hit.query_regions_png = pictures[p].a_png, hit.hit_regions_png = pictures[p].b_png;
+    report.rows[i].hits.push_back(hit);
+  }
+  return report;
+}
 }  // namespace
 
 double median(std::vector<double> v) {
@@ -232,7 +300,8 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   tm_distance_options distance;
   tm_distance_options_init(&distance, sizeof distance);
   HeatFlags heat;
-  std::string from_matrix, rerank_name = "none";
+  std::string from_matrix, rerank_name = "none", html;
+  uint32_t html_hits = 5;
   topomatch::RerankOptions rerank;
   std::vector<std::string> rerank_flags;  // the --rerank-* options given, to check they apply
   for (int i = 0; i < argc; ++i) {
@@ -246,6 +315,10 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     if (a == "--json") {
     } else if (a == "--matrix" && value) {
       matrix_path = argv[++i];
+    } else if (a == "--html" && value) {
+      html = argv[++i];
+    } else if (a == "--html-hits" && value) {
+      if (!parse_u32(argv[++i], html_hits)) return bad_number(a, argv[i], kEvalUsage);
     } else if (a == "--classes" && value) {
       classes = split(argv[++i], ',');
     } else if (a == "--method" && value) {
@@ -330,9 +403,28 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   std::vector<double> dist(n * n, 0.0);
   std::vector<double> load_ms, describe_ms, compare_ms;
   double all_ms = 0;
+  // --html: every model's thumbnail, and the matched-region pictures of each (model, hit) pair.
+  std::vector<std::vector<uint8_t>> thumbnails(html.empty() ? 0 : n);
+  std::vector<std::pair<size_t, size_t>> pairs;
+  std::vector<topomatch::RegionPictures> pictures;
+  const auto thumbnail_of = [&](const tm_mesh* mesh, size_t i) {
+    try {
+      thumbnails[i] = topomatch::render_thumbnail(topomatch::mesh_arrays(ctx, mesh).raster());
+    } catch (const topomatch::Error& e) {
+      return fail("--html " + html + ": " + paths[i] + ": " + e.what(), static_cast<tm_status>(e.code()));
+    }
+    return 0;
+  };
   if (!from_matrix.empty()) {
     std::string error;
     if (const tm_status st = read_matrix(from_matrix, n, dist, error)) return fail(error, st);
+    for (size_t i = 0; i < thumbnails.size(); ++i) {  // nothing was loaded: load for the pictures alone
+      tm_mesh* mesh = nullptr;
+      if (tm_mesh_load(ctx, paths[i].c_str(), nullptr, &mesh) != TM_OK) continue;  // "no picture"
+      const int rc = thumbnail_of(mesh, i);
+      tm_mesh_destroy(mesh);
+      if (rc) return rc;
+    }
   } else {
     Progress progress;
     std::vector<tm_signature*> sigs(paths.size(), nullptr);
@@ -345,11 +437,12 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
       t0 = Clock::now();
       if (st == TM_OK) st = tm_signature_compute(ctx, mesh, &describe, &sigs[i]);
       describe_ms.push_back(ms_since(t0));
+      const int rc = st == TM_OK && !html.empty() ? thumbnail_of(mesh, i) : 0;
       tm_mesh_destroy(mesh);
-      if (st != TM_OK) {
+      if (st != TM_OK || rc) {
         progress.interrupt();
         for (tm_signature* s : sigs) tm_signature_destroy(s);
-        return fail(ctx, st, paths[i]);
+        return rc ? rc : fail(ctx, st, paths[i]);
       }
     }
     progress.show(paths.size(), paths.size(), "described");
@@ -367,6 +460,17 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
         dist[i * n + j] = dist[j * n + i] = d;
       }
     all_ms = ms_since(t_all);
+    if (!html.empty()) {  // the flows need the signatures, described here with their vertex regions
+      pairs = page_pairs(dist, n, html_hits);
+      try {
+        pictures = topomatch::region_pictures(
+            ctx, pairs, std::vector<const tm_signature*>(sigs.begin(), sigs.end()),
+            [&](size_t m, topomatch::MeshArrays& out) { return load_arrays(ctx, paths[m], out); }, &distance);
+      } catch (const topomatch::Error& e) {
+        for (tm_signature* s : sigs) tm_signature_destroy(s);
+        return fail("--html " + html + ": " + e.what(), static_cast<tm_status>(e.code()));
+      }
+    }
     for (tm_signature* s : sigs) tm_signature_destroy(s);
   }
 
@@ -418,6 +522,15 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
   std::ofstream(out_dir + "/pr.svg") << topomatch::precision_recall_svg(
       curves,
       "Precision-recall: " + stem(dir) + (classes.empty() ? "" : " (" + std::to_string(classes.size()) + " classes)"));
+  if (!html.empty()) {
+    if (pairs.empty()) pairs = page_pairs(dist, n, html_hits);  // --from-matrix
+    try {
+      topomatch::write_html_report(html,
+                                   eval_page(dir, method, scores, paths, labels, dist, thumbnails, pairs, pictures));
+    } catch (const topomatch::Error& e) {
+      return fail("--html " + html + ": " + e.what(), static_cast<tm_status>(e.code()));
+    }
+  }
   const double med_load = median(load_ms), med_describe = median(describe_ms), med_compare = median(compare_ms);
   if (json) {
     std::printf(
@@ -430,6 +543,7 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
     } else {  // nothing was described or compared
       std::printf("\"from_matrix\":%s,\"median_ms\":null,\"all_pairs_s\":null,", json_string(from_matrix).c_str());
     }
+    if (!html.empty()) std::printf("\"html\":%s,", json_string(html).c_str());
     std::printf("\"rerank\":%s,\"pr\":[", rerank_json(rerank, rerank_ms).c_str());
     for (size_t i = 0; i < scores.recall.size(); ++i)
       std::printf("%s[%.4f,%.6f]", i ? "," : "", scores.recall[i], scores.precision[i]);
@@ -448,6 +562,7 @@ int cmd_eval(tm_context* ctx, int argc, char** argv) {
       std::printf("  distances read from %s\n", from_matrix.c_str());
     }
     std::printf("  precision-recall: %s/pr.csv, %s/pr.svg\n", out_dir.c_str(), out_dir.c_str());
+    if (!html.empty()) std::printf("  page: %s\n", html.c_str());
   }
   return 0;
 }
