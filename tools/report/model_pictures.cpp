@@ -32,6 +32,13 @@ bool has_correspondence(const tm_signature* s, tm_context* context) {
 
 }  // namespace
 
+ThumbnailOptions region_thumbnail_options() {
+  ThumbnailOptions o;
+  o.raster.width = o.raster.height = 80;
+  o.raster.supersample = 3;
+  return o;
+}
+
 RasterMesh MeshArrays::raster() const {
   RasterMesh m;
   m.positions = positions.data();

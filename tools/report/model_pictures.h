@@ -40,6 +40,9 @@ struct RegionPictures {
   std::vector<uint8_t> a_png, b_png;  // both empty when the pair has no matched regions or a mesh is missing
 };
 
+// The region pictures' size on the page: half a thumbnail, 80 x 80 (3 x 3 samples a pixel).
+ThumbnailOptions region_thumbnail_options();
+
 // For pairs (a, b) of model indices: each model's mesh obtained once from load (false: no mesh, its
 // pictures stay empty) and its vertex regions from signatures[model] (nullptr: none). The pairs'
 // flows are computed first, then one model at a time is loaded and drawn, so at most one mesh is
@@ -48,6 +51,6 @@ std::vector<RegionPictures> region_pictures(tm_context* context, const std::vect
                                             const std::vector<const tm_signature*>& signatures,
                                             const std::function<bool(size_t model, MeshArrays& out)>& load,
                                             const tm_distance_options* options = nullptr,
-                                            const ThumbnailOptions& thumbnail = {});
+                                            const ThumbnailOptions& thumbnail = region_thumbnail_options());
 
 }  // namespace topomatch
