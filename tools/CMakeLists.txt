@@ -25,4 +25,9 @@ if(TOPOMATCH_BUILD_TESTS)
   # Every command with --json, parsed; error objects and exit codes (tests/cli/cli_json.sh).
   add_test(NAME cli_json COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/cli_json.sh $<TARGET_FILE:topomatch_cli>)
   set_tests_properties(cli_json PROPERTIES TIMEOUT 900)
+  # query --html and eval --html pages opened in headless Chromium (tests/report/html_screenshot.sh);
+  # skipped (exit 77) where chromium is not installed.
+  add_test(NAME html_screenshot COMMAND bash ${PROJECT_SOURCE_DIR}/tests/report/html_screenshot.sh
+           $<TARGET_FILE:topomatch_cli>)
+  set_tests_properties(html_screenshot PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 endif()

@@ -59,10 +59,15 @@ inline bool& json_mode() {
 // The options of any subcommand that take a value: main's scan for --json skips their values, so
 // "-o --json" names an output file instead of switching JSON mode on.
 inline bool takes_value(const char* option) {
+  // clang-format off
   static const char* const kWithValue[] = {
-      "-o",       "-k",           "--alpha",  "--baseline", "--classes",        "--curves", "--first-id",
-      "--leaf",   "--limb-scale", "--matrix", "--method",   "--mrg-resolution", "--noise",  "--out",
-      "--radius", "--resolution", "--seed",   "--seeds",    "--threads"};
+      "-o", "-k", "--alpha", "--baseline", "--classes", "--curves", "--eigenpairs", "--first-id",
+      "--from-matrix", "--heat-exponent", "--heat-max-time", "--heat-min-time", "--heat-quantiles",
+      "--heat-times", "--html", "--html-hits", "--leaf", "--limb-scale", "--matrix", "--method",
+      "--mrg-resolution", "--noise", "--out", "--proxy", "--radius", "--rerank", "--rerank-alpha",
+      "--rerank-iterations", "--rerank-k", "--rerank-k2", "--rerank-lambda", "--rerank-list", "--resolution",
+      "--seed", "--seeds", "--spectrum", "--spectrum-weight", "--threads"};
+  // clang-format on
   for (const char* o : kWithValue)
     if (!std::strcmp(option, o)) return true;
   return false;
