@@ -74,23 +74,47 @@ __attribute__((format(printf, 3, 4))) tm_status report(const tm_context* ctx, tm
 
 }  // namespace topomatch::capi
 
-#define TM_TRY try {
-#define TM_CATCH(ctx)                                                                                    \
-  }                                                                                                      \
-  catch (const tp::Error& e) {                                                                           \
-    return ::topomatch::capi::report(ctx, static_cast<tm_status>(e.code()), "%s", e.what());             \
-  }                                                                                                      \
-  catch (const std::bad_alloc&) {                                                                        \
-    return ::topomatch::capi::report(ctx, TM_ERROR_OUT_OF_MEMORY, "out of memory");                      \
-  }                                                                                                      \
-  catch (const std::length_error& e) {                                                                   \
-    return ::topomatch::capi::report(ctx, TM_ERROR_OUT_OF_MEMORY, "allocation too large: %s", e.what()); \
-  }                                                                                                      \
-  catch (const std::exception& e) {                                                                      \
-    return ::topomatch::capi::report(ctx, TM_ERROR_INTERNAL, "internal error: %s", e.what());            \
-  }                                                                                                      \
-  catch (...) {                                                                                          \
-    return ::topomatch::capi::report(ctx, TM_ERROR_INTERNAL, "internal error: unknown exception");       \
+namespace topomatch::capi {
+
+// The one epilogue: inside a catch handler, the exception being handled (rethrown and caught here, a
+// Lippincott function) as its status and message. Every exception, `...` included, becomes one; the
+// handlers allocate nothing (report writes into fixed buffers, e.what() is already built), so
+// std::bad_alloc is reported like any other.
+tm_status report_exception(const tm_context* ctx) noexcept;
+
+// The one prologue. For a context entry point: a NULL context is TM_ERROR_INVALID_ARGUMENT with no
+// message (there is nowhere to put one), else the calling thread's message for it is cleared. For
+// the context-less ones (the *_init functions, tm_context_create, tm_capabilities,
+// tm_signature_kind_get_info: TM_API_BEGIN(nullptr)), the thread's context-less message is cleared.
+inline bool begin_call(const tm_context* ctx) noexcept {
+  if (!ctx) return false;
+  ctx->clear_error();
+  return true;
+}
+inline bool begin_call(std::nullptr_t) noexcept {
+  clear_no_context_error();
+  return true;
+}
+
+}  // namespace topomatch::capi
+
+// Every entry point that returns a tm_status is written the same way (embree's RTC_CATCH_BEGIN/END):
+//
+//   tm_status tm_x(tm_context* context, ...) noexcept {
+//     TM_API_BEGIN(context)
+//     TM_REQUIRE(context, ...);  // every argument, before the body
+//     ...                        // the body
+//     TM_API_END(context)
+//   }
+//
+// so that no exception escapes into the host and the header's TM_NOEXCEPT holds.
+#define TM_API_BEGIN(ctx)                                                    \
+  if (!::topomatch::capi::begin_call(ctx)) return TM_ERROR_INVALID_ARGUMENT; \
+  try {
+#define TM_API_END(ctx)                              \
+  }                                                  \
+  catch (...) {                                      \
+    return ::topomatch::capi::report_exception(ctx); \
   }
 
 #define TM_REQUIRE(ctx, cond, ...)                                                              \
@@ -460,10 +484,10 @@ void write_result(T* out, const T& value) {
 
 // The sized init of the header's options convention: the library's defaults for the fields of the
 // caller's layout, so a host compiled against an older (smaller) header keeps its stack (and its
-// tail padding), and one compiled against a newer (larger) header keeps the bytes past ours.
+// tail padding), and one compiled against a newer (larger) header keeps the bytes past ours. Called
+// inside the init's TM_API_BEGIN(nullptr), which cleared the thread's context-less message.
 template <class T>
 tm_status write_defaults(T* out, size_t struct_size, const T& defaults, const char* name) {
-  clear_no_context_error();
   if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "%s is NULL", name);
   const size_t end = caller_end<T>(struct_size);
   if (end == 0)
@@ -567,7 +591,7 @@ bool check_link(const tm_context* ctx, const char* link, const Check& check, tm_
 tm_describe_options describe_defaults();  // describe.cpp
 tm_distance_options distance_defaults();  // signature.cpp
 // The C distance options as the library's, every kind's checked (signature.cpp); false with st
-// reported when they are refused. Nothing escapes.
+// reported when they are refused.
 bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out, tm_status& st);
 
 // mesh.cpp: the mesh options as repair options and load limits, and a repaired mesh handle.

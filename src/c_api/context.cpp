@@ -106,28 +106,42 @@ __attribute__((format(printf, 3, 4))) tm_status report(const tm_context* ctx, tm
   return status;
 }
 
+tm_status report_exception(const tm_context* ctx) noexcept {
+  try {
+    throw;
+  } catch (const tp::Error& e) {
+    return report(ctx, static_cast<tm_status>(e.code()), "%s", e.what());
+  } catch (const std::bad_alloc&) {
+    return report(ctx, TM_ERROR_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::length_error& e) {
+    return report(ctx, TM_ERROR_OUT_OF_MEMORY, "allocation too large: %s", e.what());
+  } catch (const std::exception& e) {
+    return report(ctx, TM_ERROR_INTERNAL, "internal error: %s", e.what());
+  } catch (...) {
+    return report(ctx, TM_ERROR_INTERNAL, "internal error: unknown exception");
+  }
+}
+
 }  // namespace topomatch::capi
 
 extern "C" {
 
 tm_status tm_context_options_init(tm_context_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, context_defaults(), "tm_context_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 tm_status tm_context_create(const tm_context_options* options, tm_context** out_context) noexcept {
-  clear_no_context_error();
-  if (!out_context) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "out_context is NULL");
+  TM_API_BEGIN(nullptr)
+  TM_REQUIRE(nullptr, out_context, "out_context is NULL");
   *out_context = nullptr;
   tm_context_options o = context_defaults();
-  if (!read_options(options, o))
-    return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
-                  "tm_context_options.struct_size is below the first release's (use tm_context_options_init)");
-  TM_TRY
+  TM_REQUIRE(nullptr, read_options(options, o),
+             "tm_context_options.struct_size is below the first release's (use tm_context_options_init)");
   *out_context = new tm_context_s(o, g_next_context_id.fetch_add(1, std::memory_order_relaxed));
   return TM_OK;
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 void tm_context_destroy(tm_context* context) noexcept {

@@ -26,9 +26,9 @@ tm_creature_options creature_defaults() {
 extern "C" {
 
 tm_status tm_creature_options_init(tm_creature_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, creature_defaults(), "tm_creature_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 const char* tm_creature_class_name(tm_creature_class creature) noexcept {
@@ -38,8 +38,7 @@ const char* tm_creature_class_name(tm_creature_class creature) noexcept {
 
 tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options* creature,
                                   const tm_mesh_options* options, tm_mesh** out_mesh) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
   *out_mesh = nullptr;
   tm_creature_options c = creature_defaults();
@@ -49,7 +48,6 @@ tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options
   MeshSettings s;
   tm_status st;
   if (!to_settings(context, options, s, st)) return st;
-  TM_TRY
   tp::CreatureOptions o;
   o.creature = static_cast<tp::CreatureClass>(c.creature);
   o.limb_length_scale = c.limb_length_scale;
@@ -59,7 +57,7 @@ tm_status tm_mesh_create_creature(tm_context* context, const tm_creature_options
   o.noise = c.noise;
   *out_mesh = make_mesh(tp::make_creature(o), s);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 }  // extern "C"

@@ -265,15 +265,14 @@ bool to_describe_kinds(const tm_context* ctx, const tm_describe_options& o, cons
 extern "C" {
 
 tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, describe_defaults(), "tm_describe_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const tm_describe_options* options,
                                tm_signature** out_signature) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_signature, "out_signature is NULL");
   *out_signature = nullptr;
   TM_REQUIRE(context, mesh, "mesh is NULL");
@@ -283,7 +282,6 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   TM_REQUIRE(context, o.kind >= 0 && tp::find_kind(static_cast<tp::SignatureKind>(o.kind)),
              "unknown tm_signature_kind (TM_SIGNATURE_BDLA, TM_SIGNATURE_D2, TM_SIGNATURE_MLSD, "
              "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG, TM_SIGNATURE_FUSED or TM_SIGNATURE_HEAT)");
-  TM_TRY
   OptionLinks links;
   tp::DescribeOptions d;
   d.kind = static_cast<tp::SignatureKind>(o.kind);
@@ -309,20 +307,19 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
   sig->region_of_vertex = std::move(regions.region_of_vertex);
   *out_signature = sig.release();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_batch_options_init(tm_batch_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, batch_defaults(), "tm_batch_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* meshes, size_t count,
                                      const tm_describe_options* describe, const tm_batch_options* batch,
                                      tm_signature** out_signatures) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, count == 0 || (meshes && out_signatures), "meshes or out_signatures is NULL");
   tm_batch_options b = batch_defaults();
   TM_REQUIRE(context, read_options(batch, b),
@@ -336,7 +333,6 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
              "tm_describe_options.struct_size is below the first release's (use tm_describe_options_init)");
   d.progress = nullptr;
   d.progress_user_data = nullptr;
-  TM_TRY
   std::atomic<size_t> next{0}, done{0};
   std::atomic<bool> stop{false};
   std::mutex first_mutex;
@@ -410,7 +406,7 @@ tm_status tm_signature_compute_batch(tm_context* context, const tm_mesh* const* 
     return report(context, first_status, "mesh %zu: %s", first_at, first_message.c_str());
   }
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 }  // extern "C"

@@ -15,8 +15,7 @@ extern "C" {
 tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, const uint32_t* sources,
                                     size_t source_count, tm_geodesic_method method, double* out,
                                     size_t capacity) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, sources && source_count > 0, "at least one source vertex is required");
   TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING,
@@ -24,7 +23,6 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const uint32_t n = mesh->mesh.n_vertices();
   if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need %u doubles", n);
-  TM_TRY
   std::vector<tp::Vertex> src;
   src.reserve(source_count);
   for (size_t i = 0; i < source_count; ++i) {
@@ -36,16 +34,14 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
                                                                : tp::fast_marching_distances(mesh->mesh, src);
   std::copy(d.begin(), d.end(), out);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32_t out_vertices[2],
                                 double* out_distance) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, out_vertices && out_distance, "output pointer is NULL");
-  TM_TRY
   const std::vector<tp::FarthestPair> pairs = tp::farthest_pairs(mesh->mesh);
   if (pairs.empty()) return report(context, TM_ERROR_INVALID_MESH, "the mesh has no vertices");
   // The component of largest extent stands for the mesh.
@@ -56,18 +52,16 @@ tm_status tm_mesh_farthest_pair(tm_context* context, const tm_mesh* mesh, uint32
   out_vertices[1] = best->b.idx;
   *out_distance = best->distance;
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, const uint32_t* vertices, size_t count,
                                     tm_geodesic_method method, double* out) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, (vertices && out) || count == 0, "vertices or out is NULL");
   TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING,
              "unknown tm_geodesic_method");
-  TM_TRY
   for (size_t i = 0; i < count; ++i)
     if (vertices[i] >= mesh->mesh.n_vertices())
       return report(context, TM_ERROR_OUT_OF_RANGE, "vertex %zu is out of range", i);
@@ -76,20 +70,18 @@ tm_status tm_mesh_integral_geodesic(tm_context* context, const tm_mesh* mesh, co
   tp::IntegralGeodesicSolver solver(mesh->mesh, o);
   for (size_t i = 0; i < count; ++i) out[i] = solver.evaluate(tp::Vertex(vertices[i]));
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_geodesic_method method, int32_t exact,
                                  tm_centre_result* result) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, result, "result is NULL");
   TM_REQUIRE(context, caller_end<tm_centre_result>(result->struct_size) != 0,
              "tm_centre_result.struct_size is below the first release's (set it to sizeof)");
   TM_REQUIRE(context, method >= TM_GEODESIC_DIJKSTRA && method <= TM_GEODESIC_FAST_MARCHING,
              "unknown tm_geodesic_method");
-  TM_TRY
   tp::SurfaceCentreOptions o;
   o.integral.solver = to_solver(method);
   const tp::SurfaceCentre c =
@@ -102,7 +94,7 @@ tm_status tm_mesh_surface_centre(tm_context* context, const tm_mesh* mesh, tm_ge
   r.evaluations = c.evaluations;
   write_result(result, r);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 }  // extern "C"

@@ -82,14 +82,13 @@ bool check_stats(tm_context* ctx, tm_index_query_stats* stats, tm_status& st) {
 extern "C" {
 
 tm_status tm_index_options_init(tm_index_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, index_defaults(), "tm_index_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 tm_status tm_index_create(tm_context* context, const tm_index_options* options, tm_index** out_index) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_index, "out_index is NULL");
   *out_index = nullptr;
   tm_index_options o = index_defaults();
@@ -116,13 +115,12 @@ tm_status tm_index_create(tm_context* context, const tm_index_options* options, 
   io.leaf_size = o.leaf_size;
   io.num_threads = o.num_threads;
   io.seed = o.seed;
-  TM_TRY
   auto index = std::make_unique<tm_index_s>(tp::SignatureIndex(io));
   index->progress = o.progress;
   index->progress_user_data = o.progress_user_data;
   *out_index = index.release();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 void tm_index_destroy(tm_index* index) noexcept {
@@ -130,22 +128,18 @@ void tm_index_destroy(tm_index* index) noexcept {
 }
 
 tm_status tm_index_add(tm_context* context, tm_index* index, uint64_t id, const tm_signature* signature) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && signature, "index or signature is NULL");
-  TM_TRY
   index->index.add(id, signature->signature);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_t* ids,
                              const tm_signature* const* signatures, size_t count) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index, "index is NULL");
   TM_REQUIRE(context, count == 0 || (ids && signatures), "ids or signatures is NULL");
-  TM_TRY
   std::vector<uint64_t> id_list(ids, ids + count);
   std::vector<const tp::Signature*> list(count);
   for (size_t i = 0; i < count; ++i) {
@@ -164,47 +158,39 @@ tm_status tm_index_add_batch(tm_context* context, tm_index* index, const uint64_
   if (!index->index.add_batch(id_list, list, progress))
     return report(context, TM_ERROR_CANCELLED, "index build cancelled by the progress callback");
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_remove(tm_context* context, tm_index* index, uint64_t id) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index, "index is NULL");
-  TM_TRY
   if (!index->index.remove(id))
     return report(context, TM_ERROR_OUT_OF_RANGE, "id %llu is not in the index", static_cast<unsigned long long>(id));
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_rebuild(tm_context* context, tm_index* index) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index, "index is NULL");
-  TM_TRY
   index->index.rebuild();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_size(tm_context* context, const tm_index* index, size_t* out_size) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
-  TM_TRY
   *out_size = index->index.size();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index_info* info) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && info, "index or info is NULL");
   TM_REQUIRE(context, caller_end<tm_index_info>(info->struct_size) != 0,
              "tm_index_info.struct_size is below the first release's (set it to sizeof)");
-  TM_TRY
   const tp::IndexMemory m = index->index.memory();
   const tp::IndexOptions& o = index->index.options();
   tm_index_info out;
@@ -221,16 +207,14 @@ tm_status tm_index_get_info(tm_context* context, const tm_index* index, tm_index
   out.refine_factor = index->index.exact() ? 0 : o.refine_factor;
   write_result(info, out);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_get_distance_options(tm_context* context, const tm_index* index, tm_distance_options* out) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && out, "index or out is NULL");
   TM_REQUIRE(context, caller_end<tm_distance_options>(out->struct_size) != 0,
              "tm_distance_options.struct_size is below the first release's (use tm_distance_options_init)");
-  TM_TRY
   const tp::DistanceOptions& x = index->index.options().distance;
   // The caller's chain, refused as an input chain would be, before anything is written.
   OptionLinks links;
@@ -264,118 +248,101 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
   // own writable structs, as the header says.
   for (int i = 0; i < chain.count; ++i) chain.type[i]->write(const_cast<void*>(chain.link[i]), links);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_verify(tm_context* context, const tm_index* index) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index, "index is NULL");
-  TM_TRY
   index->index.verify();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_contains(tm_context* context, const tm_index* index, uint64_t id, int32_t* out_contains) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && out_contains, "index or out_contains is NULL");
-  TM_TRY
   *out_contains = index->index.contains(id) ? 1 : 0;
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out, size_t capacity,
                        size_t* out_count) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && out_count, "index or out_count is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  TM_TRY
   const std::vector<uint64_t> ids = index->index.ids();
   *out_count = ids.size();
   if (!out) return TM_OK;
   if (capacity < ids.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the id buffer is too small");
   std::copy(ids.begin(), ids.end(), out);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_set_label(tm_context* context, tm_index* index, uint64_t id, const char* label) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && label, "index or label is NULL");
-  TM_TRY
   index->index.set_label(id, label);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_t id, char* out, size_t capacity,
                              size_t* out_size) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  TM_TRY
   const std::string label = index->index.label(id);
   *out_size = label.size() + 1;
   if (!out) return TM_OK;
   if (capacity < label.size() + 1) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the label buffer is too small");
   std::memcpy(out, label.c_str(), label.size() + 1);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_knn(tm_context* context, const tm_index* index, const tm_signature* query, size_t k,
                        tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && query && out_count, "index, query or out_count is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   tm_status st;
   if (!check_stats(context, stats, st)) return st;
-  TM_TRY
   if (knn_count_only(context, *index, k, out, capacity, out_count, stats, st)) return st;
   tp::IndexQueryStats s;
   const auto hits = index->index.knn(query->signature, k, &s);
   fill_stats(s, stats);
   return copy_hits(context, hits, out, capacity, out_count);
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_range(tm_context* context, const tm_index* index, const tm_signature* query, double radius,
                          tm_index_hit* out, size_t capacity, size_t* out_count, tm_index_query_stats* stats) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && query && out_count, "index, query or out_count is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   TM_REQUIRE(context, radius >= 0 && std::isfinite(radius), "radius must be finite and non-negative");
   tm_status st;
   if (!check_stats(context, stats, st)) return st;
-  TM_TRY
   tp::IndexQueryStats s;
   const auto hits = index->index.range(query->signature, radius, &s);
   fill_stats(s, stats);
   return copy_hits(context, hits, out, capacity, out_count);
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const tm_mesh* mesh,
                               const tm_describe_options* describe, size_t k, tm_index_hit* out, size_t capacity,
                               size_t* out_count, tm_index_query_stats* stats) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && mesh && out_count, "index, mesh or out_count is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   tm_status st0;
   if (!check_stats(context, stats, st0)) return st0;
-  TM_TRY
   // Answered as tm_index_knn's, before describing the mesh.
   if (knn_count_only(context, *index, k, out, capacity, out_count, stats, st0)) return st0;
-  TM_CATCH(context)
   tm_signature* sig = nullptr;
   // Without describe options, the index's kind with its defaults.
   tm_describe_options d = describe_defaults();
@@ -385,15 +352,14 @@ tm_status tm_index_query_mesh(tm_context* context, const tm_index* index, const 
   const tm_status r = tm_index_knn(context, index, sig, k, out, capacity, out_count, stats);
   tm_signature_destroy(sig);
   return r;
+  TM_API_END(context)
 }
 
 tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* out, size_t capacity,
                              size_t* out_size) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  TM_TRY
   // The size from the counts: a size query or a short buffer encodes nothing.
   const size_t need = tp::serialized_index_size(index->index);
   *out_size = need;
@@ -406,43 +372,37 @@ tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* o
     return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs %zu bytes", bytes.size());
   std::memcpy(out, bytes.data(), bytes.size());
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_deserialize(tm_context* context, const void* data, size_t size, tm_index** out_index) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_index, "out_index is NULL");
   *out_index = nullptr;
   TM_REQUIRE(context, data || size == 0, "data is NULL");
-  TM_TRY
   auto index = std::make_unique<tm_index_s>(tp::deserialize_index(static_cast<const uint8_t*>(data), size));
   *out_index = index.release();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_save(tm_context* context, const tm_index* index, const char* path) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, index, "index is NULL");
   TM_REQUIRE(context, path && *path, "path is NULL or empty");
-  TM_TRY
   tp::save_index_file(index->index, path);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_index_load(tm_context* context, const char* path, tm_index** out_index) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_index, "out_index is NULL");
   *out_index = nullptr;
   TM_REQUIRE(context, path && *path, "path is NULL or empty");
-  TM_TRY
   *out_index = std::make_unique<tm_index_s>(tp::load_index_file(path)).release();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 }  // extern "C"

@@ -244,16 +244,16 @@ bool read_links(const tm_context* ctx, Chain chain, const void* next, OptionLink
 extern "C" {
 
 tm_status tm_heat_describe_options_init(tm_heat_describe_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, heat_describe_defaults(), "tm_heat_describe_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 #define TM_LINK_INIT(T, defaults)                                \
   tm_status T##_init(T* options, size_t struct_size) noexcept {  \
-    TM_TRY                                                       \
+    TM_API_BEGIN(nullptr)                                        \
     return write_defaults(options, struct_size, defaults(), #T); \
-    TM_CATCH(nullptr)                                            \
+    TM_API_END(nullptr)                                          \
   }
 TM_LINK_INIT(tm_bdla_describe_options, bdla_describe_defaults)
 TM_LINK_INIT(tm_d2_describe_options, d2_describe_defaults)

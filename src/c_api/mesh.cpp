@@ -103,39 +103,36 @@ tm_mesh* make_mesh(const tp::TriangleSoup& soup, const MeshSettings& s) {
 extern "C" {
 
 tm_status tm_mesh_options_init(tm_mesh_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, mesh_defaults(), "tm_mesh_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 tm_status tm_mesh_view_init(tm_mesh_view* view, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(view, struct_size, view_defaults(), "tm_mesh_view");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 tm_status tm_mesh_load(tm_context* context, const char* path, const tm_mesh_options* options,
                        tm_mesh** out_mesh) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
   *out_mesh = nullptr;
   TM_REQUIRE(context, path && *path, "path is NULL or empty");
   MeshSettings s;
   tm_status st;
   if (!to_settings(context, options, s, st)) return st;
-  TM_TRY
   const tp::TriangleSoup soup = tp::read_mesh_file(path, tp::MeshFormat::kAuto, s.limits);
   *out_mesh = make_mesh(soup, s);
   log_repair(context, *out_mesh);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size, tm_mesh_format format,
                               const tm_mesh_options* options, tm_mesh** out_mesh) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
   *out_mesh = nullptr;
   TM_REQUIRE(context, data || size == 0, "data is NULL");
@@ -143,19 +140,17 @@ tm_status tm_mesh_load_memory(tm_context* context, const void* data, size_t size
   MeshSettings s;
   tm_status st;
   if (!to_settings(context, options, s, st)) return st;
-  TM_TRY
   const tp::TriangleSoup soup =
       tp::read_mesh(static_cast<const uint8_t*>(data), size, static_cast<tp::MeshFormat>(format), s.limits);
   *out_mesh = make_mesh(soup, s);
   log_repair(context, *out_mesh);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const tm_mesh_options* options,
                          tm_mesh** out_mesh) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_mesh, "out_mesh is NULL");
   *out_mesh = nullptr;
   TM_REQUIRE(context, view_in, "view is NULL");
@@ -183,7 +178,6 @@ tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const
     return report(context, TM_ERROR_LIMIT_EXCEEDED, "the mesh needs about %llu bytes to repair, over max_memory_bytes",
                   static_cast<unsigned long long>(
                       tp::io_detail::load_memory_estimate(view->vertex_count, view->index_count / 3)));
-  TM_TRY
   tp::TriangleSoup soup;
   soup.positions.resize(view->vertex_count);
   const auto* base = view->positions ? reinterpret_cast<const unsigned char*>(view->positions)
@@ -214,7 +208,7 @@ tm_status tm_mesh_create(tm_context* context, const tm_mesh_view* view_in, const
   *out_mesh = make_mesh(soup, s);
   log_repair(context, *out_mesh);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 void tm_mesh_destroy(tm_mesh* mesh) noexcept {
@@ -222,13 +216,11 @@ void tm_mesh_destroy(tm_mesh* mesh) noexcept {
 }
 
 tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_info* info) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, info, "info is NULL");
   TM_REQUIRE(context, caller_end<tm_mesh_info>(info->struct_size) != 0,
              "tm_mesh_info.struct_size is below the first release's (set it to sizeof)");
-  TM_TRY
   tm_mesh_info o;
   std::memset(&o, 0, sizeof o);
   o.struct_size = sizeof o;
@@ -259,12 +251,11 @@ tm_status tm_mesh_get_info(tm_context* context, const tm_mesh* mesh, tm_mesh_inf
   o.orientable = r.orientable ? 1 : 0;
   write_result(info, o);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double* out, size_t capacity) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_vertices());
@@ -272,11 +263,11 @@ tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double
   for (uint32_t v = 0; v < mesh->mesh.n_vertices(); ++v)
     for (int k = 0; k < 3; ++k) out[3 * v + k] = mesh->mesh.position(tp::Vertex(v))[k];
   return TM_OK;
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t* out, size_t capacity) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_faces());
@@ -284,16 +275,15 @@ tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t
   for (uint32_t f = 0; f < mesh->mesh.n_faces(); ++f)
     for (int k = 0; k < 3; ++k) out[3 * f + k] = mesh->mesh.triangles()[f][k];
   return TM_OK;
+  TM_API_END(context)
 }
 
 tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* path, tm_mesh_format format,
                        int32_t binary) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, path && *path, "path is NULL or empty");
   TM_REQUIRE(context, format >= TM_FORMAT_AUTO && format <= TM_FORMAT_ASSIMP, "unknown tm_mesh_format value");
-  TM_TRY
   tp::MeshFormat f = static_cast<tp::MeshFormat>(format);
   if (f == tp::MeshFormat::kAuto) f = tp::format_from_path(path);
   if (f == tp::MeshFormat::kAuto) return report(context, TM_ERROR_UNKNOWN_FORMAT, "no mesh format for %s", path);
@@ -304,7 +294,7 @@ tm_status tm_mesh_save(tm_context* context, const tm_mesh* mesh, const char* pat
   const std::string bytes = tp::write_mesh(soup, f, binary != 0);
   tp::write_file_atomically(path, bytes.data(), bytes.size());
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 }  // extern "C"

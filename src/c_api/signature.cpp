@@ -33,17 +33,12 @@ tm_distance_options distance_defaults() {
   return o;
 }
 
-}  // namespace topomatch::capi
-
-namespace {
-
 // The C options as the library's, every kind's checked (a bad field is refused even when the
 // signatures compared are of another kind, so a mistake cannot wait for the first such pair). The
 // shared fields are checked first, replaced by a link or not: a struct of garbage is refused
 // before its next pointer is followed. Then each link's fields replace the shared ones of the
 // same meaning, checked by the kind's own check.
-bool to_distance_unguarded(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out,
-                           tm_status& st) {
+bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out, tm_status& st) {
   tm_distance_options o = distance_defaults();
   if (!read_options(options, o)) {
     st = report(ctx, TM_ERROR_INVALID_ARGUMENT,
@@ -101,32 +96,14 @@ bool to_distance_unguarded(const tm_context* ctx, const tm_distance_options* opt
   return true;
 }
 
-}  // namespace
-
-namespace topomatch::capi {
-
-// to_distance_unguarded for the entry points that call it before their TM_TRY: nothing escapes.
-bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::DistanceOptions& out, tm_status& st) {
-  try {
-    return to_distance_unguarded(ctx, options, out, st);
-  } catch (const std::bad_alloc&) {
-    st = report(ctx, TM_ERROR_OUT_OF_MEMORY, "out of memory");
-  } catch (const std::exception& e) {
-    st = report(ctx, TM_ERROR_INTERNAL, "internal error: %s", e.what());
-  } catch (...) {
-    st = report(ctx, TM_ERROR_INTERNAL, "internal error: unknown exception");
-  }
-  return false;
-}
-
 }  // namespace topomatch::capi
 
 extern "C" {
 
 tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) noexcept {
-  TM_TRY
+  TM_API_BEGIN(nullptr)
   return write_defaults(options, struct_size, distance_defaults(), "tm_distance_options");
-  TM_CATCH(nullptr)
+  TM_API_END(nullptr)
 }
 
 void tm_signature_destroy(tm_signature* signature) noexcept {
@@ -135,31 +112,27 @@ void tm_signature_destroy(tm_signature* signature) noexcept {
 
 tm_status tm_signature_distance(tm_context* context, const tm_signature* a, const tm_signature* b,
                                 const tm_distance_options* options, double* out_distance) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, a && b, "signature is NULL");
   TM_REQUIRE(context, out_distance, "out_distance is NULL");
   tp::DistanceOptions d;
   tm_status st;
   if (!to_distance(context, options, d, st)) return st;
-  TM_TRY
   *out_distance = tp::signature_distance(a->signature, b->signature, d);
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_signature_match(tm_context* context, const tm_signature* a, const tm_signature* b,
                              const tm_distance_options* options, tm_flow* out, size_t capacity, size_t* out_count,
                              double* out_distance) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, a && b, "signature is NULL");
   TM_REQUIRE(context, out_count, "out_count is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   tp::DistanceOptions d;
   tm_status st;
   if (!to_distance(context, options, d, st)) return st;
-  TM_TRY
   const tp::SignatureMatch m = tp::signature_match(a->signature, b->signature, d);
   *out_count = m.flow.size();
   if (out_distance) *out_distance = m.distance;
@@ -168,36 +141,32 @@ tm_status tm_signature_match(tm_context* context, const tm_signature* a, const t
     return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the flow has %zu entries", m.flow.size());
   for (size_t i = 0; i < m.flow.size(); ++i) out[i] = {m.flow[i].from, m.flow[i].to, m.flow[i].mass, m.cost[i]};
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_signature_feature_count(tm_context* context, const tm_signature* signature, size_t* out_count) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, signature && out_count, "NULL argument");
-  TM_TRY
   const tp::Signature& s = signature->signature;
   const auto read = tp::kind_entry(s.kind()).read_features;
   *out_count = read ? read(s).size() : 0;
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_signature_get_kind(tm_context* context, const tm_signature* signature,
                                 tm_signature_kind* out_kind) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, signature && out_kind, "NULL argument");
   *out_kind = static_cast<tm_signature_kind>(signature->signature.kind());
   return TM_OK;
+  TM_API_END(context)
 }
 
 tm_status tm_signature_get_features(tm_context* context, const tm_signature* signature, tm_feature* out,
                                     size_t capacity) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, signature, "signature is NULL");
-  TM_TRY
   const tp::Signature& s = signature->signature;
   const auto read = tp::kind_entry(s.kind()).read_features;
   const std::vector<tp::FeatureRecord> f = read ? read(s) : std::vector<tp::FeatureRecord>{};
@@ -214,13 +183,12 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
     o.geodesic_sum = f[i].geodesic_sum;
   }
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signature* signature, uint32_t* out,
                                           size_t capacity) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, signature, "signature is NULL");
   const auto& r = signature->region_of_vertex;
   TM_REQUIRE(context, !r.empty(),
@@ -229,24 +197,23 @@ tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signatur
   if (capacity < r.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "regions need %zu values", r.size());
   std::copy(r.begin(), r.end(), out);
   return TM_OK;
+  TM_API_END(context)
 }
 
 tm_status tm_signature_vertex_region_count(tm_context* context, const tm_signature* signature,
                                            size_t* out_count) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, signature && out_count, "NULL argument");
   *out_count = signature->region_of_vertex.size();
   return TM_OK;
+  TM_API_END(context)
 }
 
 tm_status tm_signature_serialize(tm_context* context, const tm_signature* signature, void* out, size_t capacity,
                                  size_t* out_size) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, signature && out_size, "NULL argument");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  TM_TRY
   // The size from the counts: a size query or a short buffer encodes nothing.
   const size_t need = tp::serialized_signature_size(signature->signature);
   *out_size = need;
@@ -257,43 +224,37 @@ tm_status tm_signature_serialize(tm_context* context, const tm_signature* signat
     return report(context, TM_ERROR_INTERNAL, "the signature took %zu bytes, not the %zu computed", bytes.size(), need);
   std::memcpy(out, bytes.data(), bytes.size());
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_signature_deserialize(tm_context* context, const void* data, size_t size,
                                    tm_signature** out_signature) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_signature, "out_signature is NULL");
   *out_signature = nullptr;
   TM_REQUIRE(context, data || size == 0, "data is NULL");
-  TM_TRY
   auto sig = std::make_unique<tm_signature_s>();
   sig->signature = tp::deserialize_signature(static_cast<const uint8_t*>(data), size);
   *out_signature = sig.release();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_signature_save(tm_context* context, const tm_signature* signature, const char* path) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, signature, "signature is NULL");
   TM_REQUIRE(context, path && *path, "path is NULL or empty");
-  TM_TRY
   const std::string bytes = tp::serialize_signature(signature->signature);
   tp::write_file_atomically(path, bytes.data(), bytes.size());
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 tm_status tm_signature_load(tm_context* context, const char* path, tm_signature** out_signature) noexcept {
-  if (!context) return TM_ERROR_INVALID_ARGUMENT;
-  context->clear_error();
+  TM_API_BEGIN(context)
   TM_REQUIRE(context, out_signature, "out_signature is NULL");
   *out_signature = nullptr;
   TM_REQUIRE(context, path && *path, "path is NULL or empty");
-  TM_TRY
   const std::vector<uint8_t> bytes = tp::read_whole_file(path, 1u << 26);
   auto sig = std::make_unique<tm_signature_s>();
   try {
@@ -303,7 +264,7 @@ tm_status tm_signature_load(tm_context* context, const char* path, tm_signature*
   }
   *out_signature = sig.release();
   return TM_OK;
-  TM_CATCH(context)
+  TM_API_END(context)
 }
 
 }  // extern "C"

@@ -8,7 +8,7 @@
 
 using namespace topomatch::capi;
 
-// report() and TM_CATCH turn an ErrorCode into the tm_status of the same value.
+// report_exception turns an Error's ErrorCode into the tm_status of the same value.
 static_assert(TM_ERROR_INVALID_ARGUMENT == static_cast<int>(tp::ErrorCode::kInvalidArgument), "status");
 static_assert(TM_ERROR_OUT_OF_MEMORY == static_cast<int>(tp::ErrorCode::kOutOfMemory), "status");
 static_assert(TM_ERROR_IO == static_cast<int>(tp::ErrorCode::kIo), "status");
@@ -96,11 +96,10 @@ const char* tm_version_string(void) noexcept {
 }
 
 tm_status tm_capabilities(tm_capabilities_info* out) noexcept {
-  clear_no_context_error();
-  if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "tm_capabilities: out is NULL");
-  if (caller_end<tm_capabilities_info>(out->struct_size) == 0)
-    return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
-                  "tm_capabilities_info.struct_size is below the first release's (set it to sizeof)");
+  TM_API_BEGIN(nullptr)
+  TM_REQUIRE(nullptr, out, "tm_capabilities: out is NULL");
+  TM_REQUIRE(nullptr, caller_end<tm_capabilities_info>(out->struct_size) != 0,
+             "tm_capabilities_info.struct_size is below the first release's (set it to sizeof)");
   tm_capabilities_info c;
   std::memset(&c, 0, sizeof c);
   c.struct_size = sizeof c;
@@ -119,16 +118,16 @@ tm_status tm_capabilities(tm_capabilities_info* out) noexcept {
   c.options_types = link_type_mask();
   write_result(out, c);
   return TM_OK;
+  TM_API_END(nullptr)
 }
 
 tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_info* out) noexcept {
-  clear_no_context_error();
-  if (!out) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "tm_signature_kind_get_info: out is NULL");
-  if (caller_end<tm_signature_kind_info>(out->struct_size) == 0)
-    return report(nullptr, TM_ERROR_INVALID_ARGUMENT,
-                  "tm_signature_kind_info.struct_size is below the first release's (set it to sizeof)");
+  TM_API_BEGIN(nullptr)
+  TM_REQUIRE(nullptr, out, "tm_signature_kind_get_info: out is NULL");
+  TM_REQUIRE(nullptr, caller_end<tm_signature_kind_info>(out->struct_size) != 0,
+             "tm_signature_kind_info.struct_size is below the first release's (set it to sizeof)");
   const tp::KindEntry* k = kind >= 0 ? tp::find_kind(static_cast<tp::SignatureKind>(kind)) : nullptr;
-  if (!k) return report(nullptr, TM_ERROR_INVALID_ARGUMENT, "unknown tm_signature_kind (see tm_capabilities)");
+  TM_REQUIRE(nullptr, k, "unknown tm_signature_kind (see tm_capabilities)");
   tm_signature_kind_info i;
   std::memset(&i, 0, sizeof i);
   i.struct_size = sizeof i;
@@ -142,6 +141,7 @@ tm_status tm_signature_kind_get_info(tm_signature_kind kind, tm_signature_kind_i
   i.format_versions_read = k->versions_read;
   write_result(out, i);
   return TM_OK;
+  TM_API_END(nullptr)
 }
 
 }  // extern "C"
