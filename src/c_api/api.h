@@ -23,6 +23,8 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace tp = topomatch;
@@ -121,6 +123,71 @@ inline bool begin_call(std::nullptr_t) noexcept {
   do {                                                                                          \
     if (!(cond)) return ::topomatch::capi::report(ctx, TM_ERROR_INVALID_ARGUMENT, __VA_ARGS__); \
   } while (0)
+
+namespace topomatch::capi {
+
+// ---------------------------------------------------------------------------------------------
+// Array outputs (include/topomatch.h, Conventions): out, capacity and, where the function has one,
+// out_count. The entry point has refused out = NULL with capacity > 0 (TM_REQUIRE) before these.
+
+// Whether a result of `length` elements is to be copied into out. Sets *out_count (when the
+// function has one) to the length; true when out holds the result. Otherwise st is the answer:
+// TM_OK for a size query (out = NULL), or TM_ERROR_BUFFER_TOO_SMALL for a capacity below the
+// length, with the message `too_small`, a printf format given the length and the capacity (two
+// size_t, in that order; it may use the first, both or neither). Without out_count, out = NULL with
+// capacity 0 is a short buffer unless the result is empty.
+inline bool room_for(const tm_context* ctx, size_t length, const void* out, size_t capacity, size_t* out_count,
+                     const char* too_small, tm_status& st) noexcept {
+  if (out_count) {
+    *out_count = length;
+    if (!out) {
+      st = TM_OK;
+      return false;
+    }
+  }
+  if (capacity < length) {
+    st = report(ctx, TM_ERROR_BUFFER_TOO_SMALL, too_small, length, capacity);
+    return false;
+  }
+  return true;
+}
+
+// Whether source's data() is an array of Out (a std::vector<Out>, a std::string for char), copied whole.
+template <class Source, class Out, class = void>
+struct HoldsArrayOf : std::false_type {};
+template <class Source, class Out>
+struct HoldsArrayOf<Source, Out, std::void_t<decltype(std::declval<const Source&>().data())>>
+    : std::is_same<std::remove_cv_t<std::remove_pointer_t<decltype(std::declval<const Source&>().data())>>, Out> {};
+
+// An array result into the caller's buffer: room_for, then the copy. source is a sized, indexed
+// sequence (a std::vector, a std::string, elements(n, at)) whose elements convert to Out.
+template <class Source, class Out>
+tm_status copy_out(const tm_context* ctx, const Source& source, Out* out, size_t capacity, size_t* out_count,
+                   const char* too_small) {
+  tm_status st = TM_OK;
+  if (!room_for(ctx, source.size(), out, capacity, out_count, too_small, st)) return st;
+  if constexpr (HoldsArrayOf<Source, Out>::value)
+    std::copy(source.data(), source.data() + source.size(), out);  // a memmove, also at -O2 and for bytes
+  else
+    for (size_t i = 0; i < source.size(); ++i) out[i] = source[i];
+  return TM_OK;
+}
+
+// A source for copy_out computed element by element: `count` elements, element i being at(i).
+template <class At>
+struct Elements {
+  size_t count;
+  At at;
+  size_t size() const { return count; }
+  auto operator[](size_t i) const { return at(i); }
+};
+
+template <class At>
+Elements<At> elements(size_t count, At at) {
+  return {count, at};
+}
+
+}  // namespace topomatch::capi
 
 namespace topomatch::capi {
 

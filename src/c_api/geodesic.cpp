@@ -22,7 +22,10 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
              "unknown tm_geodesic_method");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const uint32_t n = mesh->mesh.n_vertices();
-  if (capacity < n) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "distances need %u doubles", n);
+  const char* const too_small = "distances need %zu doubles";
+  tm_status st;
+  // The length is known before the sources are read and the distances solved: a short buffer costs nothing.
+  if (!room_for(context, n, out, capacity, nullptr, too_small, st)) return st;
   std::vector<tp::Vertex> src;
   src.reserve(source_count);
   for (size_t i = 0; i < source_count; ++i) {
@@ -32,8 +35,7 @@ tm_status tm_mesh_geodesic_distance(tm_context* context, const tm_mesh* mesh, co
   const std::vector<double> d = method == TM_GEODESIC_DIJKSTRA ? tp::dijkstra_distances(mesh->mesh, src)
                                 : method == TM_GEODESIC_HEAT   ? tp::heat_method_distances(mesh->mesh, src)
                                                                : tp::fast_marching_distances(mesh->mesh, src);
-  std::copy(d.begin(), d.end(), out);
-  return TM_OK;
+  return copy_out(context, d, out, capacity, nullptr, too_small);
   TM_API_END(context)
 }
 

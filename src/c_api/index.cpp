@@ -47,14 +47,12 @@ void fill_stats(const tp::IndexQueryStats& s, tm_index_query_stats* out) {
   write_result(out, o);
 }
 
+constexpr const char* kHitsTooSmall = "%zu hits do not fit a buffer of %zu";
+
 tm_status copy_hits(tm_context* ctx, const std::vector<tp::IndexHit>& hits, tm_index_hit* out, size_t capacity,
                     size_t* out_count) {
-  *out_count = hits.size();
-  if (!out && capacity == 0) return TM_OK;
-  if (capacity < hits.size())
-    return report(ctx, TM_ERROR_BUFFER_TOO_SMALL, "%zu hits do not fit a buffer of %zu", hits.size(), capacity);
-  for (size_t i = 0; i < hits.size(); ++i) out[i] = {hits[i].id, hits[i].distance};
-  return TM_OK;
+  const auto hit = [&](size_t i) { return tm_index_hit{hits[i].id, hits[i].distance}; };
+  return copy_out(ctx, elements(hits.size(), hit), out, capacity, out_count, kHitsTooSmall);
 }
 
 // tm_index_knn's and tm_index_query_mesh's answer to a size query or a short buffer: min(k, size),
@@ -62,10 +60,9 @@ tm_status copy_hits(tm_context* ctx, const std::vector<tp::IndexHit>& hits, tm_i
 bool knn_count_only(tm_context* ctx, const tm_index_s& index, size_t k, const tm_index_hit* out, size_t capacity,
                     size_t* out_count, tm_index_query_stats* stats, tm_status& st) {
   const size_t count = std::min(k, index.index.size());
-  if (out && capacity >= count) return false;
-  *out_count = count;
+  if (out && capacity >= count) return false;  // the search runs, and copy_hits answers for its hits
   if (stats) fill_stats(tp::IndexQueryStats{}, stats);
-  st = out ? report(ctx, TM_ERROR_BUFFER_TOO_SMALL, "%zu hits do not fit a buffer of %zu", count, capacity) : TM_OK;
+  room_for(ctx, count, out, capacity, out_count, kHitsTooSmall, st);  // false: a size query or a short buffer
   return true;
 }
 
@@ -273,11 +270,7 @@ tm_status tm_index_ids(tm_context* context, const tm_index* index, uint64_t* out
   TM_REQUIRE(context, index && out_count, "index or out_count is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const std::vector<uint64_t> ids = index->index.ids();
-  *out_count = ids.size();
-  if (!out) return TM_OK;
-  if (capacity < ids.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the id buffer is too small");
-  std::copy(ids.begin(), ids.end(), out);
-  return TM_OK;
+  return copy_out(context, ids, out, capacity, out_count, "the id buffer is too small");
   TM_API_END(context)
 }
 
@@ -295,11 +288,9 @@ tm_status tm_index_get_label(tm_context* context, const tm_index* index, uint64_
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   const std::string label = index->index.label(id);
-  *out_size = label.size() + 1;
-  if (!out) return TM_OK;
-  if (capacity < label.size() + 1) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the label buffer is too small");
-  std::memcpy(out, label.c_str(), label.size() + 1);
-  return TM_OK;
+  // The label and its terminating NUL.
+  return copy_out(context, elements(label.size() + 1, [&](size_t i) { return label.c_str()[i]; }), out, capacity,
+                  out_size, "the label buffer is too small");
   TM_API_END(context)
 }
 
@@ -361,17 +352,12 @@ tm_status tm_index_serialize(tm_context* context, const tm_index* index, void* o
   TM_REQUIRE(context, index && out_size, "index or out_size is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   // The size from the counts: a size query or a short buffer encodes nothing.
-  const size_t need = tp::serialized_index_size(index->index);
-  *out_size = need;
-  if (!out) return TM_OK;
-  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs %zu bytes", need);
+  const char* const too_small = "the index needs %zu bytes";
+  tm_status st;
+  if (!room_for(context, tp::serialized_index_size(index->index), out, capacity, out_size, too_small, st)) return st;
   const std::string bytes = tp::serialize_index(index->index);
-  // A writer on another thread may have changed the index since the size was taken.
-  *out_size = bytes.size();
-  if (capacity < bytes.size())
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the index needs %zu bytes", bytes.size());
-  std::memcpy(out, bytes.data(), bytes.size());
-  return TM_OK;
+  // A writer on another thread may have changed the index since the size was taken: copy_out checks again.
+  return copy_out(context, bytes, static_cast<char*>(out), capacity, out_size, too_small);
   TM_API_END(context)
 }
 

@@ -258,11 +258,9 @@ tm_status tm_mesh_get_positions(tm_context* context, const tm_mesh* mesh, double
   TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_vertices());
-  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "positions need %zu doubles", need);
-  for (uint32_t v = 0; v < mesh->mesh.n_vertices(); ++v)
-    for (int k = 0; k < 3; ++k) out[3 * v + k] = mesh->mesh.position(tp::Vertex(v))[k];
-  return TM_OK;
+  const std::vector<tp::Vec3>& p = mesh->mesh.positions();
+  return copy_out(context, elements(3 * p.size(), [&](size_t i) { return p[i / 3][i % 3]; }), out, capacity, nullptr,
+                  "positions need %zu doubles");
   TM_API_END(context)
 }
 
@@ -270,11 +268,10 @@ tm_status tm_mesh_get_indices(tm_context* context, const tm_mesh* mesh, uint32_t
   TM_API_BEGIN(context)
   TM_REQUIRE(context, mesh, "mesh is NULL");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  const size_t need = 3 * static_cast<size_t>(mesh->mesh.n_faces());
-  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "indices need %zu values", need);
-  for (uint32_t f = 0; f < mesh->mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) out[3 * f + k] = mesh->mesh.triangles()[f][k];
-  return TM_OK;
+  const auto& t = mesh->mesh.triangles();
+  return copy_out(context,
+                  elements(3 * static_cast<size_t>(mesh->mesh.n_faces()), [&](size_t i) { return t[i / 3][i % 3]; }),
+                  out, capacity, nullptr, "indices need %zu values");
   TM_API_END(context)
 }
 

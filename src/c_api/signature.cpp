@@ -98,6 +98,21 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
 
 }  // namespace topomatch::capi
 
+namespace {
+
+tm_feature to_feature(const tp::FeatureRecord& f) {
+  tm_feature o;
+  o.kind = f.kind == tp::FeatureKind::kRing ? TM_FEATURE_RING : TM_FEATURE_POINT;
+  o.vertex = f.vertex;
+  o.region = f.region;
+  for (int k = 0; k < 3; ++k) o.position[k] = f.position[k];
+  o.weight = f.weight;
+  o.geodesic_sum = f.geodesic_sum;
+  return o;
+}
+
+}  // namespace
+
 extern "C" {
 
 tm_status tm_distance_options_init(tm_distance_options* options, size_t struct_size) noexcept {
@@ -134,13 +149,9 @@ tm_status tm_signature_match(tm_context* context, const tm_signature* a, const t
   tm_status st;
   if (!to_distance(context, options, d, st)) return st;
   const tp::SignatureMatch m = tp::signature_match(a->signature, b->signature, d);
-  *out_count = m.flow.size();
   if (out_distance) *out_distance = m.distance;
-  if (!out) return TM_OK;
-  if (capacity < m.flow.size())
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the flow has %zu entries", m.flow.size());
-  for (size_t i = 0; i < m.flow.size(); ++i) out[i] = {m.flow[i].from, m.flow[i].to, m.flow[i].mass, m.cost[i]};
-  return TM_OK;
+  const auto flow = [&](size_t i) { return tm_flow{m.flow[i].from, m.flow[i].to, m.flow[i].mass, m.cost[i]}; };
+  return copy_out(context, elements(m.flow.size(), flow), out, capacity, out_count, "the flow has %zu entries");
   TM_API_END(context)
 }
 
@@ -171,18 +182,8 @@ tm_status tm_signature_get_features(tm_context* context, const tm_signature* sig
   const auto read = tp::kind_entry(s.kind()).read_features;
   const std::vector<tp::FeatureRecord> f = read ? read(s) : std::vector<tp::FeatureRecord>{};
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  if (capacity < f.size())
-    return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature has %zu features", f.size());
-  for (size_t i = 0; i < f.size(); ++i) {
-    tm_feature& o = out[i];
-    o.kind = f[i].kind == tp::FeatureKind::kRing ? TM_FEATURE_RING : TM_FEATURE_POINT;
-    o.vertex = f[i].vertex;
-    o.region = f[i].region;
-    for (int k = 0; k < 3; ++k) o.position[k] = f[i].position[k];
-    o.weight = f[i].weight;
-    o.geodesic_sum = f[i].geodesic_sum;
-  }
-  return TM_OK;
+  return copy_out(context, elements(f.size(), [&](size_t i) { return to_feature(f[i]); }), out, capacity, nullptr,
+                  "the signature has %zu features");
   TM_API_END(context)
 }
 
@@ -194,9 +195,7 @@ tm_status tm_signature_get_vertex_regions(tm_context* context, const tm_signatur
   TM_REQUIRE(context, !r.empty(),
              "this signature has no vertex regions (it was loaded, or it is not a BDLA signature)");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
-  if (capacity < r.size()) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "regions need %zu values", r.size());
-  std::copy(r.begin(), r.end(), out);
-  return TM_OK;
+  return copy_out(context, r, out, capacity, nullptr, "regions need %zu values");
   TM_API_END(context)
 }
 
@@ -215,15 +214,14 @@ tm_status tm_signature_serialize(tm_context* context, const tm_signature* signat
   TM_REQUIRE(context, signature && out_size, "NULL argument");
   TM_REQUIRE(context, out || capacity == 0, "out is NULL");
   // The size from the counts: a size query or a short buffer encodes nothing.
+  const char* const too_small = "the signature needs %zu bytes";
   const size_t need = tp::serialized_signature_size(signature->signature);
-  *out_size = need;
-  if (!out) return TM_OK;
-  if (capacity < need) return report(context, TM_ERROR_BUFFER_TOO_SMALL, "the signature needs %zu bytes", need);
+  tm_status st;
+  if (!room_for(context, need, out, capacity, out_size, too_small, st)) return st;
   const std::string bytes = tp::serialize_signature(signature->signature);
   if (bytes.size() != need)
     return report(context, TM_ERROR_INTERNAL, "the signature took %zu bytes, not the %zu computed", bytes.size(), need);
-  std::memcpy(out, bytes.data(), bytes.size());
-  return TM_OK;
+  return copy_out(context, bytes, static_cast<char*>(out), capacity, out_size, too_small);
   TM_API_END(context)
 }
 
