@@ -451,34 +451,42 @@ class ShardedLibrary:
         except ValueError as e:  # the actor's proxy: "Worker holding Actor was lost"
             raise self._lost(shard, e) from None
 
-    def _result(self, shard, future):
-        """The call's result; a worker's exception re-raised here; ShardLost if the worker went away
-        (checked every poll_seconds while waiting, so a call to a dead worker cannot hang)."""
+    def _outcomes(self, futures):
+        """[(shard, ActorFuture)] -> per call its result or the exception to raise for it: a worker's
+        exception as raised there, ShardLost if the worker went away. All are awaited in one wait on
+        the client's event loop; every poll_seconds of waiting the shards' workers are checked, so a
+        call to a dead worker cannot hang."""
+
+        async def gather():
+            return await asyncio.gather(*(f for _, f in futures), return_exceptions=True)
+
         while True:
             try:
-                return future.result(timeout=self.poll_seconds)
-            except _Failure as e:
-                raise self._located(e.rebuild(), shard, self._placement[shard]) from None
+                outcomes = self._client.sync(gather, callback_timeout=self.poll_seconds)
+                break
             except (TimeoutError, asyncio.TimeoutError):  # the same class from Python 3.11
-                if not self._alive(shard):
-                    raise self._lost(shard) from None
-            except OSError as e:  # "Unable to contact Actor's worker", a closed comm
-                raise self._lost(shard, e) from None
+                for shard, _ in futures:
+                    if not self._alive(shard):
+                        raise self._lost(shard) from None
+        out = []
+        for (shard, _), outcome in zip(futures, outcomes):
+            if isinstance(outcome, _Failure):
+                outcome = self._located(outcome.rebuild(), shard, self._placement[shard])
+            elif isinstance(outcome, OSError):  # "Unable to contact Actor's worker", a closed comm
+                outcome = self._lost(shard, outcome)
+            elif isinstance(outcome, ValueError) and "Actor was lost" in str(outcome):
+                outcome = self._lost(shard, outcome)
+            out.append(outcome)
+        return out
 
     def _fan(self, calls):
         """[(shard, method, args)] sent at once; their results in order, or the first error once all
         have answered (so none is left running)."""
-        futures = [(shard, self._call(shard, method, args)) for shard, method, args in calls]
-        results, first = [], None
-        for shard, future in futures:
-            try:
-                results.append(self._result(shard, future))
-            except BaseException as e:
-                results.append(None)
-                first = first or e
-        if first is not None:
-            raise first
-        return results
+        outcomes = self._outcomes([(shard, self._call(shard, method, args)) for shard, method, args in calls])
+        for outcome in outcomes:
+            if isinstance(outcome, BaseException):
+                raise outcome
+        return outcomes
 
     def _all(self, method, *args):
         return self._fan([(n, method, args) for n in range(len(self._actors))])
@@ -522,20 +530,14 @@ class ShardedLibrary:
             args = ([ids[p] for p in positions], [items[p] for p in positions],
                     [labels[p] for p in positions] if labels is not None else None) + tuple(extra)
             calls.append((shard, method, args))
-        futures = [(shard, args[0], self._call(shard, method, args)) for shard, method, args in calls]
-        results, failed, done = [], None, []
-        for shard, shard_ids, future in futures:
-            try:
-                results.append(self._result(shard, future))
-                done.append((shard, shard_ids))
-            except BaseException as e:
-                failed = failed or e
-        if failed is not None:
+        outcomes = self._outcomes([(shard, self._call(shard, method, args)) for shard, method, args in calls])
+        failed = [o for o in outcomes if isinstance(o, BaseException)]
+        if failed:
             # all or nothing: the shards that took their batch give it back
-            for shard, shard_ids in done:
-                self._result(shard, self._call(shard, "remove", (shard_ids,)))
-            raise failed
-        return results
+            self._fan([(shard, "remove", (args[0],)) for (shard, _, args), o in zip(calls, outcomes)
+                       if not isinstance(o, BaseException)])
+            raise failed[0]
+        return outcomes
 
     def add(self, ids, signatures, labels=None):
         """Adds every (id, signature[, label]): signatures are Signatures of the library's kind or their
