@@ -342,6 +342,23 @@ def test_add_files_describes_each_mesh_on_its_shards_worker(ctx, client, tmp_pat
 
 
 @needs_dask
+def test_the_example_builds_a_library_of_generated_creatures_and_queries_it(client, ctx, tmp_path, capsys):
+    import argparse
+
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "examples", "dask_library.py")
+    spec = importlib.util.spec_from_file_location("dask_library", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    args = argparse.Namespace(folder=None, shards=2, seeds=1)
+    with example.build(client, args) as lib:
+        assert len(lib) == 6 and lib.label(0) == "biped1" and lib.label(5) == "table1"
+        mesh, name = example.query_mesh(ctx, argparse.Namespace(query=None, folder=None))
+        with mesh:
+            assert "biped" in name and lib.label(lib.query_mesh(mesh, 1)[0].id) == "biped1"
+    assert "built 6 entries" in capsys.readouterr().out
+
+
+@needs_dask
 def test_a_dead_worker_gives_a_clear_error_not_a_hang(client, entries, queries):
     # Last: it kills one of the module's two workers (its nanny starts another, with no shard).
     ids = sorted(entries)
