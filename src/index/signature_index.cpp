@@ -60,28 +60,50 @@ VpTree renumbered(const VpTree& tree, const std::vector<uint32_t>& new_slot, uin
   return out;
 }
 
+// "a, b or c" of the labels of the kinds whose entry stores them as `pick` says, in the table's order.
+template <class Pick>
+std::string kind_labels(const Pick& pick) {
+  size_t count = 0;
+  const KindEntry* const* kinds = kind_entries(&count);
+  std::vector<const char*> labels;
+  for (size_t i = 0; i < count; ++i)
+    if (pick(kinds[i]->index)) labels.push_back(kinds[i]->label);
+  std::string out;
+  for (size_t i = 0; i < labels.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == labels.size() ? " or " : ", ") + std::string(labels[i]);
+  return out;
+}
+
 }  // namespace
 
 bool index_kind_supported(SignatureKind kind, std::string* why) {
   const KindEntry* k = find_kind(kind);
   if (k && k->index != IndexStorage::kNone) return true;
-  if (why)
-    *why = !k ? "signature kind " + std::to_string(static_cast<uint32_t>(kind)) + " is unknown"
-              : std::string(k->label) +
-                    " signatures cannot be indexed: their distance is not a metric (it breaks the triangle "
-                    "inequality), so the tree's pruning would lose answers; index the heat, BDLA or D2 kind (or fused, "
-                    "served by filter-and-refine)";
+  if (!why) return false;
+  if (!k) {
+    *why = "signature kind " + std::to_string(static_cast<uint32_t>(kind)) + " is unknown";
+    return false;
+  }
+  const std::string exact =
+      kind_labels([](IndexStorage s) { return s != IndexStorage::kNone && s != IndexStorage::kRefine; });
+  const std::string refine = kind_labels([](IndexStorage s) { return s == IndexStorage::kRefine; });
+  *why = std::string(k->label) + " signatures cannot be indexed: " +
+         (k->metric ? std::string("no index store holds them")
+                    : std::string("their distance is not a metric (it breaks the triangle inequality), so the "
+                                  "tree's pruning would lose answers")) +
+         "; index the " + exact + " kind" + (refine.empty() ? "" : " (or " + refine + ", served by filter-and-refine)");
   return false;
 }
 
-// One query's state: the unpacked query and its centroid code (BDLA) or its packed values (vector
-// kinds), the k best so far (a max-heap by
-// (distance, id)) and the evaluations already made.
+// One query's state: the unpacked query and its centroid code (BDLA), its packed values (vector
+// kinds) or the query itself (whole signatures), the k best so far (a max-heap by (distance, id))
+// and the evaluations already made.
 struct SignatureIndex::Searcher : VpSearchVisitor {
   const SignatureIndex& index;
   UnpackedSignature query;
   std::vector<uint16_t> code;
   VectorQuery vquery;
+  const Signature* whole = nullptr;  // kSignatures: the caller's query, which outlives the search
   DistanceScratch scratch;
   size_t k = 0;             // 0: range query
   double range_radius = 0;  // range query radius
@@ -101,6 +123,8 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
                                             ": describe it with the index's kind");
     if (ix.vectors_) {
       vquery = ix.vectors_->pack(q);
+    } else if (ix.list_) {
+      whole = &q;
     } else {
       SignatureStore one;
       one.add(q);
@@ -113,8 +137,9 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
 
   double evaluate(uint32_t slot) {
     ++stats.exact_evaluations;
-    return index.vectors_ ? index.vectors_->distance(vquery, slot)
-                          : index.store_.distance(query, slot, index.options_.distance.bdla, scratch);
+    if (index.vectors_) return index.vectors_->distance(vquery, slot);
+    if (index.list_) return index.list_->distance(*whole, slot, scratch.solver);
+    return index.store_.distance(query, slot, index.options_.distance.bdla, scratch);
   }
   const std::pair<uint32_t, double>* find_seeded(uint32_t slot) const {
     if (seeded.empty()) return nullptr;
@@ -135,6 +160,7 @@ struct SignatureIndex::Searcher : VpSearchVisitor {
   }
   double lower_bound(uint32_t slot) override {
     if (!index.live_[slot] || find_seeded(slot)) return std::numeric_limits<double>::infinity();
+    if (index.list_) return 0;  // no bound but the tree's
     ++stats.lower_bounds;
     if (index.vectors_) return index.vectors_->lower_bound(vquery, slot);
     return index.bound_->lower_bound(code.data(), index.codes_.data() + static_cast<size_t>(slot) * code.size());
@@ -195,6 +221,8 @@ SignatureIndex::SignatureIndex(const IndexOptions& options) : options_(options) 
   } else if (entry.index == IndexStorage::kFeatures) {
     bound_ = std::make_unique<CentroidBound>(options.distance.bdla, options.bands_per_group);
     prefilter_ = std::make_unique<CentroidPrefilter>(*bound_, options.use_flann);
+  } else if (entry.index == IndexStorage::kSignatures) {
+    list_ = std::make_unique<SignatureList>(options.kind, options.distance);
   } else {
     vectors_ = std::make_unique<VectorStore>(options.kind, options.distance);
   }
@@ -209,6 +237,7 @@ SignatureIndex::SignatureIndex(SignatureIndex&& o) noexcept
       bound_(std::move(o.bound_)),
       store_(std::move(o.store_)),
       vectors_(std::move(o.vectors_)),
+      list_(std::move(o.list_)),
       ids_(std::move(o.ids_)),
       live_(std::move(o.live_)),
       codes_(std::move(o.codes_)),
@@ -227,6 +256,7 @@ SignatureIndex& SignatureIndex::operator=(SignatureIndex&& o) noexcept {
     bound_ = std::move(o.bound_);
     store_ = std::move(o.store_);
     vectors_ = std::move(o.vectors_);
+    list_ = std::move(o.list_);
     ids_ = std::move(o.ids_);
     live_ = std::move(o.live_);
     codes_ = std::move(o.codes_);
@@ -285,6 +315,18 @@ void SignatureIndex::id_table_insert(uint32_t slot) {
   table_[i] = slot;  // a tombstoned slot with the same id is replaced
 }
 
+VpTree::Distance SignatureIndex::slot_distance(std::vector<DistanceScratch>& scratch) const {
+  // Each callback holds two pointers at most, so std::function keeps it without allocating.
+  if (vectors_) return [v = vectors_.get()](uint32_t a, uint32_t b, uint32_t) { return v->distance(a, b); };
+  if (list_)
+    return [l = list_.get(), &scratch](uint32_t a, uint32_t b, uint32_t t) {
+      return l->distance(a, b, scratch[t].solver);
+    };
+  return [this, &scratch](uint32_t a, uint32_t b, uint32_t t) {
+    return store_.distance(a, b, options_.distance.bdla, scratch[t]);
+  };
+}
+
 void SignatureIndex::append_entry(uint64_t id, uint32_t slot) {
   ids_.push_back(id);
   live_.push_back(1);
@@ -328,25 +370,15 @@ void SignatureIndex::add(uint64_t id, const Signature& signature) {
   check_kind(signature, "this one is");
   const size_t slots_before = ids_.size(), live_before = live_count_;
   const bool had_layout = vectors_ && vectors_->has_layout();
-  const uint32_t slot = vectors_ ? vectors_->add(signature) : store_.add(signature);
+  const uint32_t slot = vectors_ ? vectors_->add(signature) : list_ ? list_->add(signature) : store_.add(signature);
   try {
     append_entry(id, slot);
     if (prefilter_) prefilter_->add(slot, codes_.data() + static_cast<size_t>(slot) * bound_->dims());
-    if (vectors_) {
-      const VectorStore& v = *vectors_;
-      tree_.insert(
-          slot, [&](uint32_t e) { return v.distance(slot, e); },
-          [&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); });
-    } else {
-      // One scratch serves both callbacks: the descent and a leaf split never overlap.
-      DistanceScratch scratch;
-      UnpackedSignature q;
-      store_.unpack(slot, q);
-      const GroundDistanceOptions& gd = options_.distance.bdla;
-      tree_.insert(
-          slot, [&](uint32_t e) { return store_.distance(q, e, gd, scratch); },
-          [&](uint32_t a, uint32_t b, uint32_t) { return store_.distance(a, b, gd, scratch); });
-    }
+    // One scratch serves both callbacks: the descent and a leaf split never overlap.
+    std::vector<DistanceScratch> scratch(1);
+    const VpTree::Distance distance = slot_distance(scratch);
+    tree_.insert(
+        slot, [&](uint32_t e) { return distance(slot, e, 0); }, distance);
   } catch (...) {
     // The tree may hold part of the insertion: rebuild it over the entries as before the call.
     drop_slots_from(slots_before, live_before);
@@ -361,6 +393,8 @@ void SignatureIndex::add(uint64_t id, const Signature& signature) {
 void SignatureIndex::drop_slots_from(size_t slots_before, size_t live_count_before) {
   if (vectors_)
     vectors_->truncate(slots_before);
+  else if (list_)
+    list_->truncate(slots_before);
   else
     store_.truncate(slots_before);
   ids_.resize(slots_before);
@@ -405,12 +439,16 @@ bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vect
   // Validate and pack everything before touching the index, so a bad signature changes nothing.
   SignatureStore staged;
   std::unique_ptr<VectorStore> staged_vectors;
+  std::unique_ptr<SignatureList> staged_list;
   if (vectors_) staged_vectors = std::make_unique<VectorStore>(vectors_->compacted({}));  // same layout, empty
+  if (list_) staged_list = std::make_unique<SignatureList>(list_->compacted({}));
   for (const Signature* s : signatures) {
     if (!s) fail(ErrorCode::kInvalidArgument, "index: null signature");
     check_kind(*s, "one of the batch is");
     if (staged_vectors)
       staged_vectors->add(*s);
+    else if (staged_list)
+      staged_list->add(*s);
     else
       staged.add(*s);
   }
@@ -419,9 +457,10 @@ bool SignatureIndex::add_batch(const std::vector<uint64_t>& ids, const std::vect
   const bool had_layout = vectors_ && vectors_->has_layout();
   try {
     if (staged_vectors && !had_layout && staged_vectors->has_layout()) vectors_->set_layout(staged_vectors->layout());
-    const size_t count = staged_vectors ? staged_vectors->size() : staged.size();
+    const size_t count = staged_vectors ? staged_vectors->size() : staged_list ? staged_list->size() : staged.size();
     for (uint32_t i = 0; i < count; ++i) {
       const uint32_t slot = staged_vectors ? vectors_->add_packed(staged_vectors->floats(i), staged_vectors->doubles(i))
+                            : staged_list  ? list_->add_staged(*staged_list, i)
                                            : store_.add_packed(staged.features(i), staged.feature_count(i));
       append_entry(ids[i], slot);
     }
@@ -488,16 +527,8 @@ void SignatureIndex::verify() const {
     return;
   }
   const uint32_t threads = std::max<uint32_t>(1, options_.num_threads);
-  std::string problem;
-  if (vectors_) {
-    const VectorStore& v = *vectors_;
-    problem = tree_.verify([&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); }, threads);
-  } else {
-    std::vector<DistanceScratch> scratch(threads);
-    const GroundDistanceOptions& gd = options_.distance.bdla;
-    problem = tree_.verify([&](uint32_t a, uint32_t b, uint32_t t) { return store_.distance(a, b, gd, scratch[t]); },
-                           threads);
-  }
+  std::vector<DistanceScratch> scratch(threads);
+  const std::string problem = tree_.verify(slot_distance(scratch), threads);
   if (!problem.empty()) fail(ErrorCode::kCorruptData, "index tree does not match its signatures: " + problem);
 }
 
@@ -518,19 +549,9 @@ void SignatureIndex::rebuild_locked(const Progress& progress) {
   VpTree built;
   VpTree::Progress tree_progress;
   if (progress) tree_progress = [&](size_t done, size_t total) { return progress(done, total); };
-  bool ok;
-  if (vectors_) {
-    const VectorStore& v = *vectors_;
-    ok = built.build(
-        keep, [&](uint32_t a, uint32_t b, uint32_t) { return v.distance(a, b); }, topt, tree_progress);
-  } else {
-    std::vector<DistanceScratch> scratch(threads);
-    const GroundDistanceOptions& gd = options_.distance.bdla;
-    ok = built.build(
-        keep, [&](uint32_t a, uint32_t b, uint32_t t) { return store_.distance(a, b, gd, scratch[t]); }, topt,
-        tree_progress);
-  }
-  if (!ok) fail(ErrorCode::kCancelled, "index build cancelled");
+  std::vector<DistanceScratch> scratch(threads);
+  if (!built.build(keep, slot_distance(scratch), topt, tree_progress))
+    fail(ErrorCode::kCancelled, "index build cancelled");
   keep = depth_first_slots(built);
   std::vector<uint32_t> new_slot(ids_.size(), kVpNone);
   for (uint32_t i = 0; i < keep.size(); ++i) new_slot[keep[i]] = i;
@@ -538,8 +559,11 @@ void SignatureIndex::rebuild_locked(const Progress& progress) {
   built.clear();
   SignatureStore store;
   std::unique_ptr<VectorStore> vectors;
+  std::unique_ptr<SignatureList> list;
   if (vectors_)
     vectors = std::make_unique<VectorStore>(vectors_->compacted(keep));
+  else if (list_)
+    list = std::make_unique<SignatureList>(list_->compacted(keep));
   else
     store = store_.compacted(keep);
   const size_t dims = bound_ ? bound_->dims() : 0;
@@ -566,6 +590,8 @@ void SignatureIndex::rebuild_locked(const Progress& progress) {
   // Nothing below allocates.
   if (vectors)
     vectors_ = std::move(vectors);
+  else if (list)
+    list_ = std::move(list);
   else
     store_ = std::move(store);
   ids_ = std::move(ids);
@@ -659,8 +685,10 @@ IndexMemory SignatureIndex::memory() const {
   }
   IndexMemory m;
   m.entries = live_count_;
-  m.signature_bytes = vectors_ ? vectors_->value_bytes() : store_.feature_bytes();
-  m.index_bytes = (vectors_ ? vectors_->bound_bytes() : store_.bookkeeping_bytes()) +
+  m.signature_bytes = vectors_ ? vectors_->value_bytes() : list_ ? list_->total_saved_bytes() : store_.feature_bytes();
+  m.index_bytes = (vectors_ ? vectors_->bound_bytes()
+                   : list_  ? list_->bookkeeping_bytes()
+                            : store_.bookkeeping_bytes()) +
                   ids_.capacity() * sizeof(uint64_t) + live_.capacity() + codes_.capacity() * sizeof(uint16_t) +
                   table_.capacity() * sizeof(uint32_t) + labels_.capacity() * sizeof(std::string) +
                   tree_.memory_bytes() + (prefilter_ ? prefilter_->memory_bytes() : 0);

@@ -1,11 +1,13 @@
 // An exact metric index over signatures of one metric kind (thesis Sec. 7.2): BDLA's EMD between
-// signatures of total mass 1 under the Eq. 5.18 norm, the heat kind's L1 + ShapeDNA distance and
-// D2's L1 are metrics, so a vantage-point tree prunes whole subtrees by the triangle inequality,
-// and a per-kind lower bound skips most of the rest without evaluating the distance: BDLA's
-// weighted-centroid bound (centroid_bound.h), the heat and D2 kinds' group sums
-// (vector_store.h). k-nearest and range queries return exactly what a brute-force scan returns
-// (same ids, same distances, ties broken by id). Kinds whose distance is not a metric (MLSD,
-// strings, MRG) are refused: the tree's pruning would lose answers.
+// signatures of total mass 1 under the Eq. 5.18 norm, the heat kind's L1 + ShapeDNA distance,
+// D2's L1 and TreeSha's graph-kernel distance are metrics, so a vantage-point tree prunes whole
+// subtrees by the triangle inequality. Where the kind's store has one, a per-kind lower bound
+// skips most of the rest without evaluating the distance: BDLA's weighted-centroid bound
+// (centroid_bound.h), the heat and D2 kinds' group sums (vector_store.h); the kinds kept as whole
+// signatures (IndexStorage::kSignatures, signature_list.h: TreeSha) have the tree's pruning alone.
+// k-nearest and range queries return exactly what a brute-force scan returns (same ids, same
+// distances, ties broken by id). Kinds whose distance is not a metric (MLSD, strings, MRG) are
+// refused: the tree's pruning would lose answers.
 //
 // Filter-and-refine (the fused kind, IndexStorage::kRefine in kinds/kind_table.h): its distance is
 // not a metric, but each fused signature holds a heat signature, so the index keeps an exact heat
@@ -24,6 +26,7 @@
 #pragma once
 
 #include "index/centroid_bound.h"
+#include "index/signature_list.h"
 #include "index/signature_store.h"
 #include "index/vector_store.h"
 #include "index/vp_tree.h"
@@ -72,15 +75,16 @@ struct IndexQueryStats {
 };
 
 struct IndexMemory {
-  size_t signature_bytes = 0;  // packed features or values
+  size_t signature_bytes = 0;  // packed features or values; whole signatures as their saved forms' bytes
   size_t index_bytes = 0;      // everything else: ids, codes or bound sums, tree, id table, labels, prefilter
   size_t entries = 0;
 };
 
 class CentroidPrefilter;
 
-// Whether an index can hold signatures of `kind` (its distance is a metric: BDLA, heat, D2). When it
-// cannot, `why` (if given) says so in a sentence.
+// Whether an index can hold signatures of `kind` (its entry names a store: every kind whose distance
+// is a metric, exactly, and fused by filter-and-refine). When it cannot, `why` (if given) says so in
+// a sentence that names the kinds it can hold.
 bool index_kind_supported(SignatureKind kind, std::string* why = nullptr);
 
 class SignatureIndex {
@@ -95,7 +99,8 @@ class SignatureIndex {
   size_t size() const;
 
   // Adds one entry into the built tree. Throws kInvalidArgument on a repeated id, a signature of
-  // another kind, or one the store refuses (signature_store.h, vector_store.h).
+  // another kind, or one the store refuses (signature_store.h, vector_store.h, signature_list.h);
+  // the index is then as before the call, as it is when anything else throws (a failing distance).
   void add(uint64_t id, const Signature& signature);
   // Adds many and rebuilds the tree once (threads and progress as in the options / callback).
   // Returns false when progress cancelled; the index is then as before the call, as it is when
@@ -133,6 +138,8 @@ class SignatureIndex {
   const SignatureIndex* filter() const { return filter_.get(); }
   // The vector kinds' layout (heat times, value counts); set by the first entry. Null for BDLA.
   const VectorStore* vectors() const { return vectors_.get(); }
+  // The kinds kept as whole signatures (IndexStorage::kSignatures); null for the others.
+  const SignatureList* signature_list() const { return list_.get(); }
   size_t tree_depth() const;
   bool uses_flann() const;
   std::vector<uint64_t> ids() const;  // live ids, ascending
@@ -148,6 +155,9 @@ class SignatureIndex {
   void check_kind(const Signature& s, const char* what) const;
   std::vector<IndexHit> refine_knn(const Signature& query, size_t k, IndexQueryStats* stats) const;
   std::vector<IndexHit> refine_brute_force(const Signature& query, size_t k, double radius) const;
+  // The distance between two slots by whichever store the index has, on per-thread scratch
+  // (scratch[thread]; it must outlive the callback): the tree's build, insert and verify.
+  VpTree::Distance slot_distance(std::vector<DistanceScratch>& scratch) const;
   void append_entry(uint64_t id, uint32_t slot);
   void drop_slots_from(size_t slots_before, size_t live_count_before);
   void rebuild_locked(const Progress& progress);
@@ -163,6 +173,7 @@ class SignatureIndex {
   std::unique_ptr<CentroidBound> bound_;  // kBdla
   SignatureStore store_;                  // kBdla
   std::unique_ptr<VectorStore> vectors_;  // kHeat, kD2
+  std::unique_ptr<SignatureList> list_;   // IndexStorage::kSignatures (kTreeSha)
   std::vector<uint64_t> ids_;             // per slot
   std::vector<uint8_t> live_;             // per slot: 0 = tombstone
   std::vector<uint16_t> codes_;           // kBdla, per slot: bound_.dims() centroid codes

@@ -26,11 +26,13 @@ namespace topomatch {
 
 // How SignatureIndex keeps a kind's signatures (index/signature_index.h).
 enum class IndexStorage : uint8_t {
-  kNone = 0,      // not indexable: the distance is not a metric
-  kFeatures = 1,  // weighted feature sets under the EMD (index/signature_store.h)
-  kVectors = 2,   // fixed-length values (index/vector_store.h)
-  kRefine = 3,    // not a metric, but holding a metric kind's signature (filter_part): served by
-                  // filter-and-refine, candidates from that kind re-ranked by this kind's distance
+  kNone = 0,        // not indexable: the distance is not a metric (any metric kind can be kSignatures)
+  kFeatures = 1,    // weighted feature sets under the EMD (index/signature_store.h)
+  kVectors = 2,     // fixed-length values (index/vector_store.h)
+  kRefine = 3,      // not a metric, but holding a metric kind's signature (filter_part): served by
+                    // filter-and-refine, candidates from that kind re-ranked by this kind's distance
+  kSignatures = 4,  // whole signatures under the kind's own distance, a metric, with no per-kind lower
+                    // bound: the tree's triangle-inequality pruning alone (index/signature_list.h)
 };
 
 // What a kind's describe gets beside the mesh: the options, where the BDLA partition goes when the
