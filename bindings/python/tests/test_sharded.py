@@ -158,6 +158,24 @@ def test_the_shards_live_in_both_worker_processes(client, library, entries):
 
 
 @needs_dask
+def test_the_shards_are_called_through_the_client_given_not_the_latest_one(client, ctx, entries, queries):
+    from distributed import Client
+
+    # A Dask actor's proxy binds to the process's latest Client unless told otherwise; bound to
+    # another client its replies wait on that client's event loop (18 ms a query, not 4).
+    other = Client(client.scheduler.address)  # now get_client()'s answer in this process
+    try:
+        with ShardedLibrary.create(client, shards=2) as lib:
+            assert all(actor._client is client for actor in lib._actors)  # Dask's Actor attribute
+            some = {i: entries[i] for i in (10, 21, 32, 903)}
+            lib.add(list(some), list(some.values()))
+            with one_index(ctx, some) as reference:
+                assert hits(lib.knn(queries[3], 4)) == hits(reference.knn(queries[3], 4))
+    finally:
+        other.close()
+
+
+@needs_dask
 def test_knn_equals_one_index_over_every_entry(library, single, queries, entries):
     n = len(entries)
     for query in queries:

@@ -27,7 +27,8 @@ reshard).
 Every worker needs this package importable and the shared library found (PYTHONPATH and
 TOPOMATCH_LIBRARY, as for examples/dask_describe.py); files given to load, save and add_files are
 opened by the workers, so they must see them at the same path (a network file system), unless
-files_on="client". This module imports Dask only through the client it is given.
+files_on="client". Dask is imported only when a library is made (create, load) or a shard asks
+where it is.
 """
 
 import asyncio
@@ -363,13 +364,20 @@ class ShardedLibrary:
             futures.append(client.submit(Shard, n, count, actor=True, workers=[address], allow_other_workers=False,
                                          pure=False, key="topomatch-shard-%d-of-%d-%s" % (n, count, token),
                                          **per_shard(n)))
+        from distributed import Actor
+
         actors = []
         try:
             for n, f in enumerate(futures):
-                try:
-                    actors.append(f.result())
-                except _Failure as e:
-                    raise cls._located(e.rebuild(), n, placement[n]) from None
+                # An actor's proxy binds to get_client(), the process's latest Client unless told:
+                # bound to another, its calls' replies are awaited on that client's event loop and
+                # each one waits for that loop's next wake-up (18 ms a query instead of 4 measured).
+                with client.as_current():
+                    try:
+                        f.result()  # the shard's constructor has run (its error raised here)
+                    except _Failure as e:
+                        raise cls._located(e.rebuild(), n, placement[n]) from None
+                    actors.append(Actor(Shard, placement[n], f.key))
         except BaseException:
             for f in futures:
                 f.release()
