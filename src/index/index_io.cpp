@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "index/centroid_prefilter.h"
+#include "index/signature_list.h"
 #include "kinds/kind_table.h"
 #include "kinds/signature_io.h"
 
@@ -233,7 +234,8 @@ struct IndexCodec {
     const size_t payload = ix.vectors_ ? ix.vectors_->layout().heat_times.size() * 8 +
                                              ix.ids_.size() * (4 * size_t(ix.vectors_->layout().floats) +
                                                                8 * size_t(ix.vectors_->layout().doubles))
-                                       : ix.store_.total_features() * kFeatureBytes;
+                           : ix.list_ ? ix.list_->total_saved_bytes()
+                                      : ix.store_.total_features() * kFeatureBytes;
     return kHeaderBytes + ix.ids_.size() * kSlotBytes + payload + ix.tree_.nodes().size() * kNodeBytes +
            ix.tree_.leaves().size() * kLeafBytes + leaf_entries * kLeafEntryBytes + label_bytes + 4;
   }
@@ -277,8 +279,9 @@ struct IndexCodec {
     Emitter w(std::move(sink));
     w.bytes(kMagic, 4);
     const VectorStore* vs = ix.vectors_.get();
+    const SignatureList* list = ix.list_.get();
     // BDLA indexes keep format version 1, so that older libraries still read them.
-    w.u16(vs ? 2 : 1);
+    w.u16(vs ? 2 : list ? 4 : 1);
     w.u16(kByteOrderMark);
     w.u32(static_cast<uint32_t>(ix.options_.kind));
     if (vs) {
@@ -288,6 +291,11 @@ struct IndexCodec {
       w.u32(static_cast<uint32_t>(l.heat_times.size()));
       w.f64(l.kind == SignatureKind::kHeat ? ix.options_.distance.heat.spectrum_weight : 0.0);
       for (int i = 0; i < 3; ++i) w.u64(0);
+    } else if (list) {
+      // The kind's distance options: no whole-signature kind's distance reads a field of
+      // DistanceOptions yet (TreeSha's kernel has its defaults), so the block is empty.
+      w.u32(0);
+      for (int i = 0; i < 5; ++i) w.u64(0);
     } else {
       w.u32(kHistogramBands);
       const GroundDistanceOptions& gd = ix.options_.distance.bdla;
@@ -298,7 +306,7 @@ struct IndexCodec {
     w.u64(ix.options_.seed);
     w.f64(ix.options_.max_dead_fraction);
     w.u64(ix.ids_.size());
-    w.u64(vs ? 0 : ix.store_.total_features());
+    w.u64(vs ? 0 : list ? list->total_saved_bytes() : ix.store_.total_features());
     w.u64(ix.tree_.nodes().size());
     w.u64(ix.tree_.leaves().size());
     w.u64(leaf_entries);
@@ -309,7 +317,9 @@ struct IndexCodec {
       for (double t : vs->layout().heat_times) w.f64(t);
     for (size_t s = 0; s < ix.ids_.size(); ++s) {
       w.u64(ix.ids_[s]);
-      w.u32(vs ? 1 : ix.store_.feature_count(static_cast<uint32_t>(s)));
+      w.u32(vs     ? 1
+            : list ? list->saved_bytes(static_cast<uint32_t>(s))
+                   : ix.store_.feature_count(static_cast<uint32_t>(s)));
       w.u8(ix.live_[s]);
       w.u8(0), w.u8(0), w.u8(0);
     }
@@ -320,6 +330,13 @@ struct IndexCodec {
         const double* d = vs->doubles(static_cast<uint32_t>(s));
         for (uint32_t i = 0; i < l.floats; ++i) w.f32(f[i]);
         for (uint32_t i = 0; i < l.doubles; ++i) w.f64(d[i]);
+      }
+    } else if (list) {
+      for (size_t s = 0; s < ix.ids_.size(); ++s) {
+        const std::string bytes = serialize_signature(list->signature(static_cast<uint32_t>(s)));
+        if (bytes.size() != list->saved_bytes(static_cast<uint32_t>(s)))
+          fail(ErrorCode::kInternal, "index: a signature's saved form is not the size its kind said");
+        w.bytes(bytes.data(), bytes.size());
       }
     } else {
       uint8_t record[kFeatureBytes];
@@ -372,9 +389,11 @@ struct IndexCodec {
       }
     }
     const uint32_t kind = r.u32();
-    // Version 1 holds BDLA signatures; version 2 the vector kinds (heat, D2).
+    // Version 1 holds BDLA signatures; version 2 the vector kinds (heat, D2); version 4 the kinds
+    // kept as whole signatures (TreeSha).
     const bool vector_kind = vector_store_kind(static_cast<SignatureKind>(kind));
-    if (version == 1 ? kind != static_cast<uint32_t>(SignatureKind::kBdla) : !vector_kind)
+    const bool list_kind = signature_list_kind(static_cast<SignatureKind>(kind));
+    if (version == 1 ? kind != static_cast<uint32_t>(SignatureKind::kBdla) : version == 2 ? !vector_kind : !list_kind)
       fail(ErrorCode::kVersionMismatch, "index: signature kind " + std::to_string(kind) +
                                             " is not one this library indexes in format version " +
                                             std::to_string(version));
@@ -385,7 +404,7 @@ struct IndexCodec {
     o.kind = static_cast<SignatureKind>(kind);
     VectorLayout layout;
     layout.kind = o.kind;
-    uint32_t time_count = 0;
+    uint32_t time_count = 0, option_bytes = 0;
     if (vector_kind) {
       layout.floats = r.u32();
       layout.doubles = r.u32();
@@ -396,6 +415,10 @@ struct IndexCodec {
         fail(ErrorCode::kMalformed, "index: reserved header bytes are not zero");
       if (time_count > kMaxHeatTimes || layout.floats > 4096 || layout.doubles > 4096)
         corrupt("vector layout out of range");
+    } else if (list_kind) {
+      option_bytes = r.u32();
+      if (r.u64() | r.u64() | r.u64() | r.u64() | r.u64())
+        fail(ErrorCode::kMalformed, "index: reserved header bytes are not zero");
     } else {
       if (r.u32() != static_cast<uint32_t>(kHistogramBands))
         fail(ErrorCode::kVersionMismatch, "index: other band count");
@@ -419,15 +442,21 @@ struct IndexCodec {
       if (c > body) fail(ErrorCode::kTruncated, "index: a section count exceeds the file size");
     if (vector_kind && features != 0) corrupt("a vector index with features");
     const uint64_t entry_bytes = 4 * uint64_t(layout.floats) + 8 * uint64_t(layout.doubles);
-    const uint64_t need = n * kSlotBytes + features * kFeatureBytes + 8 * uint64_t(time_count) + n * entry_bytes +
-                          node_count * kNodeBytes + leaf_count * kLeafBytes + leaf_entries * kLeafEntryBytes +
-                          label_bytes;
+    // Version 4's "features" are the signatures' bytes.
+    const uint64_t feature_bytes = list_kind ? 1 : kFeatureBytes;
+    const uint64_t need = n * kSlotBytes + features * feature_bytes + 8 * uint64_t(time_count) + option_bytes +
+                          n * entry_bytes + node_count * kNodeBytes + leaf_count * kLeafBytes +
+                          leaf_entries * kLeafEntryBytes + label_bytes;
     if (need > body)
       fail(ErrorCode::kTruncated,
            "index: " + std::to_string(body) + " bytes of data, the header needs " + std::to_string(need));
     if (need < body) fail(ErrorCode::kMalformed, "index: trailing bytes after the data");
     if (crc32c(data, size - 4) != stored_crc) corrupt("checksum mismatch");
     if (n > 0xFFFFFFF0u) corrupt("too many entries");
+    if (option_bytes != 0)
+      fail(ErrorCode::kVersionMismatch, "index: the file has " + std::to_string(option_bytes) + " bytes of " +
+                                            signature_kind_name(o.kind) +
+                                            " distance options; this library's distance of the kind has none");
 
     SignatureIndex ix = [&] {
       try {
@@ -457,12 +486,14 @@ struct IndexCodec {
       counts[s] = r.u32();
       ix.live_[s] = r.u8();
       if (r.u8() | r.u8() | r.u8()) fail(ErrorCode::kMalformed, "index: reserved bytes are not zero");
-      if (counts[s] == 0 || counts[s] > 65536 || (vector_kind && counts[s] != 1))
-        corrupt("entry with " + std::to_string(counts[s]) + " features");
+      if (list_kind ? counts[s] < kSignatureHeaderBytes + 4
+                    : counts[s] == 0 || counts[s] > 65536 || (vector_kind && counts[s] != 1))
+        corrupt("entry with " + std::to_string(counts[s]) + (list_kind ? " signature bytes" : " features"));
       if (ix.live_[s] > 1) corrupt("bad live flag");
       total += counts[s];
     }
-    if (!vector_kind && total != features) corrupt("feature counts do not add up");
+    if (!vector_kind && total != features)
+      corrupt(list_kind ? "signature lengths do not add up" : "feature counts do not add up");
     std::vector<PackedFeature> packed;
     if (vector_kind) {
       ix.vectors_->reserve(n);
@@ -475,10 +506,31 @@ struct IndexCodec {
           if (!std::isfinite(x = r.f64())) corrupt("non-finite value");
         ix.vectors_->add_packed(f.data(), d.data());
       }
+    } else if (list_kind) {
+      // Each entry through its kind's reader (its own header and checksum), then the list's checks.
+      ix.list_->reserve(n);
+      for (uint64_t s = 0; s < n; ++s) {
+        const std::string at = "entry at byte " + std::to_string(r.offset());
+        const uint8_t* bytes = r.take(counts[s]);
+        Signature signature;
+        try {
+          signature = deserialize_signature(bytes, counts[s]);
+        } catch (const Error& e) {
+          throw Error(e.code(), "index: " + at + ": " + e.what());
+        }
+        if (signature.kind() != o.kind) corrupt(at + " is of another kind");
+        try {
+          ix.list_->add(std::move(signature));
+        } catch (const Error& e) {
+          corrupt(at + ": " + e.what());
+        }
+        if (ix.list_->saved_bytes(static_cast<uint32_t>(s)) != counts[s])
+          corrupt(at + " does not save back to its own length");
+      }
     } else {
       ix.store_.reserve(n, features);
     }
-    for (uint64_t s = 0; !vector_kind && s < n; ++s) {
+    for (uint64_t s = 0; !vector_kind && !list_kind && s < n; ++s) {
       packed.resize(counts[s]);
       double mass = 0;
       const uint8_t* records = r.take(static_cast<size_t>(counts[s]) * kFeatureBytes);

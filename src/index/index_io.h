@@ -1,6 +1,7 @@
 // The saved form of a SignatureIndex: little-endian, self-describing, checksummed. Version 1 holds
 // BDLA signatures (and is still what BDLA indexes are written as); version 2 the vector kinds;
-// version 3 the filter-and-refine kinds.
+// version 3 the filter-and-refine kinds; version 4 the kinds kept as whole signatures. Each kind's
+// indexes are written in its version, so a library that reads the kind reads them.
 //
 // Version 1 (BDLA):
 //   offset  size  field
@@ -41,6 +42,22 @@
 //   144     ...   T times (f64); N slots as above with feature count 1; N entries: Q x f32, S x f64;
 //                 then the tree, labels and CRC as above
 //
+// Version 4 (the kinds kept as whole signatures, IndexStorage::kSignatures: TreeSha;
+// signature_list.h): as version 1 but for
+//   4       2     format version (4)
+//   8       4     signature kind (8, TreeSha)
+//   12      4     distance option bytes D: the fields of DistanceOptions the kind's distance reads.
+//                 TreeSha's reads none (DistanceOptions has no TreeSha field yet; its kernel's sigmas
+//                 are match/graph_kernel.h's defaults), so D = 0, and a loader refuses any other D
+//                 (kVersionMismatch: options its distance of the kind does not have)
+//   16      40    zero
+//   60      4     centroid bands per group (unused, kept as the options hold it)
+//   88      8     signature bytes S: the entries' lengths summed
+//   144     ...   D bytes of distance options; N slots as version 1's with the feature count replaced
+//                 by the entry's signature length (>= 28); N entries, back to back (S bytes): each
+//                 signature's own saved form (signature_io.h: header, payload, CRC), which loads
+//                 through its kind's reader; then the tree, labels and CRC as above
+//
 // Version 3 (filter-and-refine kinds: fused, filtered by heat; signature_index.h):
 //   0       4     magic "TMIX"
 //   4       2     format version (3)
@@ -70,12 +87,13 @@
 
 namespace topomatch {
 
-constexpr uint16_t kIndexFormatVersion = 3;  // the newest this library reads and writes
+constexpr uint16_t kIndexFormatVersion = 4;  // the newest this library reads and writes
 
 std::string serialize_index(const SignatureIndex& index);
-// serialize_index(index).size() from the index's counts, without encoding (versions 1 and 2: a
-// pass over the slots' labels and the tree's leaves, no signature is read; version 3 adds each
-// entry's serialized_signature_size).
+// serialize_index(index).size() from the index's counts, without encoding (versions 1, 2 and 4: a
+// pass over the slots' labels and the tree's leaves, no signature is read, version 4's lengths
+// being the serialized_signature_size each entry was added with; version 3 adds each entry's
+// serialized_signature_size).
 size_t serialized_index_size(const SignatureIndex& index);
 // Throws Error: kTruncated, kMalformed, kVersionMismatch (newer version, other byte order, other
 // kind), kCorruptData (checksum or structure).

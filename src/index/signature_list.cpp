@@ -30,18 +30,17 @@ SignatureList::SignatureList(SignatureKind kind, const DistanceOptions& options)
     fail(ErrorCode::kInvalidArgument, std::string("index: no signature list for ") + signature_kind_name(kind));
 }
 
-uint32_t SignatureList::add(const Signature& signature) {
+uint32_t SignatureList::add(Signature signature) {
   if (signature.kind() != kind_)
     fail(ErrorCode::kInvalidArgument, std::string("index holds ") + signature_kind_name(kind_) +
                                           " signatures; this one is " + signature_kind_name(signature.kind()));
   if (size() >= 0xFFFFFFF0u) fail(ErrorCode::kLimitExceeded, "index: too many entries");
-  Signature kept = signature;
-  entry_->quantize(kept);
-  const size_t bytes = entry_->saved_size(kept);  // throws for a signature the saved form refuses
+  entry_->quantize(signature);
+  const size_t bytes = entry_->saved_size(signature);  // throws for a signature the saved form refuses
   if (bytes > UINT32_MAX) fail(ErrorCode::kLimitExceeded, "index: a signature's saved form exceeds 4 GiB");
   grow(signatures_);
   grow(saved_bytes_);
-  signatures_.push_back(std::move(kept));
+  signatures_.push_back(std::move(signature));
   saved_bytes_.push_back(static_cast<uint32_t>(bytes));
   total_saved_bytes_ += bytes;
   return static_cast<uint32_t>(signatures_.size() - 1);

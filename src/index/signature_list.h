@@ -32,10 +32,10 @@ class SignatureList {
 
   SignatureKind kind() const { return kind_; }
 
-  // Appends a copy rounded to its saved form. Throws Error(kInvalidArgument) for another kind or a
-  // signature its kind's saved form refuses (e.g. a malformed tree), so every entry can be saved;
-  // the list is unchanged on any failure.
-  uint32_t add(const Signature& signature);
+  // Appends the signature (a copy, or the caller's moved in) rounded to its saved form. Throws
+  // Error(kInvalidArgument) for another kind or a signature its kind's saved form refuses (e.g. a
+  // malformed tree), so every entry can be saved; the list is unchanged on any failure.
+  uint32_t add(Signature signature);
   // Moves entry `slot` of a staged list of the same kind (add_batch's staging, checked by its add)
   // to the end of this one; that entry of `staged` is left empty. Allocates before it changes
   // anything, so the list is unchanged if it throws.
