@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <string>
 #include <vector>
@@ -212,6 +213,39 @@ TEST(IndexIoVersions, versions_one_to_three_are_written_as_before_version_four_a
     EXPECT_EQ(hits[0].id, 33u);
     EXPECT_EQ(hits[0].distance, 0.0);
     EXPECT_EQ(hits[1].id, 11u);
+  }
+}
+
+// A version 3 file whose filter index is an empty fused index, `depth` times over, each with a
+// valid checksum (what a forger can write): depth headers up to the filter index's length
+// (index_io.h), the empty index, then each level's CRC-32C, innermost first.
+std::string nested_refine_file(size_t depth) {
+  IndexOptions o;
+  o.kind = SignatureKind::kFused;
+  const std::string empty = serialize_index(SignatureIndex(o));
+  constexpr size_t kHead = 104;
+  std::string file(depth * (kHead + 4) + empty.size(), '\0');
+  std::copy(empty.begin(), empty.end(), file.begin() + static_cast<std::ptrdiff_t>(depth * kHead));
+  for (size_t level = 1; level <= depth; ++level) {
+    const size_t begin = (depth - level) * kHead, inner = empty.size() + (level - 1) * (kHead + 4);
+    const size_t end = begin + kHead + inner + 4;
+    std::copy(empty.begin(), empty.begin() + 96, file.begin() + static_cast<std::ptrdiff_t>(begin));
+    for (int b = 0; b < 8; ++b) file[begin + 96 + b] = static_cast<char>((uint64_t{inner} >> (8 * b)) & 0xff);
+    const uint32_t crc = crc32c(reinterpret_cast<const uint8_t*>(file.data()) + begin, end - begin - 4);
+    for (int b = 0; b < 4; ++b) file[end - 4 + b] = static_cast<char>(crc >> (8 * b));
+  }
+  return file;
+}
+
+TEST(IndexIoVersions, a_version_three_file_whose_filter_index_is_version_three_is_refused) {
+  const std::string empty = nested_refine_file(0);
+  EXPECT_EQ(deserialize_index(reinterpret_cast<const uint8_t*>(empty.data()), empty.size()).size(), 0u);
+  // 20,000 levels (2.2 MB) overflowed the stack when each level loaded the next before its kind was checked.
+  for (size_t depth : {1, 2, 20000}) {
+    const std::string file = nested_refine_file(depth);
+    EXPECT_EQ(testing::code_of([&] { deserialize_index(reinterpret_cast<const uint8_t*>(file.data()), file.size()); }),
+              ErrorCode::kCorruptData)
+        << depth;
   }
 }
 

@@ -190,7 +190,10 @@ struct IndexCodec {
     const uint64_t n = r.u64(), filter_bytes = r.u64();
     if (filter_bytes > r.remaining() - 4) corrupt("the filter index runs past the file");
     const uint8_t* filter_data = r.take(static_cast<size_t>(filter_bytes));
-    // The filter index is of a kind stored in format version 1 or 2, so this recursion stops here.
+    // The filter index is of an exact kind (version 1, 2 or 4), never itself filtered: refused
+    // before loading it, so that a forged file nesting version 3 files in each other cannot recurse
+    // as deep as it nests them (2 MB of them overflowed the stack).
+    if (filter_bytes >= 6 && get_le<uint16_t>(filter_data + 4) == 3) corrupt("the filter index is itself filtered");
     SignatureIndex filter = load(filter_data, static_cast<size_t>(filter_bytes));
     if (static_cast<uint32_t>(filter.options().kind) != filter_kind) corrupt("the filter index is of another kind");
     if (n != filter.size() || n > (r.remaining() - 4) / 12) corrupt("entry count does not match the filter index");
