@@ -2,7 +2,7 @@
 
     from distributed import Client
     from topomatch.sharded import ShardedLibrary
-    client = Client("tcp://host:8786")                     # or Client(LocalCluster(...))
+    client = Client("tcp://host:8786", direct_to_workers=True)   # or Client(LocalCluster(...), ...)
     with ShardedLibrary.create(client, shards=4, kind="heat") as library:
         library.add(ids, signatures, labels)               # routed by id, one batch per shard
         hits = library.knn(query, 10)                      # the exact top 10 of all shards
@@ -324,7 +324,9 @@ def _blob(signature):
 
 
 class ShardedLibrary:
-    """Shards of one signature kind, each an Index held by a Dask worker; made by create() or load().
+    """Shards of one signature kind, each an Index held by a Dask worker; made by create() or load()
+    over a synchronous distributed.Client (direct_to_workers=True spares each call a relay through
+    the scheduler).
 
     Queries (knn, knn_many, range, len, ids, label) may come from many threads at once; add, remove
     and save should come from one (as with one Index, whose writers wait for its queries, each shard
