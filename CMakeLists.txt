@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(topomatch VERSION 0.5.0 LANGUAGES C CXX)
+project(topomatch VERSION 0.6.0 LANGUAGES C CXX)
 
 # Built on its own, or embedded in a host's build (add_subdirectory, FetchContent). Embedded, it
 # builds the libraries only, leaves the host's build type, flags and install alone, and gives the

@@ -56,6 +56,9 @@
  *
  * Changes (pre-1.0: the minor version marks an ABI change; compare tm_version() with
  * TOPOMATCH_VERSION)
+ * - 0.6.0: TM_SIGNATURE_TREESHA (seed 004's TreeSha, indexed exactly: the index's saved format
+ *   version 4 holds kinds kept as whole signatures), its describe and distance links
+ *   (tm_treesha_describe_options, tm_treesha_distance_options: tm_options_type 12 and 13).
  * - 0.5.0: every kind's options as links (tm_options_type 2..11, each struct with its exported
  *   _init): the describe links tm_bdla_, tm_d2_, tm_mlsd_, tm_strings_ and tm_mrg_describe_options
  *   beside 0.4.0's heat one, and the distance links tm_heat_, tm_fused_, tm_mlsd_, tm_strings_ and
@@ -111,7 +114,7 @@
 #include <stdint.h>
 
 #define TOPOMATCH_VERSION_MAJOR 0
-#define TOPOMATCH_VERSION_MINOR 5
+#define TOPOMATCH_VERSION_MINOR 6
 #define TOPOMATCH_VERSION_PATCH 0
 #define TOPOMATCH_VERSION \
   (TOPOMATCH_VERSION_MAJOR * 10000 + TOPOMATCH_VERSION_MINOR * 100 + TOPOMATCH_VERSION_PATCH)
@@ -406,7 +409,13 @@ typedef int32_t tm_signature_kind;
  *         distance of lambda_i / i, a metric; isometry- and scale-invariant; no features and no
  *         correspondence. Files saved before format version 3 have no eigenvalues: two of them
  *         compare by the quantiles alone, one of them against a newer one is
- *         TM_ERROR_INVALID_ARGUMENT. */
+ *         TM_ERROR_INVALID_ARGUMENT.
+ *   TREESHA (0.6.0): TreeSha (seed 004): the tree of the autodiffusion function's maxima across
+ *         10 heat scales (persistence-filtered maxima, their basins, linked across consecutive
+ *         scales), node attributes degree and basin area, edge weights the scales an edge spans;
+ *         distance = sqrt(2 - 2 k(a, b)) of the normalised root-to-leaves shortest-path graph
+ *         kernel with Gaussian node and edge kernels, a metric (the kernel is positive definite),
+ *         indexed exactly; isometry- and scale-invariant; no features and no correspondence. */
 enum {
   TM_SIGNATURE_BDLA = 1,
   TM_SIGNATURE_D2 = 2,
@@ -414,7 +423,8 @@ enum {
   TM_SIGNATURE_STRINGS = 4,
   TM_SIGNATURE_MRG = 5,
   TM_SIGNATURE_FUSED = 6,
-  TM_SIGNATURE_HEAT = 7
+  TM_SIGNATURE_HEAT = 7,
+  TM_SIGNATURE_TREESHA = 8 /* 0.6.0 */
 };
 
 /* Progress of a long call: fraction in [0, 1] and the stage about to run (a static string).
@@ -496,7 +506,9 @@ typedef enum tm_options_type {
   TM_OPTIONS_FUSED_DISTANCE = 8,    /* tm_fused_distance_options (0.5.0) */
   TM_OPTIONS_MLSD_DISTANCE = 9,     /* tm_mlsd_distance_options (0.5.0) */
   TM_OPTIONS_STRINGS_DISTANCE = 10, /* tm_strings_distance_options (0.5.0) */
-  TM_OPTIONS_MRG_DISTANCE = 11      /* tm_mrg_distance_options (0.5.0) */
+  TM_OPTIONS_MRG_DISTANCE = 11,     /* tm_mrg_distance_options (0.5.0) */
+  TM_OPTIONS_TREESHA_DESCRIBE = 12, /* tm_treesha_describe_options (0.6.0) */
+  TM_OPTIONS_TREESHA_DISTANCE = 13  /* tm_treesha_distance_options (0.6.0) */
 } tm_options_type;
 
 /* What every chained options struct starts with. Fill a link with its _init (which sets type and
@@ -581,6 +593,21 @@ typedef struct tm_mrg_describe_options {
   uint32_t resolution;    /* R: 2^R mu intervals at the finest level, [1, 10], default 6 */
   uint32_t base_vertices; /* bases of the sampled integral geodesic, [1, 65536], default 128 */
 } tm_mrg_describe_options;
+
+/* 0.6.0: the TreeSha kind's describe parameters (the shared struct has none). The times are
+ * log-spaced in [min_time_factor ln 10 / lambda_max, max_time_factor ln 10 / lambda_1] of the
+ * unit-area mesh (TreeSha's Sec. 3.2). */
+typedef struct tm_treesha_describe_options {
+  uint32_t struct_size;
+  uint32_t type;          /* TM_OPTIONS_TREESHA_DESCRIBE (set by the init) */
+  const void* next;       /* the next link, or NULL */
+  uint32_t eigenpairs;    /* smallest Laplacian eigenpairs in the ADF's sum, [2, 1000], default 60 */
+  uint32_t times;         /* heat scales, [2, 64], default 10 */
+  double min_time_factor; /* finite, > 0, below max_time_factor, default 0.4 */
+  double max_time_factor; /* finite, above min_time_factor, default 4 */
+  double persistence;     /* maxima kept: persistence above this x the scale's mean ADF, [0, 1],
+                           * default 0.3 */
+} tm_treesha_describe_options;
 
 /* How two signatures are compared: the weights W1..W4 of Eq. 5.18, which must sum to 1. */
 typedef struct tm_distance_options {
@@ -668,6 +695,16 @@ typedef struct tm_mrg_distance_options {
   double weight;    /* w of sim = w min(area) + (1 - w) min(length), [0, 1], default 0.5 */
 } tm_mrg_distance_options;
 
+/* 0.6.0: TM_SIGNATURE_TREESHA: the widths of the graph kernel's Gaussians. */
+typedef struct tm_treesha_distance_options {
+  uint32_t struct_size;
+  uint32_t type;       /* TM_OPTIONS_TREESHA_DISTANCE (set by the init) */
+  const void* next;    /* the next link, or NULL */
+  double sigma_degree; /* node degrees, finite, > 0, default 3 */
+  double sigma_area;   /* basin area shares, finite, > 0, default 0.0256 */
+  double sigma_edge;   /* edge weights (scales spanned), finite, > 0, default 3 */
+} tm_treesha_distance_options;
+
 TM_API tm_status tm_describe_options_init(tm_describe_options* options, size_t struct_size) TM_NOEXCEPT;
 /* 0.4.0: the library's heat describe parameters and type = TM_OPTIONS_HEAT_DESCRIBE, next = NULL. */
 TM_API tm_status tm_heat_describe_options_init(tm_heat_describe_options* options, size_t struct_size) TM_NOEXCEPT;
@@ -685,6 +722,11 @@ TM_API tm_status tm_mlsd_distance_options_init(tm_mlsd_distance_options* options
 TM_API tm_status tm_strings_distance_options_init(tm_strings_distance_options* options,
                                                   size_t struct_size) TM_NOEXCEPT;
 TM_API tm_status tm_mrg_distance_options_init(tm_mrg_distance_options* options, size_t struct_size) TM_NOEXCEPT;
+/* 0.6.0: the TreeSha links' library defaults, their types, next = NULL. */
+TM_API tm_status tm_treesha_describe_options_init(tm_treesha_describe_options* options,
+                                                  size_t struct_size) TM_NOEXCEPT;
+TM_API tm_status tm_treesha_distance_options_init(tm_treesha_distance_options* options,
+                                                  size_t struct_size) TM_NOEXCEPT;
 
 /* Describe a mesh. Deterministic: the same mesh and options give a byte-identical signature. */
 TM_API tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const tm_describe_options* options,

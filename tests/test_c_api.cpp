@@ -44,7 +44,7 @@ TEST(CApi, version_matches_header) {
   std::snprintf(expected, sizeof expected, "%d.%d.%d", TOPOMATCH_VERSION_MAJOR, TOPOMATCH_VERSION_MINOR,
                 TOPOMATCH_VERSION_PATCH);
   EXPECT_STREQ(tm_version_string(), expected);
-  EXPECT_EQ(TOPOMATCH_VERSION, 500);  // 0.5.0: per-kind option links
+  EXPECT_EQ(TOPOMATCH_VERSION, 600);  // 0.6.0: the TreeSha kind and its links
 }
 
 TEST(CApi, capabilities_describe_the_kinds_of_this_build) {
@@ -55,10 +55,10 @@ TEST(CApi, capabilities_describe_the_kinds_of_this_build) {
   EXPECT_EQ(c.struct_size, sizeof c);
   EXPECT_EQ(c.version, tm_version());
   uint64_t all = 0;
-  for (int k = TM_SIGNATURE_BDLA; k <= TM_SIGNATURE_HEAT; ++k) all |= uint64_t{1} << k;
+  for (int k = TM_SIGNATURE_BDLA; k <= TM_SIGNATURE_TREESHA; ++k) all |= uint64_t{1} << k;
   EXPECT_EQ(c.signature_kinds, all);
-  EXPECT_EQ(c.metric_kinds,
-            (uint64_t{1} << TM_SIGNATURE_BDLA) | (uint64_t{1} << TM_SIGNATURE_D2) | (uint64_t{1} << TM_SIGNATURE_HEAT));
+  EXPECT_EQ(c.metric_kinds, (uint64_t{1} << TM_SIGNATURE_BDLA) | (uint64_t{1} << TM_SIGNATURE_D2) |
+                                (uint64_t{1} << TM_SIGNATURE_HEAT) | (uint64_t{1} << TM_SIGNATURE_TREESHA));
   EXPECT_TRUE(c.indexable_kinds & (uint64_t{1} << TM_SIGNATURE_BDLA));
   // The index needs a metric, or a kind it filters by one (fused, served by filter-and-refine).
   EXPECT_EQ(c.indexable_kinds & ~c.metric_kinds, uint64_t{1} << TM_SIGNATURE_FUSED);
@@ -67,8 +67,8 @@ TEST(CApi, capabilities_describe_the_kinds_of_this_build) {
   EXPECT_TRUE(c.with_flann == 0 || c.with_flann == 1);
   EXPECT_TRUE(c.with_assimp == 0 || c.with_assimp == 1);
 
-  const char* names[] = {"", "bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat"};
-  for (int k = TM_SIGNATURE_BDLA; k <= TM_SIGNATURE_HEAT; ++k) {
+  const char* names[] = {"", "bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat", "treesha"};
+  for (int k = TM_SIGNATURE_BDLA; k <= TM_SIGNATURE_TREESHA; ++k) {
     tm_signature_kind_info i;
     std::memset(&i, 0, sizeof i);
     i.struct_size = sizeof i;
@@ -91,7 +91,7 @@ TEST(CApi, capabilities_describe_the_kinds_of_this_build) {
   // Unknown kinds, NULL and small structs: refused with a message on the context-less slot.
   EXPECT_EQ(tm_signature_kind_get_info(0, &heat), TM_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(tm_context_last_error(nullptr)).find("tm_signature_kind"), std::string::npos);
-  EXPECT_EQ(tm_signature_kind_get_info(TM_SIGNATURE_HEAT + 1, &heat), TM_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(tm_signature_kind_get_info(TM_SIGNATURE_TREESHA + 1, &heat), TM_ERROR_INVALID_ARGUMENT);
   EXPECT_EQ(tm_capabilities(nullptr), TM_ERROR_INVALID_ARGUMENT);
   c.struct_size = 47;
   EXPECT_EQ(tm_capabilities(&c), TM_ERROR_INVALID_ARGUMENT);
@@ -483,9 +483,9 @@ TEST(CApiSizedInit, every_init_writes_at_most_struct_size_bytes) {
   check_init<tm_mesh_options>({tm_mesh_options_init, offsetof(tm_mesh_options, max_memory_bytes), "tm_mesh_options"});
   check_init<tm_mesh_view>({tm_mesh_view_init, sizeof(tm_mesh_view), "tm_mesh_view"});
   check_init<tm_creature_options>({tm_creature_options_init, sizeof(tm_creature_options), "tm_creature_options"});
-  check_init<tm_describe_options>(
-      {tm_describe_options_init, offsetof(tm_describe_options, d2_sample_pairs), "tm_describe_options",
-       offsetof(tm_describe_options, proxy_vertices) + sizeof(uint32_t)});
+  check_init<tm_describe_options>({tm_describe_options_init, offsetof(tm_describe_options, d2_sample_pairs),
+                                   "tm_describe_options",
+                                   offsetof(tm_describe_options, proxy_vertices) + sizeof(uint32_t)});
   check_init<tm_heat_describe_options>(
       {tm_heat_describe_options_init, sizeof(tm_heat_describe_options), "tm_heat_describe_options"});
   check_init<tm_distance_options>(

@@ -237,7 +237,7 @@ TEST(CApiKindOptions, capabilities_list_the_link_types_this_build_reads) {
   c.struct_size = sizeof c;
   ASSERT_EQ(tm_capabilities(&c), TM_OK);
   uint64_t want = 0;
-  for (int t = TM_OPTIONS_HEAT_DESCRIBE; t <= TM_OPTIONS_MRG_DISTANCE; ++t) want |= uint64_t{1} << t;
+  for (int t = TM_OPTIONS_HEAT_DESCRIBE; t <= TM_OPTIONS_TREESHA_DISTANCE; ++t) want |= uint64_t{1} << t;
   EXPECT_EQ(c.options_types, want);
   // 0.4.0's 48-byte struct gets no mask.
   alignas(tm_capabilities_info) unsigned char old[sizeof c];
@@ -972,3 +972,105 @@ TEST(CApiKindOptions, a_distance_struct_of_the_0_4_0_layout_chains_nothing) {
 }
 
 }  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// TreeSha (0.6.0)
+
+// Its links start from the library's defaults; a describe link changes the tree and a distance
+// link the distance, each checked; an index of the kind keeps its kernel widths across a save.
+TEST(CApiKindOptions, treesha_links_reach_describe_distance_and_the_saved_index) {
+  expect_link_init(tm_treesha_describe_options_init, TM_OPTIONS_TREESHA_DESCRIBE, "tm_treesha_describe_options");
+  expect_link_init(tm_treesha_distance_options_init, TM_OPTIONS_TREESHA_DISTANCE, "tm_treesha_distance_options");
+  const auto dl = init_link(tm_treesha_describe_options_init);
+  const topomatch::TreeShaOptions t;
+  EXPECT_EQ(dl.eigenpairs, t.eigenpairs);
+  EXPECT_EQ(dl.times, t.times);
+  EXPECT_EQ(dl.min_time_factor, t.min_time_factor);
+  EXPECT_EQ(dl.max_time_factor, t.max_time_factor);
+  EXPECT_EQ(dl.persistence, t.persistence);
+  const auto kl = init_link(tm_treesha_distance_options_init);
+  const topomatch::GraphKernelOptions g;
+  EXPECT_EQ(kl.sigma_degree, g.sigma_degree);
+  EXPECT_EQ(kl.sigma_area, g.sigma_area);
+  EXPECT_EQ(kl.sigma_edge, g.sigma_edge);
+
+  tm_context* ctx = nullptr;
+  ASSERT_EQ(tm_context_create(nullptr, &ctx), TM_OK);
+  {
+    const Pair p(ctx, TM_SIGNATURE_TREESHA);
+    ASSERT_TRUE(p.a && p.b);
+    const double d0 = p.distance(nullptr);
+    tm_distance_options o = distance_defaults();
+    auto wide = kl;
+    wide.sigma_area = 1.0;
+    o.next = &wide;
+    const double d1 = p.distance(&o);
+    EXPECT_GT(d0, 0.0);
+    EXPECT_GE(d1, 0.0);
+    EXPECT_NE(d0, d1);
+    auto bad = kl;
+    bad.sigma_edge = 0;
+    o.next = &bad;
+    EXPECT_EQ(p.distance_status(&o), TM_ERROR_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(tm_context_last_error(ctx)).find("tm_treesha_distance_options"), std::string::npos)
+        << tm_context_last_error(ctx);
+
+    // Four scales instead of ten: another tree; a persistence above 1 is refused.
+    tm_describe_options d = describe_of(TM_SIGNATURE_TREESHA);
+    auto four = dl;
+    four.times = 4;
+    d.next = &four;
+    tm_mesh* m = creature(ctx, 1);
+    tm_signature* s4 = nullptr;
+    ASSERT_EQ(tm_signature_compute(ctx, m, &d, &s4), TM_OK) << tm_context_last_error(ctx);
+    size_t n4 = 0, n10 = 0;
+    ASSERT_EQ(tm_signature_serialize(ctx, s4, nullptr, 0, &n4), TM_OK);
+    ASSERT_EQ(tm_signature_serialize(ctx, p.a, nullptr, 0, &n10), TM_OK);
+    EXPECT_NE(n4, n10);
+    auto high = dl;
+    high.persistence = 2;
+    d.next = &high;
+    tm_signature* refused = nullptr;
+    EXPECT_EQ(tm_signature_compute(ctx, m, &d, &refused), TM_ERROR_INVALID_ARGUMENT);
+    EXPECT_EQ(refused, nullptr);
+    tm_signature_destroy(s4);
+    tm_mesh_destroy(m);
+
+    // The index: exact distances with the wide kernel, kept by the saved form and read back.
+    tm_index_options io;
+    tm_index_options_init(&io, sizeof io);
+    io.kind = TM_SIGNATURE_TREESHA;
+    tm_distance_options od = distance_defaults();
+    od.next = &wide;
+    io.distance = &od;
+    tm_index* ix = nullptr;
+    ASSERT_EQ(tm_index_create(ctx, &io, &ix), TM_OK) << tm_context_last_error(ctx);
+    ASSERT_EQ(tm_index_add(ctx, ix, 1, p.a), TM_OK) << tm_context_last_error(ctx);
+    ASSERT_EQ(tm_index_add(ctx, ix, 2, p.b), TM_OK) << tm_context_last_error(ctx);
+    size_t bytes = 0;
+    ASSERT_EQ(tm_index_serialize(ctx, ix, nullptr, 0, &bytes), TM_OK);
+    std::vector<unsigned char> saved(bytes);
+    ASSERT_EQ(tm_index_serialize(ctx, ix, saved.data(), saved.size(), &bytes), TM_OK);
+    tm_index* back = nullptr;
+    ASSERT_EQ(tm_index_deserialize(ctx, saved.data(), saved.size(), &back), TM_OK) << tm_context_last_error(ctx);
+    for (const tm_index* each : {static_cast<const tm_index*>(ix), static_cast<const tm_index*>(back)}) {
+      tm_index_hit hits[2];
+      size_t count = 0;
+      ASSERT_EQ(tm_index_knn(ctx, each, p.a, 2, hits, 2, &count, nullptr), TM_OK) << tm_context_last_error(ctx);
+      ASSERT_EQ(count, 2u);
+      EXPECT_EQ(hits[0].id, 1u);
+      EXPECT_EQ(hits[0].distance, 0.0);
+      EXPECT_EQ(hits[1].id, 2u);
+      EXPECT_EQ(hits[1].distance, d1);
+    }
+    tm_distance_options got = distance_defaults();
+    auto got_link = kl;
+    got.next = &got_link;
+    ASSERT_EQ(tm_index_get_distance_options(ctx, back, &got), TM_OK) << tm_context_last_error(ctx);
+    EXPECT_EQ(got_link.sigma_area, 1.0);
+    EXPECT_EQ(got_link.sigma_degree, kl.sigma_degree);
+    tm_index_destroy(back);
+    tm_index_destroy(ix);
+  }
+  tm_context_destroy(ctx);
+}

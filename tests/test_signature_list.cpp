@@ -323,6 +323,10 @@ TEST(SignatureListIndex, a_failing_add_or_batch_leaves_the_index_unchanged) {
   expect_exact(index, query);
 }
 
+// Where the slots start in version 4: after the 144-byte header and TreeSha's three distance
+// parameters (f64).
+constexpr size_t kSlots = 144 + 3 * 8;
+
 // Node 0's ranges sit after the header, the slots and the signatures (index_io.h, version 4).
 size_t nodes_offset(const std::string& bytes) {
   const auto u64 = [&](size_t at) {
@@ -330,7 +334,7 @@ size_t nodes_offset(const std::string& bytes) {
     for (int b = 7; b >= 0; --b) v = v << 8 | static_cast<uint8_t>(bytes[at + b]);
     return v;
   };
-  return 144 + 16 * u64(80) + u64(88);
+  return kSlots + 16 * u64(80) + u64(88);
 }
 
 void reseal(std::string& bytes) {
@@ -426,20 +430,24 @@ TEST(SignatureListIndex, saved_form_round_trips_and_refuses_every_corruption_and
           << "byte " << i << ": " << static_cast<int>(code);
   }
   EXPECT_EQ(code_of([&] { load(good + "x"); }), ErrorCode::kMalformed);
-  // Behind a valid checksum: distance options this library does not have, an entry whose own
+  // Behind a valid checksum: a fourth distance parameter, a kernel width of 0, an entry whose own
   // checksum fails, an entry shorter than a signature, a signature of another kind.
   std::string options = good;
-  options[12] = 8;
-  options.insert(144, 8, '\0');
+  options[12] = 32;
+  options.insert(kSlots, 8, '\0');
   reseal(options);
-  EXPECT_EQ(code_of([&] { load(options); }), ErrorCode::kVersionMismatch);
-  const size_t first = 144 + 16 * few.size();  // the first entry's signature
+  EXPECT_EQ(code_of([&] { load(options); }), ErrorCode::kCorruptData);
+  std::string zero_width = good;
+  for (int b = 0; b < 8; ++b) zero_width[144 + b] = 0;  // sigma_degree = 0
+  reseal(zero_width);
+  EXPECT_EQ(code_of([&] { load(zero_width); }), ErrorCode::kCorruptData);
+  const size_t first = kSlots + 16 * few.size();  // the first entry's signature
   std::string inner = good;
   inner[first + 40] ^= 0x01;
   reseal(inner);
   EXPECT_EQ(code_of([&] { load(inner); }), ErrorCode::kCorruptData);
   std::string short_slot = good;
-  for (int b = 0; b < 4; ++b) short_slot[144 + 8 + b] = b == 0 ? 20 : 0;  // slot 0's signature length: 20
+  for (int b = 0; b < 4; ++b) short_slot[kSlots + 8 + b] = b == 0 ? 20 : 0;  // slot 0's signature length: 20
   reseal(short_slot);
   EXPECT_EQ(code_of([&] { load(short_slot); }), ErrorCode::kCorruptData);
   try {

@@ -371,7 +371,7 @@ ErrorCode load_code(const std::string& b) {
   return code_of([&] { deserialize_signature(reinterpret_cast<const uint8_t*>(b.data()), b.size()); });
 }
 
-TEST(TreeShaKind, entry_is_registered_as_a_metric_with_features_and_no_index_store) {
+TEST(TreeShaKind, entry_is_registered_as_a_metric_with_features_kept_whole_by_the_index) {
   const KindEntry* k = find_kind("treesha");
   ASSERT_NE(k, nullptr);
   EXPECT_EQ(k, find_kind(SignatureKind::kTreeSha));
@@ -381,7 +381,7 @@ TEST(TreeShaKind, entry_is_registered_as_a_metric_with_features_and_no_index_sto
   EXPECT_FALSE(k->correspondence);
   EXPECT_EQ(k->format_version, 1u);
   EXPECT_EQ(k->versions_read, 1u << 1);
-  EXPECT_EQ(k->index, IndexStorage::kNone);
+  EXPECT_EQ(k->index, IndexStorage::kSignatures);
   EXPECT_STREQ(signature_kind_name(SignatureKind::kTreeSha), "TreeSha");
 }
 

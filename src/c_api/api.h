@@ -388,6 +388,22 @@ struct Layouts<tm_mrg_distance_options> {
   };
 };
 static_assert(Layouts<tm_mrg_distance_options>::ends[0] == TM_FIELD_END(tm_mrg_distance_options, weight), "layout");
+template <>
+struct Layouts<tm_treesha_describe_options> {
+  static constexpr size_t ends[] = {
+      48,  // 0.6.0: persistence
+  };
+};
+static_assert(Layouts<tm_treesha_describe_options>::ends[0] == TM_FIELD_END(tm_treesha_describe_options, persistence),
+              "layout");
+template <>
+struct Layouts<tm_treesha_distance_options> {
+  static constexpr size_t ends[] = {
+      40,  // 0.6.0: sigma_edge
+  };
+};
+static_assert(Layouts<tm_treesha_distance_options>::ends[0] == TM_FIELD_END(tm_treesha_distance_options, sigma_edge),
+              "layout");
 
 // tm_distance_options (read, and written by tm_index_get_distance_options)
 template <>
@@ -502,6 +518,8 @@ TM_CHECK_LAYOUTS(tm_fused_distance_options);
 TM_CHECK_LAYOUTS(tm_mlsd_distance_options);
 TM_CHECK_LAYOUTS(tm_strings_distance_options);
 TM_CHECK_LAYOUTS(tm_mrg_distance_options);
+TM_CHECK_LAYOUTS(tm_treesha_describe_options);
+TM_CHECK_LAYOUTS(tm_treesha_distance_options);
 TM_CHECK_LAYOUTS(tm_distance_options);
 TM_CHECK_LAYOUTS(tm_batch_options);
 TM_CHECK_LAYOUTS(tm_index_options);
@@ -590,6 +608,8 @@ tm_fused_distance_options fused_distance_defaults();
 tm_mlsd_distance_options mlsd_distance_defaults();
 tm_strings_distance_options strings_distance_defaults();
 tm_mrg_distance_options mrg_distance_defaults();
+tm_treesha_describe_options treesha_describe_defaults();
+tm_treesha_distance_options treesha_distance_defaults();
 
 // The links read from one chain, each over its defaults; `given` has bit t for each type t read.
 struct OptionLinks {
@@ -605,6 +625,8 @@ struct OptionLinks {
   tm_mlsd_distance_options mlsd_distance = mlsd_distance_defaults();
   tm_strings_distance_options strings_distance = strings_distance_defaults();
   tm_mrg_distance_options mrg_distance = mrg_distance_defaults();
+  tm_treesha_describe_options treesha_describe = treesha_describe_defaults();
+  tm_treesha_distance_options treesha_distance = treesha_distance_defaults();
   bool has(uint32_t type) const { return (given >> type) & 1u; }
 };
 

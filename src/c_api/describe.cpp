@@ -256,6 +256,17 @@ bool to_describe_kinds(const tm_context* ctx, const tm_describe_options& o, cons
       TM_LINK_REQUIRE(h.spectrum < h.eigenpairs, "heat_spectrum must be below heat_eigenpairs");
     }
   }
+  if (links.has(TM_OPTIONS_TREESHA_DESCRIBE)) {  // the shared struct has no TreeSha fields
+    const tm_treesha_describe_options& x = links.treesha_describe;
+    d.treesha.eigenpairs = x.eigenpairs;
+    d.treesha.times = x.times;
+    d.treesha.min_time_factor = x.min_time_factor;
+    d.treesha.max_time_factor = x.max_time_factor;
+    d.treesha.persistence = x.persistence;
+    if (!check_link(
+            ctx, "tm_treesha_describe_options", [&] { tp::check_tree_sha_options(d.treesha); }, st))
+      return false;
+  }
   return true;
 }
 #undef TM_LINK_REQUIRE
@@ -281,7 +292,8 @@ tm_status tm_signature_compute(tm_context* context, const tm_mesh* mesh, const t
              "tm_describe_options.struct_size is below the first release's (use tm_describe_options_init)");
   TM_REQUIRE(context, o.kind >= 0 && tp::find_kind(static_cast<tp::SignatureKind>(o.kind)),
              "unknown tm_signature_kind (TM_SIGNATURE_BDLA, TM_SIGNATURE_D2, TM_SIGNATURE_MLSD, "
-             "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG, TM_SIGNATURE_FUSED or TM_SIGNATURE_HEAT)");
+             "TM_SIGNATURE_STRINGS, TM_SIGNATURE_MRG, TM_SIGNATURE_FUSED, TM_SIGNATURE_HEAT or "
+             "TM_SIGNATURE_TREESHA)");
   OptionLinks links;
   tp::DescribeOptions d;
   d.kind = static_cast<tp::SignatureKind>(o.kind);

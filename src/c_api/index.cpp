@@ -240,6 +240,9 @@ tm_status tm_index_get_distance_options(tm_context* context, const tm_index* ind
   links.mlsd_distance.w_s = x.mlsd.w_s;
   links.strings_distance.alpha = x.strings.alpha;
   links.mrg_distance.weight = x.reeb.weight;
+  links.treesha_distance.sigma_degree = x.treesha.sigma_degree;
+  links.treesha_distance.sigma_area = x.treesha.sigma_area;
+  links.treesha_distance.sigma_edge = x.treesha.sigma_edge;
   write_result(out, d);
   // The header types next as const (it is read everywhere else); here the caller's links are its
   // own writable structs, as the header says.

@@ -125,6 +125,26 @@ tm_mrg_distance_options mrg_distance_defaults() {
   return o;
 }
 
+tm_treesha_describe_options treesha_describe_defaults() {
+  auto o = link_head<tm_treesha_describe_options>(TM_OPTIONS_TREESHA_DESCRIBE);
+  const tp::TreeShaOptions d;
+  o.eigenpairs = d.eigenpairs;
+  o.times = d.times;
+  o.min_time_factor = d.min_time_factor;
+  o.max_time_factor = d.max_time_factor;
+  o.persistence = d.persistence;
+  return o;
+}
+
+tm_treesha_distance_options treesha_distance_defaults() {
+  auto o = link_head<tm_treesha_distance_options>(TM_OPTIONS_TREESHA_DISTANCE);
+  const tp::GraphKernelOptions d;
+  o.sigma_degree = d.sigma_degree;
+  o.sigma_area = d.sigma_area;
+  o.sigma_edge = d.sigma_edge;
+  return o;
+}
+
 }  // namespace topomatch::capi
 
 namespace {
@@ -165,6 +185,8 @@ const LinkType kLinkTypes[] = {
     TM_LINK(tm_mlsd_distance_options, mlsd_distance, TM_OPTIONS_MLSD_DISTANCE, Chain::kDistance),
     TM_LINK(tm_strings_distance_options, strings_distance, TM_OPTIONS_STRINGS_DISTANCE, Chain::kDistance),
     TM_LINK(tm_mrg_distance_options, mrg_distance, TM_OPTIONS_MRG_DISTANCE, Chain::kDistance),
+    TM_LINK(tm_treesha_describe_options, treesha_describe, TM_OPTIONS_TREESHA_DESCRIBE, Chain::kDescribe),
+    TM_LINK(tm_treesha_distance_options, treesha_distance, TM_OPTIONS_TREESHA_DISTANCE, Chain::kDistance),
 };
 #undef TM_LINK
 
@@ -265,6 +287,8 @@ TM_LINK_INIT(tm_fused_distance_options, fused_distance_defaults)
 TM_LINK_INIT(tm_mlsd_distance_options, mlsd_distance_defaults)
 TM_LINK_INIT(tm_strings_distance_options, strings_distance_defaults)
 TM_LINK_INIT(tm_mrg_distance_options, mrg_distance_defaults)
+TM_LINK_INIT(tm_treesha_describe_options, treesha_describe_defaults)
+TM_LINK_INIT(tm_treesha_distance_options, treesha_distance_defaults)
 #undef TM_LINK_INIT
 
 }  // extern "C"

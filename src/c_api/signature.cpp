@@ -80,6 +80,14 @@ bool to_distance(const tm_context* ctx, const tm_distance_options* options, tp::
             ctx, "tm_mrg_distance_options", [&] { tp::check_reeb_distance_options(out.reeb); }, st))
       return false;
   }
+  if (links.has(TM_OPTIONS_TREESHA_DISTANCE)) {
+    out.treesha.sigma_degree = links.treesha_distance.sigma_degree;
+    out.treesha.sigma_area = links.treesha_distance.sigma_area;
+    out.treesha.sigma_edge = links.treesha_distance.sigma_edge;
+    if (!check_link(
+            ctx, "tm_treesha_distance_options", [&] { tp::check_graph_kernel_options(out.treesha); }, st))
+      return false;
+  }
   if (links.has(TM_OPTIONS_FUSED_DISTANCE)) {
     out.fused.strings_weight = links.fused_distance.strings_weight;
     out.fused.heat_exponent = links.fused_distance.heat_exponent;

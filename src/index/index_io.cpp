@@ -123,6 +123,12 @@ class Emitter {
 }  // namespace
 
 struct IndexCodec {
+  // Version 4: the distance parameters of the index's kind (KindEntry::distance_parameters).
+  static std::vector<double> list_parameters(const SignatureIndex& ix) {
+    const KindEntry& entry = kind_entry(ix.options_.kind);
+    return entry.distance_parameters ? entry.distance_parameters(ix.options_.distance) : std::vector<double>{};
+  }
+
   // Format version 3, the filter-and-refine kinds (index_io.h): the filter index's saved form and
   // each entry's own signature, by increasing id.
   static constexpr size_t kRefineHeaderBytes = 104;
@@ -237,7 +243,7 @@ struct IndexCodec {
     const size_t payload = ix.vectors_ ? ix.vectors_->layout().heat_times.size() * 8 +
                                              ix.ids_.size() * (4 * size_t(ix.vectors_->layout().floats) +
                                                                8 * size_t(ix.vectors_->layout().doubles))
-                           : ix.list_ ? ix.list_->total_saved_bytes()
+                           : ix.list_ ? 8 * list_parameters(ix).size() + ix.list_->total_saved_bytes()
                                       : ix.store_.total_features() * kFeatureBytes;
     return kHeaderBytes + ix.ids_.size() * kSlotBytes + payload + ix.tree_.nodes().size() * kNodeBytes +
            ix.tree_.leaves().size() * kLeafBytes + leaf_entries * kLeafEntryBytes + label_bytes + 4;
@@ -295,9 +301,8 @@ struct IndexCodec {
       w.f64(l.kind == SignatureKind::kHeat ? ix.options_.distance.heat.spectrum_weight : 0.0);
       for (int i = 0; i < 3; ++i) w.u64(0);
     } else if (list) {
-      // The kind's distance options: no whole-signature kind's distance reads a field of
-      // DistanceOptions yet (TreeSha's kernel has its defaults), so the block is empty.
-      w.u32(0);
+      // The bytes of the kind's distance parameters, written after the header.
+      w.u32(static_cast<uint32_t>(8 * list_parameters(ix).size()));
       for (int i = 0; i < 5; ++i) w.u64(0);
     } else {
       w.u32(kHistogramBands);
@@ -318,6 +323,8 @@ struct IndexCodec {
     w.u64(0);
     if (vs)
       for (double t : vs->layout().heat_times) w.f64(t);
+    if (list)
+      for (double p : list_parameters(ix)) w.f64(p);
     for (size_t s = 0; s < ix.ids_.size(); ++s) {
       w.u64(ix.ids_[s]);
       w.u32(vs     ? 1
@@ -456,10 +463,24 @@ struct IndexCodec {
     if (need < body) fail(ErrorCode::kMalformed, "index: trailing bytes after the data");
     if (crc32c(data, size - 4) != stored_crc) corrupt("checksum mismatch");
     if (n > 0xFFFFFFF0u) corrupt("too many entries");
-    if (option_bytes != 0)
-      fail(ErrorCode::kVersionMismatch, "index: the file has " + std::to_string(option_bytes) + " bytes of " +
-                                            signature_kind_name(o.kind) +
-                                            " distance options; this library's distance of the kind has none");
+    if (list_kind) {  // the kind's distance parameters, right after the header
+      const KindEntry& entry = kind_entry(o.kind);
+      if (option_bytes % 8 != 0 || option_bytes > 8 * 64) corrupt("distance parameters out of range");
+      std::vector<double> parameters(option_bytes / 8);
+      for (double& p : parameters) p = r.f64();
+      if (!entry.set_distance_parameters) {
+        if (!parameters.empty())
+          fail(ErrorCode::kVersionMismatch, "index: the file has " + std::to_string(parameters.size()) + " " +
+                                                signature_kind_name(o.kind) +
+                                                " distance parameters; this library's distance of the kind has none");
+      } else {
+        try {
+          entry.set_distance_parameters(o.distance, parameters);
+        } catch (const Error& e) {
+          corrupt(std::string("stored distance parameters: ") + e.what());
+        }
+      }
+    }
 
     SignatureIndex ix = [&] {
       try {

@@ -46,14 +46,14 @@
 // signature_list.h): as version 1 but for
 //   4       2     format version (4)
 //   8       4     signature kind (8, TreeSha)
-//   12      4     distance option bytes D: the fields of DistanceOptions the kind's distance reads.
-//                 TreeSha's reads none (DistanceOptions has no TreeSha field yet; its kernel's sigmas
-//                 are match/graph_kernel.h's defaults), so D = 0, and a loader refuses any other D
-//                 (kVersionMismatch: options its distance of the kind does not have)
+//   12      4     distance parameter bytes D = 8 x the parameters of the kind's distance
+//                 (KindEntry::distance_parameters; TreeSha: sigma_degree, sigma_area, sigma_edge, so
+//                 D = 24); a loader refuses parameters its kind does not take or accept (kVersionMismatch
+//                 for a kind without any, kCorruptData for another count or a refused value)
 //   16      40    zero
 //   60      4     centroid bands per group (unused, kept as the options hold it)
 //   88      8     signature bytes S: the entries' lengths summed
-//   144     ...   D bytes of distance options; N slots as version 1's with the feature count replaced
+//   144     ...   D / 8 parameters (f64); N slots as version 1's with the feature count replaced
 //                 by the entry's signature length (>= 28); N entries, back to back (S bytes): each
 //                 signature's own saved form (signature_io.h: header, payload, CRC), which loads
 //                 through its kind's reader; then the tree, labels and CRC as above

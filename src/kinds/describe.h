@@ -15,6 +15,7 @@
 #include "signature/mrg_features.h"
 #include "signature/signature.h"
 #include "signature/topological_strings.h"
+#include "signature/tree_sha.h"
 #include "topology/bidirectional_analysis.h"
 
 namespace topomatch {
@@ -42,6 +43,7 @@ struct DescribeOptions {
   TopologicalStringOptions strings;                    // kStrings: Hong & Kim (seed 001); strings.check is describe's
   MrgFeatureOptions mrg;                               // kReeb: Hilaga 2001
   HeatKernelOptions heat;                              // kHeat: Sun et al. 2009 heat kernel signature
+  TreeShaOptions treesha;                              // kTreeSha: TreeSha (seed 004), the tree of ADF maxima
   // Resource limits, checked before anything is computed (kLimitExceeded); 0 means none.
   // max_memory_bytes bounds the estimated peak, describe_memory_estimate().
   uint64_t max_vertices = 0;

@@ -108,6 +108,12 @@ struct KindEntry {
   // Replaces each vertex id v the signature names by to.at(v) (a proxy's ids as the original
   // mesh's); nullptr when the kind names no vertex.
   void (*map_vertices)(Signature& signature, const std::vector<uint32_t>& to);
+  // The distance options the kind's distance reads, as numbers (the index's saved form of the
+  // kinds kept as whole signatures stores them), and their inverse, which throws
+  // Error(kInvalidArgument) for another count or a value the kind's check refuses; both nullptr
+  // when the saved form does not need them.
+  std::vector<double> (*distance_parameters)(const DistanceOptions& options) = nullptr;
+  void (*set_distance_parameters)(DistanceOptions& options, const std::vector<double>& values) = nullptr;
 };
 
 // The library's default kind: of the kinds the index can hold exactly, the one with the best

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "match/emd.h"
+#include "match/graph_kernel.h"
 #include "match/ground_distance.h"
 #include "match/mlsd_distance.h"
 #include "match/reeb_distance.h"
@@ -50,6 +51,7 @@ struct DistanceOptions {
   ReebDistanceOptions reeb;       // kReeb: the area/length weight of sim
   FusedDistanceOptions fused;     // kFused: the strings term's weight (bdla and strings as above)
   HeatDistanceOptions heat;       // kHeat and kFused's heat part: the spectrum's weight
+  GraphKernelOptions treesha;     // kTreeSha: the graph kernel's Gaussian widths
   DistanceOptions() = default;
   DistanceOptions(const GroundDistanceOptions& ground) : bdla(ground) {}  // NOLINT: implicit on purpose
 };
@@ -80,8 +82,8 @@ double signature_distance(const Signature& a, const Signature& b, const Distance
 // finest-level nodes of the a-led matching (from/to index a.reeb.levels[R].nodes / b's, mass =
 // sim(m, n) / (R + 1), the pair's part of SIM(a, b), cost = w |a(m) - a(n)| + (1 - w) |l(m) - l(n)|),
 // largest masses first; the coarser levels' pairs are not listed. kFused: the BDLA features' EMD
-// flow and costs (their sum of mass * cost is the EMD term, before the heat factor) with the fused distance; the strings'
-// pairs are signature_match of the two strings parts. kD2 and kHeat have no correspondence:
+// flow and costs (their sum of mass * cost is the EMD term, before the heat factor) with the fused distance; the
+// strings' pairs are signature_match of the two strings parts. kD2 and kHeat have no correspondence:
 // Error(kInvalidArgument).
 SignatureMatch signature_match(const Signature& a, const Signature& b, const DistanceOptions& options = {});
 

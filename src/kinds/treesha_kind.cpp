@@ -25,14 +25,13 @@ namespace {
 
 constexpr size_t kNodeBytes = 32;
 
-// The kind's describe and distance options. DescribeOptions and DistanceOptions have no TreeSha
-// fields yet (the shared structs, and the C ABI's chained options that fill them, are to come), so
-// these are the defaults; the day they have, these two lines read them.
-TreeShaOptions describe_options(const DescribeOptions&) {
-  return TreeShaOptions{};
+// The kind's describe and distance options (the C ABI's tm_treesha_describe_options and
+// tm_treesha_distance_options fill them).
+TreeShaOptions describe_options(const DescribeOptions& options) {
+  return options.treesha;
 }
-GraphKernelOptions kernel_options(const DistanceOptions&) {
-  return GraphKernelOptions{};
+GraphKernelOptions kernel_options(const DistanceOptions& options) {
+  return options.treesha;
 }
 
 uint64_t treesha_memory(const SurfaceMesh& mesh, const DescribeOptions& options) {
@@ -158,6 +157,23 @@ void treesha_map_vertices(Signature& signature, const std::vector<uint32_t>& to)
     if (n.vertex != kTreeShaNone) n.vertex = to.at(n.vertex);
 }
 
+std::vector<double> treesha_distance_parameters(const DistanceOptions& options) {
+  const GraphKernelOptions& k = options.treesha;
+  return {k.sigma_degree, k.sigma_area, k.sigma_edge};
+}
+
+void treesha_set_distance_parameters(DistanceOptions& options, const std::vector<double>& values) {
+  if (values.size() != 3)
+    fail(ErrorCode::kInvalidArgument,
+         "TreeSha distance: 3 parameters (sigma_degree, sigma_area, sigma_edge), not " + std::to_string(values.size()));
+  GraphKernelOptions k;
+  k.sigma_degree = values[0];
+  k.sigma_area = values[1];
+  k.sigma_edge = values[2];
+  check_graph_kernel_options(k);
+  options.treesha = k;
+}
+
 }  // namespace
 
 extern const KindEntry kTreeShaKind{SignatureKind::kTreeSha,
@@ -181,6 +197,8 @@ extern const KindEntry kTreeShaKind{SignatureKind::kTreeSha,
                                     /*filter_kind=*/SignatureKind{0},
                                     /*filter_part=*/nullptr,
                                     treesha_read_features,
-                                    treesha_map_vertices};
+                                    treesha_map_vertices,
+                                    treesha_distance_parameters,
+                                    treesha_set_distance_parameters};
 
 }  // namespace topomatch

@@ -12,7 +12,7 @@ from topomatch import _core
 def test_capabilities_name_every_kind_of_this_build():
     caps = _core.capabilities()
     assert caps.version == tm.version()
-    assert set(caps.kinds) == {"bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat"}
+    assert set(caps.kinds) == {"bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat", "treesha"}
     heat = caps.kinds["heat"]
     assert heat.kind == C.TM_SIGNATURE_HEAT
     assert heat.is_metric and not heat.has_features and not heat.has_correspondence
@@ -22,6 +22,9 @@ def test_capabilities_name_every_kind_of_this_build():
     assert bdla.format_versions_read == (1,)
     assert not caps.kinds["mlsd"].is_metric
     assert caps.kinds["fused"].format_versions_read == (1, 2, 3)
+    treesha = caps.kinds["treesha"]  # 0.6.0: a metric kept whole by the index
+    assert treesha.kind == C.TM_SIGNATURE_TREESHA and treesha.is_metric and treesha.indexable
+    assert C.TM_OPTIONS_TREESHA_DESCRIBE in caps.options_types and C.TM_OPTIONS_TREESHA_DISTANCE in caps.options_types
     assert caps.signature_format_version >= 3
     assert caps.index_format_version >= 1
     assert isinstance(caps.with_flann, bool) and isinstance(caps.with_assimp, bool)

@@ -27,7 +27,7 @@ def hands(ctx):
 
 def test_capabilities_list_every_link_type():
     assert tm.capabilities().options_types == tuple(range(_capi.TM_OPTIONS_HEAT_DESCRIBE,
-                                                          _capi.TM_OPTIONS_MRG_DISTANCE + 1))
+                                                          _capi.TM_OPTIONS_TREESHA_DISTANCE + 1))
 
 
 def test_link_keywords_send_their_kinds_link():

@@ -12,7 +12,7 @@ from ctypes import (POINTER, Structure, c_char_p, c_double, c_float, c_int32, c_
                     c_uint64, c_void_p, CFUNCTYPE)
 
 # The header this binding was written against (TOPOMATCH_VERSION_MAJOR/MINOR/PATCH).
-HEADER_VERSION = (0, 5, 0)
+HEADER_VERSION = (0, 6, 0)
 
 # ------------------------------------------------------------------------------------------------
 # Constants
@@ -65,6 +65,7 @@ TM_SIGNATURE_STRINGS = 4
 TM_SIGNATURE_MRG = 5
 TM_SIGNATURE_FUSED = 6
 TM_SIGNATURE_HEAT = 7
+TM_SIGNATURE_TREESHA = 8
 
 TM_FEATURE_POINT = 0
 TM_FEATURE_RING = 1
@@ -82,6 +83,8 @@ TM_OPTIONS_FUSED_DISTANCE = 8
 TM_OPTIONS_MLSD_DISTANCE = 9
 TM_OPTIONS_STRINGS_DISTANCE = 10
 TM_OPTIONS_MRG_DISTANCE = 11
+TM_OPTIONS_TREESHA_DESCRIBE = 12
+TM_OPTIONS_TREESHA_DISTANCE = 13
 
 # ------------------------------------------------------------------------------------------------
 # Scalar typedefs (all int32_t in the header)
@@ -378,6 +381,30 @@ class tm_mrg_distance_options(Structure):
     ]
 
 
+class tm_treesha_describe_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("eigenpairs", c_uint32),
+        ("times", c_uint32),
+        ("min_time_factor", c_double),
+        ("max_time_factor", c_double),
+        ("persistence", c_double),
+    ]
+
+
+class tm_treesha_distance_options(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("type", c_uint32),
+        ("next", c_void_p),
+        ("sigma_degree", c_double),
+        ("sigma_area", c_double),
+        ("sigma_edge", c_double),
+    ]
+
+
 class tm_flow(Structure):
     _fields_ = [
         ("from", c_uint32),
@@ -541,6 +568,8 @@ FUNCTIONS = {
     "tm_mlsd_distance_options_init": (tm_status, [POINTER(tm_mlsd_distance_options), c_size_t]),
     "tm_strings_distance_options_init": (tm_status, [POINTER(tm_strings_distance_options), c_size_t]),
     "tm_mrg_distance_options_init": (tm_status, [POINTER(tm_mrg_distance_options), c_size_t]),
+    "tm_treesha_describe_options_init": (tm_status, [POINTER(tm_treesha_describe_options), c_size_t]),
+    "tm_treesha_distance_options_init": (tm_status, [POINTER(tm_treesha_distance_options), c_size_t]),
     "tm_signature_compute": (tm_status, [_ctx, _mesh, POINTER(tm_describe_options), POINTER(_sig)]),
     "tm_signature_destroy": (None, [_sig]),
     "tm_signature_distance": (tm_status, [_ctx, _sig, _sig, POINTER(tm_distance_options), POINTER(c_double)]),

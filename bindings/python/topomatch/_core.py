@@ -108,7 +108,7 @@ _METHODS = {"dijkstra": C.TM_GEODESIC_DIJKSTRA, "heat": C.TM_GEODESIC_HEAT,
             "fast_marching": C.TM_GEODESIC_FAST_MARCHING, "fast-marching": C.TM_GEODESIC_FAST_MARCHING}
 _KINDS = {"bdla": C.TM_SIGNATURE_BDLA, "d2": C.TM_SIGNATURE_D2, "mlsd": C.TM_SIGNATURE_MLSD,
           "strings": C.TM_SIGNATURE_STRINGS, "mrg": C.TM_SIGNATURE_MRG,
-          "fused": C.TM_SIGNATURE_FUSED, "heat": C.TM_SIGNATURE_HEAT}
+          "fused": C.TM_SIGNATURE_FUSED, "heat": C.TM_SIGNATURE_HEAT, "treesha": C.TM_SIGNATURE_TREESHA}
 CREATURES = ("biped", "quadruped", "hand", "octopus", "snake", "table")
 
 
@@ -544,11 +544,15 @@ _DESCRIBE_LINKS = (
       "strings_cone_angle_deg": "cone_angle_deg", "strings_base_vertices": "base_vertices",
       "strings_tip_radius_factor": "tip_radius_factor", "strings_node_spacing_factor": "node_spacing_factor"},
      ("strings_sdf_rays", "strings_exact_integral", "strings_cone_angle_deg", "strings_base_vertices")),
+    (C.tm_treesha_describe_options, "tm_treesha_describe_options_init",
+     {"treesha_eigenpairs": "eigenpairs", "treesha_times": "times", "treesha_min_time_factor": "min_time_factor",
+      "treesha_max_time_factor": "max_time_factor", "treesha_persistence": "persistence"}, ()),
 )
 # Which keywords send a link: heat's every keyword (as since 0.4.0), the others' link-only ones
 # (their shared keywords alone keep using the shared fields, which give the same signature).
 _LINK_ONLY = {"bdla_min_final_fraction", "bdla_distances", "mlsd_min_branch_fraction", "mlsd_centre_samples",
-              "mlsd_noise_filter", "strings_tip_radius_factor", "strings_node_spacing_factor"}
+              "mlsd_noise_filter", "strings_tip_radius_factor", "strings_node_spacing_factor", "treesha_eigenpairs",
+              "treesha_times", "treesha_min_time_factor", "treesha_max_time_factor", "treesha_persistence"}
 _HEAT_OPTIONS = _DESCRIBE_LINKS[0][2]
 _NOT_DESCRIBE_OPTIONS = ("struct_size", "kind", "progress", "progress_user_data", "next")
 
@@ -631,7 +635,8 @@ def _distance_options(weights, **links):
 
 
 # The distance links (tm_X_distance_options chained from tm_distance_options.next): per link, its
-# struct, its init and keyword -> field; the keywords are also the shared fields' names.
+# struct, its init and keyword -> field; the keywords are also the shared fields' names (but
+# TreeSha's, whose link has no shared fields).
 _DISTANCE_LINKS = (
     (C.tm_heat_distance_options, "tm_heat_distance_options_init", {"heat_spectrum_weight": "spectrum_weight"}),
     (C.tm_fused_distance_options, "tm_fused_distance_options_init",
@@ -639,6 +644,8 @@ _DISTANCE_LINKS = (
     (C.tm_mlsd_distance_options, "tm_mlsd_distance_options_init", {"mlsd_w_t": "w_t", "mlsd_w_s": "w_s"}),
     (C.tm_strings_distance_options, "tm_strings_distance_options_init", {"strings_alpha": "alpha"}),
     (C.tm_mrg_distance_options, "tm_mrg_distance_options_init", {"mrg_weight": "weight"}),
+    (C.tm_treesha_distance_options, "tm_treesha_distance_options_init",
+     {"treesha_sigma_degree": "sigma_degree", "treesha_sigma_area": "sigma_area", "treesha_sigma_edge": "sigma_edge"}),
 )
 _DISTANCE_KEYWORDS = tuple(k for _, _, fields in _DISTANCE_LINKS for k in fields)
 
@@ -672,7 +679,8 @@ def _distance_struct(weights, **links):
             continue
         link = _defaults(cls, init)
         for k, field in fields.items():
-            setattr(link, field, links[k] if k in links else getattr(o, k))
+            if k in links or hasattr(o, k):  # a link-only field keeps the link's default
+                setattr(link, field, links[k] if k in links else getattr(o, k))
         chain.append(link)
     return o, _chain(o, chain)
 

@@ -47,6 +47,8 @@ pub use sys::tm_mlsd_describe_options as MlsdDescribeOptions;
 pub use sys::tm_mlsd_distance_options as MlsdDistanceOptions;
 pub use sys::tm_mrg_describe_options as MrgDescribeOptions;
 pub use sys::tm_mrg_distance_options as MrgDistanceOptions;
+pub use sys::tm_treesha_describe_options as TreeShaDescribeOptions;
+pub use sys::tm_treesha_distance_options as TreeShaDistanceOptions;
 pub use sys::tm_strings_describe_options as StringsDescribeOptions;
 pub use sys::tm_strings_distance_options as StringsDistanceOptions;
 
@@ -238,6 +240,8 @@ default_from_init!(sys::tm_fused_distance_options, sys::tm_fused_distance_option
 default_from_init!(sys::tm_mlsd_distance_options, sys::tm_mlsd_distance_options_init);
 default_from_init!(sys::tm_strings_distance_options, sys::tm_strings_distance_options_init);
 default_from_init!(sys::tm_mrg_distance_options, sys::tm_mrg_distance_options_init);
+default_from_init!(sys::tm_treesha_describe_options, sys::tm_treesha_describe_options_init);
+default_from_init!(sys::tm_treesha_distance_options, sys::tm_treesha_distance_options_init);
 default_from_init!(sys::tm_distance_options, sys::tm_distance_options_init);
 default_from_init!(sys::tm_index_options, sys::tm_index_options_init);
 default_from_init!(sys::tm_batch_options, sys::tm_batch_options_init);
@@ -274,6 +278,8 @@ link!(sys::tm_fused_distance_options, sys::TM_OPTIONS_FUSED_DISTANCE);
 link!(sys::tm_mlsd_distance_options, sys::TM_OPTIONS_MLSD_DISTANCE);
 link!(sys::tm_strings_distance_options, sys::TM_OPTIONS_STRINGS_DISTANCE);
 link!(sys::tm_mrg_distance_options, sys::TM_OPTIONS_MRG_DISTANCE);
+link!(sys::tm_treesha_describe_options, sys::TM_OPTIONS_TREESHA_DESCRIBE);
+link!(sys::tm_treesha_distance_options, sys::TM_OPTIONS_TREESHA_DISTANCE);
 
 /// Puts the copy in `slot` (if any) in front of the chain at `head`.
 fn push_link<T: Link>(slot: &mut Option<T>, head: &mut *const c_void) {
@@ -320,6 +326,8 @@ pub struct KindOptions {
     pub strings: Option<StringsDescribeOptions>,
     /// MRG's resolution and base_vertices, in place of `DescribeOptions::mrg_*`.
     pub mrg: Option<MrgDescribeOptions>,
+    /// TreeSha's eigenpairs, times, time factors and persistence threshold (0.6.0).
+    pub treesha: Option<TreeShaDescribeOptions>,
 }
 
 impl KindOptions {
@@ -353,6 +361,11 @@ impl KindOptions {
         self.mrg = Some(mrg);
         self
     }
+    /// These options with the TreeSha link `treesha`.
+    pub fn with_treesha(mut self, treesha: TreeShaDescribeOptions) -> KindOptions {
+        self.treesha = Some(treesha);
+        self
+    }
 }
 
 /// The per-kind distance options of one call, each chained from `DistanceOptions::next` by
@@ -383,6 +396,8 @@ pub struct KindDistanceOptions {
     pub strings: Option<StringsDistanceOptions>,
     /// MRG's weight, in place of `mrg_weight`.
     pub mrg: Option<MrgDistanceOptions>,
+    /// TreeSha's graph kernel widths (0.6.0).
+    pub treesha: Option<TreeShaDistanceOptions>,
 }
 
 impl KindDistanceOptions {
@@ -411,6 +426,11 @@ impl KindDistanceOptions {
         self.mrg = Some(mrg);
         self
     }
+    /// These options with the TreeSha link `treesha`.
+    pub fn with_treesha(mut self, treesha: TreeShaDistanceOptions) -> KindDistanceOptions {
+        self.treesha = Some(treesha);
+        self
+    }
 }
 
 /// Runs `call` with a copy of `options` whose `next` chains copies of the links of `kinds`, alive
@@ -422,9 +442,10 @@ fn with_chain<R>(
     call: impl FnOnce(&mut sys::tm_describe_options) -> R,
 ) -> R {
     let mut o = *options;
-    let (mut heat, mut bdla, mut d2, mut mlsd, mut strings, mut mrg) =
-        (kinds.heat, kinds.bdla, kinds.d2, kinds.mlsd, kinds.strings, kinds.mrg);
+    let (mut heat, mut bdla, mut d2, mut mlsd, mut strings, mut mrg, mut treesha) =
+        (kinds.heat, kinds.bdla, kinds.d2, kinds.mlsd, kinds.strings, kinds.mrg, kinds.treesha);
     let mut head = ptr::null();
+    push_link(&mut treesha, &mut head);
     push_link(&mut mrg, &mut head);
     push_link(&mut strings, &mut head);
     push_link(&mut mlsd, &mut head);
@@ -442,9 +463,10 @@ fn with_distance_chain<R>(
     call: impl FnOnce(&sys::tm_distance_options) -> R,
 ) -> R {
     let mut o = options.copied().unwrap_or_default();
-    let (mut heat, mut fused, mut mlsd, mut strings, mut mrg) =
-        (kinds.heat, kinds.fused, kinds.mlsd, kinds.strings, kinds.mrg);
+    let (mut heat, mut fused, mut mlsd, mut strings, mut mrg, mut treesha) =
+        (kinds.heat, kinds.fused, kinds.mlsd, kinds.strings, kinds.mrg, kinds.treesha);
     let mut head = ptr::null();
+    push_link(&mut treesha, &mut head);
     push_link(&mut mrg, &mut head);
     push_link(&mut strings, &mut head);
     push_link(&mut mlsd, &mut head);
@@ -539,6 +561,7 @@ pub const KIND_STRINGS: i32 = sys::TM_SIGNATURE_STRINGS;
 pub const KIND_MRG: i32 = sys::TM_SIGNATURE_MRG;
 pub const KIND_FUSED: i32 = sys::TM_SIGNATURE_FUSED;
 pub const KIND_HEAT: i32 = sys::TM_SIGNATURE_HEAT;
+pub const KIND_TREESHA: i32 = sys::TM_SIGNATURE_TREESHA;
 
 // ---------------------------------------------------------------------------------------------
 // Context

@@ -7,7 +7,7 @@
 use std::os::raw::{c_char, c_void};
 
 pub const TOPOMATCH_VERSION_MAJOR: u32 = 0;
-pub const TOPOMATCH_VERSION_MINOR: u32 = 5;
+pub const TOPOMATCH_VERSION_MINOR: u32 = 6;
 pub const TOPOMATCH_VERSION_PATCH: u32 = 0;
 
 pub const TM_OK: i32 = 0;
@@ -53,6 +53,7 @@ pub const TM_SIGNATURE_STRINGS: i32 = 4;
 pub const TM_SIGNATURE_MRG: i32 = 5;
 pub const TM_SIGNATURE_FUSED: i32 = 6;
 pub const TM_SIGNATURE_HEAT: i32 = 7;
+pub const TM_SIGNATURE_TREESHA: i32 = 8;
 pub const TM_FEATURE_POINT: i32 = 0;
 pub const TM_FEATURE_RING: i32 = 1;
 pub const TM_OPTIONS_HEAT_DESCRIBE: tm_options_type = 1;
@@ -66,6 +67,8 @@ pub const TM_OPTIONS_FUSED_DISTANCE: tm_options_type = 8;
 pub const TM_OPTIONS_MLSD_DISTANCE: tm_options_type = 9;
 pub const TM_OPTIONS_STRINGS_DISTANCE: tm_options_type = 10;
 pub const TM_OPTIONS_MRG_DISTANCE: tm_options_type = 11;
+pub const TM_OPTIONS_TREESHA_DESCRIBE: tm_options_type = 12;
+pub const TM_OPTIONS_TREESHA_DISTANCE: tm_options_type = 13;
 
 pub type tm_status = i32;
 pub type tm_mesh_format = i32;
@@ -357,6 +360,30 @@ pub struct tm_mrg_distance_options {
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug)]
+pub struct tm_treesha_describe_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub eigenpairs: u32,
+    pub times: u32,
+    pub min_time_factor: f64,
+    pub max_time_factor: f64,
+    pub persistence: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
+pub struct tm_treesha_distance_options {
+    pub struct_size: u32,
+    pub r#type: u32,
+    pub next: *const c_void,
+    pub sigma_degree: f64,
+    pub sigma_area: f64,
+    pub sigma_edge: f64,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug)]
 pub struct tm_flow {
     pub from: u32,
     pub to: u32,
@@ -566,6 +593,10 @@ extern "C" {
     pub fn tm_strings_distance_options_init(options: *mut tm_strings_distance_options, struct_size: usize)
         -> tm_status;
     pub fn tm_mrg_distance_options_init(options: *mut tm_mrg_distance_options, struct_size: usize) -> tm_status;
+    pub fn tm_treesha_describe_options_init(options: *mut tm_treesha_describe_options, struct_size: usize)
+        -> tm_status;
+    pub fn tm_treesha_distance_options_init(options: *mut tm_treesha_distance_options, struct_size: usize)
+        -> tm_status;
     pub fn tm_signature_compute(
         context: *mut tm_context,
         mesh: *const tm_mesh,

@@ -51,7 +51,7 @@ fn version_matches_the_declarations() {
             sys::TOPOMATCH_VERSION_PATCH
         )
     );
-    assert_eq!(topomatch::version_string(), "0.5.0");
+    assert_eq!(topomatch::version_string(), "0.6.0");
     assert_eq!(topomatch::status_string(sys::TM_ERROR_TRUNCATED), "TM_ERROR_TRUNCATED");
 }
 
@@ -365,7 +365,9 @@ fn capabilities_list_every_kind_with_its_formats() {
     let caps = topomatch::capabilities().unwrap();
     assert_eq!(caps.version, topomatch::version());
     let names: Vec<&str> = caps.kinds.iter().map(|k| k.name).collect();
-    assert_eq!(names, ["bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat"]);
+    assert_eq!(names, ["bdla", "d2", "mlsd", "strings", "mrg", "fused", "heat", "treesha"]);
+    let treesha = topomatch::signature_kind_info(topomatch::KIND_TREESHA).unwrap();
+    assert!(treesha.is_metric && treesha.indexable && !treesha.has_correspondence);
     let heat = topomatch::signature_kind_info(sys::TM_SIGNATURE_HEAT).unwrap();
     assert!(heat.is_metric && !heat.has_features && !heat.has_correspondence);
     assert_eq!(heat.format_version, 3);
