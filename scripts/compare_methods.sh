@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs `topomatch eval` for every signature kind (bdla, d2, mlsd, strings, mrg, heat, fused) on tosca5k, all of
+# Runs `topomatch eval` for every signature kind (bdla, d2, mlsd, strings, mrg, treesha, heat, fused) on tosca5k, all of
 # shrec07-watertight and its 11 articulated classes, and writes docs/RESULTS.md (one table per
 # set with NN, FT, ST, E, DCG, median describe time per mesh and median time per comparison,
 # beside the reference D2 / ShapeDNA figures of ../shared/baselines) and docs/results_*.svg
@@ -25,7 +25,7 @@ done
 out="$root/build/compare"
 mkdir -p "$out" "$root/docs"
 articulated=human,glasses,ant,octopus,teddy,hand,plier,fish,bird,armadillo,fourleg
-methods=(bdla d2 mlsd strings mrg heat fused)
+methods=(bdla d2 mlsd strings mrg treesha heat fused)
 only=",${COMPARE_ONLY:-},"
 
 run_set() {  # name dataset baseline.json [--classes list]
@@ -64,6 +64,7 @@ sets = [("tosca5k", "tosca5k", "base_tosca.json"),
 names = {"bdla": "topomatch BDLA (ch. 5, EMD)", "d2": "topomatch D2 (Osada 2001)", "mlsd": "topomatch MLSD (ch. 4, bipartite)",
          "strings": "topomatch strings (Hong & Kim, SDF + Hungarian)",
          "mrg": "topomatch MRG (Hilaga 2001, Reeb graph)",
+         "treesha": "topomatch TreeSha (seed 004, heat-kernel maxima tree + graph kernel)",
          "heat": "topomatch heat (HKS quantiles, Sun 2009, + 0.008 x ShapeDNA L2 of 20 eigenvalues)",
          "fused": "topomatch fused ((BDLA EMD + 0.4 x strings) x heat^0.5)"}
 lines = ["# Retrieval results: every method on the same sets", "",
@@ -81,7 +82,7 @@ for key, title, base in sets:
     lines += ["## " + title, "", "| method | NN | FT | ST | E | DCG | describe ms / mesh | compare ms / pair |",
               "|---|---|---|---|---|---|---|---|"]
     n = None
-    for m in ("bdla", "d2", "mlsd", "strings", "mrg", "heat", "fused"):
+    for m in ("bdla", "d2", "mlsd", "strings", "mrg", "treesha", "heat", "fused"):
         r = json.load(open(os.path.join(out, f"{key}-{m}.json")))
         n = r["models"]
         t = r["median_ms"]

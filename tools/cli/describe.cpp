@@ -14,7 +14,7 @@ namespace cli {
 namespace {
 
 const char* kDescribeUsage =
-    "usage: topomatch describe MESH... -o OUT [--method heat|bdla|d2|mlsd|strings|mrg|fused] [--seeds N]\n"
+    "usage: topomatch describe MESH... -o OUT [--method heat|bdla|d2|mlsd|strings|mrg|fused|treesha] [--seeds N]\n"
     "                          [--exact-integral] [--mrg-resolution R] [--spectrum N] [--eigenpairs N]\n"
     "                          [--heat-times K] [--heat-min-time T] [--heat-max-time T]\n"
     "                          [--heat-quantiles Q] [--proxy N] [--json]\n"
@@ -30,7 +30,9 @@ const char* kDescribeUsage =
     "              the mesh together with its heat signature, compared by (EMD + 0.4 x\n"
     "              strings distance) x heat distance^0.5; heat: heat kernel signature\n"
     "              (Sun 2009) quantiles from 60 Laplacian eigenpairs and the eigenvalues\n"
-    "              lambda_1..lambda_20, L1 of the quantiles + 0.008 x ShapeDNA's L2\n"
+    "              lambda_1..lambda_20, L1 of the quantiles + 0.008 x ShapeDNA's L2;\n"
+    "              treesha: TreeSha (seed 004), the tree of heat-kernel maxima across 10\n"
+    "              scales compared by a graph kernel (a metric)\n"
     "  --seeds N   Modified LSD seeds (bdla; default 4: the farthest pair and two more)\n"
     "  --exact-integral  strings: the exact integral geodesic (one field per vertex, slow)\n"
     "                    instead of Hilaga's approximation from 128 base vertices\n"

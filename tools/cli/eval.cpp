@@ -28,7 +28,7 @@ namespace {
 
 const char* kEvalUsage =
     "usage: topomatch eval DATASET_DIR [--json] [--matrix FILE] [--classes a,b,...]\n"
-    "                      [--method heat|bdla|d2|mlsd|strings|mrg|fused]\n"
+    "                      [--method heat|bdla|d2|mlsd|strings|mrg|fused|treesha]\n"
     "                      [--out DIR] [--baseline FILE.json] [--curves PR.csv]... [--seeds N]\n"
     "                      [--mrg-resolution R] [--spectrum N] [--spectrum-weight W] [--eigenpairs N]\n"
     "                      [--heat-times K] [--heat-min-time T] [--heat-max-time T] [--heat-quantiles Q]\n"
@@ -52,7 +52,8 @@ const char* kEvalUsage =
     "  --html-hits N  hits per model on the page (default 5)\n"
     "  --method M     heat (heat kernel signature, Sun 2009; the default), bdla (thesis ch. 5),\n"
     "                 d2 (Osada 2001), mlsd (thesis ch. 4), strings (Hong & Kim), mrg (Hilaga\n"
-    "                 2001) or fused (bdla + strings + heat); see describe --help\n"
+    "                 2001), fused (bdla + strings + heat) or treesha (seed 004); see describe\n"
+    "                 --help\n"
     "  --seeds N      Modified LSD seeds (bdla; default 4)\n"
     "  --exact-integral  strings: the exact integral geodesic instead of the sampled one\n"
     "  --alpha A      strings: Eq. 4 penalty slope (default 0.2)\n"

@@ -18,7 +18,8 @@ namespace cli {
 namespace {
 
 const char* kIndexUsage =
-    "usage: topomatch index build INPUT... -o LIBRARY.tmi [--method heat|bdla|d2|fused] [--threads N] [--leaf N]\n"
+    "usage: topomatch index build INPUT... -o LIBRARY.tmi [--method heat|bdla|d2|treesha|fused] [--threads N] [--leaf "
+    "N]\n"
     "                          [--json]\n"
     "       topomatch index add LIBRARY.tmi INPUT... [--first-id N] [--json]\n"
     "       topomatch index info LIBRARY.tmi [--verify] [--json]\n"
@@ -27,7 +28,7 @@ const char* kIndexUsage =
     "  folder its mesh and .tms files in name order. Entries get ids 0, 1, 2, ... in input\n"
     "  order (add: after the largest id, or from --first-id) and their path as label. build\n"
     "  describes every mesh with the kind of --method (default heat, the library's default kind;\n"
-    "  any kind whose distance is a metric: heat, bdla, d2, answered exactly; or fused, answered by\n"
+    "  any kind whose distance is a metric: heat, bdla, d2, treesha, answered exactly; or fused, by\n"
     "  filter-and-refine: its heat part's 10 x K nearest re-ranked by the fused distance, which can\n"
     "  miss a neighbour) and its default options, then builds\n"
     "  the tree once (--threads for the build, default 1); .tms inputs must be of that kind. add\n"
