@@ -18,8 +18,8 @@
 #include "synth/primitives.h"
 #include "topomatch.h"
 
-#include "support/missing.h"
 #include <gtest/gtest.h>
+#include "support/missing.h"
 
 #include <cmath>
 #include <cstddef>
@@ -122,8 +122,11 @@ TEST(HeatKernel, is_deterministic_to_the_byte_and_saved_form_round_trips) {
   EXPECT_EQ(bytes, serialize_signature(b));
   EXPECT_EQ(bytes.size(), 24u + 4 + 7 * 8 + 70 * 4 + 20 * 8 + 4);
   EXPECT_EQ(bytes[4], 3) << "a heat signature with its spectrum is format version 3";
-  // The spectrum is lambda_1 .. lambda_20 of the unit-area mesh, exactly as laplace_spectrum gives them.
-  const LaplaceSpectrum spectrum = laplace_spectrum(mesh);
+  // The spectrum is lambda_1 .. lambda_20 of the unit-area mesh, exactly as laplace_spectrum gives them
+  // at the heat kind's tolerance.
+  LaplaceSpectrumOptions so;
+  so.tolerance = kHeatSpectrumTolerance;
+  const LaplaceSpectrum spectrum = laplace_spectrum(mesh, so);
   ASSERT_EQ(heat_of(a).spectrum.size(), 20u);
   for (size_t i = 0; i < 20; ++i) EXPECT_EQ(heat_of(a).spectrum[i], spectrum.values[i + 1]) << i;
   const Signature back = deserialize_signature(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
@@ -197,13 +200,17 @@ TEST(HeatKernel, saved_form_rejects_corruption) {
   };
   const auto put_f64 = [](std::string& b, size_t at, double v) { std::memcpy(&b[at], &v, 8); };
   EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, 0); })), ErrorCode::kMalformed);
-  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, kMaxHeatSpectrum + 1); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, kMaxHeatSpectrum + 1); })),
+            ErrorCode::kMalformed);
   EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, 21); })), ErrorCode::kTruncated);
-  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, 19); })), ErrorCode::kMalformed);  // 8 bytes left over
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_u32(b, 24, 19); })),
+            ErrorCode::kMalformed);  // 8 bytes left over
   EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at + 8, -0.5); })), ErrorCode::kMalformed);
-  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at, 1e9); })), ErrorCode::kMalformed);  // descending
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at, 1e9); })),
+            ErrorCode::kMalformed);  // descending
   EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at + 19 * 8, NAN); })), ErrorCode::kMalformed);
-  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at + 19 * 8, 1e300 * 1e300); })), ErrorCode::kMalformed);
+  EXPECT_EQ(load(resealed(bytes, [&](std::string& b) { put_f64(b, values_at + 19 * 8, 1e300 * 1e300); })),
+            ErrorCode::kMalformed);
   // A version 1 header over a version 3 body, and the other way round: the sizes do not match.
   EXPECT_EQ(load(resealed(bytes, [](std::string& b) { b[4] = 1; })), ErrorCode::kMalformed);
   const std::string v1 = serialize_signature(without_spectrum(s));

@@ -47,7 +47,7 @@ HeatSignature heat_kernel_signature(const SurfaceMesh& mesh, const HeatKernelOpt
   so.count = options.eigenpairs;
   // Ritz residuals of 1e-4 leave the eigenvalues within about 1e-9 (relative) and log HKS within
   // about 1e-6 of the 1e-6 solve's, a few float roundings of the saved quantiles, in fewer steps.
-  so.tolerance = 1e-4;
+  so.tolerance = kHeatSpectrumTolerance;
   const LaplaceSpectrum spectrum = laplace_spectrum(mesh, so);
   const Eigen::Index n = spectrum.vectors.rows(), k = spectrum.vectors.cols();
 

@@ -32,6 +32,8 @@ constexpr uint32_t kMaxHeatTimes = 64;
 constexpr uint32_t kMaxHeatQuantiles = 64;
 constexpr uint32_t kMaxHeatEigenpairs = 1000;
 constexpr uint32_t kMaxHeatSpectrum = kMaxHeatEigenpairs - 1;
+// The Ritz residual the heat kind solves its spectrum to (LaplaceSpectrumOptions::tolerance).
+constexpr double kHeatSpectrumTolerance = 1e-4;
 
 struct HeatKernelOptions {
   uint32_t eigenpairs = 60;               // smallest Laplacian eigenpairs in the sum
